@@ -1,0 +1,7 @@
+file(GLOB PANOPOSE_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+add_executable(panopose ${PANOPOSE_APP_SOURCES})
+target_link_libraries(panopose PRIVATE panopose_engine CLI11::CLI11)
+if(PANOPOSE_BUILD_GUI)
+  target_link_libraries(panopose PRIVATE panopose_ui)
+  target_compile_definitions(panopose PRIVATE PANOPOSE_WITH_GUI=1)
+endif()

@@ -1,0 +1,54 @@
+// panopose: with no subcommand, the GUI; with one, the headless CLI.
+#include <iostream>
+
+#include "app/cli.h"
+#include "engine/core/error.h"
+#ifdef PANOPOSE_WITH_GUI
+#include "ui/gui_main.h"
+#endif
+
+int main(int argc, char** argv) {
+  CLI::App app{"panopose: track people and fit 3D skeletons from a pair of 360 cameras.\n"
+               "Without a subcommand it opens the GUI (on the built-in demo scene when no\n"
+               "project is given)."};
+  app.set_version_flag("--version", std::string("panopose ") + PANOPOSE_VERSION);
+  app.require_subcommand(0, 1);
+
+  std::string project, screenshot, view = "main";
+  int frame = 0;
+  app.add_option("project", project, "Project file to open in the GUI");
+  app.add_option("--screenshot", screenshot, "Render one frame to this PNG and exit");
+  app.add_option("--frame", frame, "Frame to show first")->check(CLI::NonNegativeNumber);
+  app.add_option("--view", view, "View for --screenshot")->check(CLI::IsMember({"main", "3d"}));
+
+  panopose::cli::Registry reg;
+  panopose::cli::RegisterInfo(app, reg);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    for (auto& [sub, action] : reg.commands)
+      if (sub->parsed()) return action();
+#ifdef PANOPOSE_WITH_GUI
+    panopose::ui::GuiOptions opt;
+    opt.project = project;
+    opt.screenshot = screenshot;
+    opt.frame = frame;
+    opt.view = view;
+    return panopose::ui::RunGui(opt);
+#else
+    std::cerr << "panopose: this build has no GUI (configured with PANOPOSE_BUILD_GUI=OFF).\n"
+              << "Run 'panopose --help' for the command-line tools.\n";
+    return 2;
+#endif
+  } catch (const panopose::Error& e) {
+    std::cerr << "panopose: error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "panopose: internal error: " << e.what() << "\n";
+    return 3;
+  }
+}

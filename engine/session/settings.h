@@ -1,0 +1,62 @@
+// Every weight and threshold of the pipeline, with the paper's values as defaults.
+// Each paper term is a cost (lower is better); docs/algorithms.md records how each
+// of the paper's similarity-style terms was turned into a cost.
+#pragma once
+
+#include "engine/core/json_file.h"
+
+namespace panopose {
+
+struct AppearanceSettings {  // section 3.1
+  int hist_bins = 20;           // B
+  int bands = 4;                // b
+  int normalised_height = 128;  // kappa, pixels; width scales proportionally
+  double phi_glo = 2.0;
+  double phi_reg = 1.0;
+  double phi_loc = 3.0;
+  double lambda_hue_deg = 10.0;  // lambda: per-row hue threshold, degrees
+  double zeta_sat = 50.0;        // zeta: per-row saturation threshold (0..255 scale)
+};
+
+struct MatchSettings {  // eq. 3, eq. 5
+  double phi_scale = 1.0;
+  double reject_cost = 6.0;  // pairs costlier than this are not matched
+};
+
+struct TrackSettings {  // eq. 6
+  double phi_p = 2.0;  // against the previous frame
+  double phi_o = 2.0;  // against the first appearance s_0
+  double phi_d = 1.0;  // height prediction
+  double phi_a = 2.0;  // azimuth prediction
+  double reject_threshold = 0.6;  // the paper's F < 0.6 rule (see docs/algorithms.md)
+  int jump_min_frames = 15;       // a "jump" lasts more than this many frames
+};
+
+struct SkeletonSettings {  // section 3.3, bone lengths
+  double trim_fraction = 0.10;  // 10 % trimmed at each end
+};
+
+struct FitSettings {  // eq. 7
+  double s = 2.0;  // exponent: 2 indoor, 0.5 outdoor
+  double weight_cv = 1.0;
+  double weight_mv = 1.0;
+  double weight_ac = 1.0;
+  double robust_loss_px = 20.0;  // Cauchy loss scale against mis-detections
+  double min_confidence = 0.1;   // 2D joints below this are treated as missing
+  int max_iterations = 50;
+};
+
+struct Settings {
+  AppearanceSettings appearance;
+  MatchSettings match;
+  TrackSettings track;
+  SkeletonSettings skeleton;
+  FitSettings fit;
+};
+
+Json SettingsToJson(const Settings& s);
+// Missing members keep their defaults; unknown members and wrong types are errors
+// naming the JSON path.
+Settings SettingsFromJson(const JsonCursor& node);
+
+}  // namespace panopose

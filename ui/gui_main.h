@@ -1,0 +1,20 @@
+// Entry point of the desktop GUI (implemented in ui/, called by app/main.cc).
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+namespace panopose::ui {
+
+struct GuiOptions {
+  std::filesystem::path project;     // empty: open the built-in demo scene
+  std::filesystem::path screenshot;  // non-empty: render one frame, write a PNG, exit 0
+  int frame = 0;                     // frame shown first (and captured by --screenshot)
+  std::string view = "main";         // screenshot view: "main" or "3d"
+  int width = 1600, height = 900;    // window size
+};
+
+// Runs the GUI until the window closes. Returns the process exit status.
+int RunGui(const GuiOptions& options);
+
+}  // namespace panopose::ui
