@@ -13,6 +13,7 @@ double WrapPositive(double a, double period) {
 }
 
 double WrapSymmetric(double a, double period) {
+  if (!std::isfinite(a)) return 0.0;
   const double half = 0.5 * period;
   double r = WrapPositive(a + half, period) - half;
   if (r >= half) r -= period;
