@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Quick-start command 2 (and CI): set up, build, and run the whole test suite with
+# ctest (GUI tests under a virtual X server), then the unit tests again under
+# AddressSanitizer + UndefinedBehaviorSanitizer.
+# Usage: scripts/test.sh [--no-asan] [-- extra ctest args]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+asan=1
+ctest_args=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --no-asan) asan=0 ;;
+    --) shift; ctest_args=("$@"); break ;;
+    *) echo "test.sh: unknown option '$1'" >&2; exit 2 ;;
+  esac
+  shift
+done
+scripts/build.sh
+jobs=$(nproc)
+echo "== ctest: full suite (build/) =="
+xvfb-run -a -s "-screen 0 1920x1080x24" \
+  ctest --test-dir build --output-on-failure -j"$jobs" "${ctest_args[@]}"
+if [ "$asan" -eq 1 ]; then
+  echo "== ctest: unit tests under ASan+UBSan (build-asan/) =="
+  cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DPANOPOSE_SANITIZE=ON \
+    -DPANOPOSE_BUILD_GUI=OFF -DPANOPOSE_BUILD_BENCH=OFF >/dev/null
+  cmake --build build-asan -j"$jobs" --target engine_tests panopose
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+    ctest --test-dir build-asan -L unit --output-on-failure -j"$jobs"
+fi
