@@ -12,6 +12,13 @@ struct GuiOptions {
   int frame = 0;                     // frame shown first (and captured by --screenshot)
   std::string view = "main";         // screenshot view: "main" or "3d"
   int width = 1600, height = 900;    // window size
+  // Reproducible frames (implied by --screenshot, used by tests): hidden window drawn
+  // offscreen at exactly width x height, fixed 1/60 s frame time, no imgui.ini, no
+  // recent-files list, no fps counter.
+  bool deterministic = false;
+  // Where imgui.ini and recent.json live; empty: DefaultConfigDir() (ui/recent_files.h).
+  // Ignored when deterministic.
+  std::filesystem::path config_dir;
 };
 
 // Runs the GUI until the window closes. Returns the process exit status.

@@ -1,0 +1,141 @@
+#include "ui/actions.h"
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+#include "ui/app_commands.h"
+
+namespace panopose::ui {
+
+const std::vector<Shortcut>& Shortcuts() {
+  static const std::vector<Shortcut> k = {
+      {Action::kNewProject, GLFW_KEY_N, true, false, "Ctrl+N", "New project", "File"},
+      {Action::kOpenProject, GLFW_KEY_O, true, false, "Ctrl+O", "Open a project file", "File"},
+      {Action::kSave, GLFW_KEY_S, true, false, "Ctrl+S", "Save the project", "File"},
+      {Action::kSaveAs, GLFW_KEY_S, true, true, "Ctrl+Shift+S", "Save the project as a new file",
+       "File"},
+      {Action::kQuit, GLFW_KEY_Q, true, false, "Ctrl+Q", "Quit", "File"},
+      {Action::kUndo, GLFW_KEY_Z, true, false, "Ctrl+Z", "Undo the last edit", "Edit"},
+      {Action::kRedo, GLFW_KEY_Z, true, true, "Ctrl+Shift+Z", "Redo", "Edit"},
+      {Action::kRedo, GLFW_KEY_Y, true, false, "Ctrl+Y", "Redo", "Edit"},
+      {Action::kToggleHistory, GLFW_KEY_H, true, false, "Ctrl+H", "Show the edit history",
+       "Edit"},
+      {Action::kShowProjectTab, GLFW_KEY_1, true, false, "Ctrl+1", "Project summary", "View"},
+      {Action::kShow3DTab, GLFW_KEY_2, true, false, "Ctrl+2", "3D view", "View"},
+      {Action::kPrevFrame, GLFW_KEY_LEFT, false, false, "Left", "Previous frame", "Navigate"},
+      {Action::kNextFrame, GLFW_KEY_RIGHT, false, false, "Right", "Next frame", "Navigate"},
+      {Action::kFirstFrame, GLFW_KEY_HOME, false, false, "Home", "First frame", "Navigate"},
+      {Action::kLastFrame, GLFW_KEY_END, false, false, "End", "Last frame", "Navigate"},
+      {Action::kHelp, GLFW_KEY_F1, false, false, "F1", "Show or hide this help", "Help"},
+  };
+  return k;
+}
+
+const char* ShortcutKeys(Action action) {
+  for (const auto& s : Shortcuts())
+    if (s.action == action) return s.keys;
+  return "";
+}
+
+const std::vector<MouseGesture>& MouseGestures() {
+  static const std::vector<MouseGesture> k = {
+      {"Left drag (3D view)", "Orbit around the target"},
+      {"Right or middle drag (3D view)", "Pan"},
+      {"Wheel (3D view)", "Zoom towards the target"},
+      {"Double click (3D view)", "Reset the 3D camera"},
+      {"Double click (file browser)", "Enter a folder / pick a file"},
+  };
+  return k;
+}
+
+std::optional<Action> PressedShortcut() {
+  const ImGuiIO& io = ImGui::GetIO();
+  if (io.WantTextInput) return std::nullopt;
+  // Longest modifier set first, so Ctrl+Shift+Z is not also read as Ctrl+Z.
+  for (int pass = 0; pass < 2; ++pass)
+    for (const auto& s : Shortcuts()) {
+      if ((pass == 0) != s.shift) continue;
+      if (s.ctrl != io.KeyCtrl || s.shift != io.KeyShift || io.KeyAlt) continue;
+      if (ImGui::IsKeyPressed(s.key, /*repeat=*/!s.ctrl)) return s.action;
+    }
+  return std::nullopt;
+}
+
+bool Enabled(Action action, const AppState& s) {
+  switch (action) {
+    case Action::kSave:
+    case Action::kSaveAs:
+      return s.HasProject();
+    case Action::kUndo:
+      return s.history.CanUndo();
+    case Action::kRedo:
+      return s.history.CanRedo();
+    case Action::kPrevFrame:
+    case Action::kNextFrame:
+    case Action::kFirstFrame:
+    case Action::kLastFrame:
+      return s.FrameCount() > 0;
+    default:
+      return true;
+  }
+}
+
+void Trigger(Action action, PanelContext& ctx) {
+  const AppState& s = ctx.state;
+  if (!Enabled(action, s)) return;
+  switch (action) {
+    case Action::kNewProject:
+      ctx.commands.Emplace<NewProjectCommand>();
+      break;
+    case Action::kOpenProject:
+      ctx.view.file_browser = FileBrowserMode::kOpen;
+      break;
+    case Action::kSave:
+      if (s.project->file.empty()) ctx.view.file_browser = FileBrowserMode::kSaveAs;
+      else ctx.commands.Emplace<SaveProjectCommand>();
+      break;
+    case Action::kSaveAs:
+      ctx.view.file_browser = FileBrowserMode::kSaveAs;
+      break;
+    case Action::kQuit:
+      ctx.commands.Emplace<QuitCommand>();
+      break;
+    case Action::kUndo:
+      ctx.commands.Emplace<UndoCommand>();
+      break;
+    case Action::kRedo:
+      ctx.commands.Emplace<RedoCommand>();
+      break;
+    case Action::kShowProjectTab:
+      ctx.view.tab = CentralTab::kProject;
+      ctx.view.tab_changed = true;
+      break;
+    case Action::kShow3DTab:
+      ctx.view.tab = CentralTab::k3D;
+      ctx.view.tab_changed = true;
+      break;
+    case Action::kToggleHistory:
+      ctx.view.show_history = !ctx.view.show_history;
+      break;
+    case Action::kToggleStatusBar:
+      ctx.view.show_status_bar = !ctx.view.show_status_bar;
+      break;
+    case Action::kHelp:
+      ctx.view.show_help = !ctx.view.show_help;
+      break;
+    case Action::kPrevFrame:
+      ctx.commands.Emplace<SetFrameCommand>(s.frame - 1);
+      break;
+    case Action::kNextFrame:
+      ctx.commands.Emplace<SetFrameCommand>(s.frame + 1);
+      break;
+    case Action::kFirstFrame:
+      ctx.commands.Emplace<SetFrameCommand>(0);
+      break;
+    case Action::kLastFrame:
+      ctx.commands.Emplace<SetFrameCommand>(s.FrameCount() - 1);
+      break;
+  }
+}
+
+}  // namespace panopose::ui

@@ -1,0 +1,109 @@
+// The panels of the main window, one implementation file each (ui/<name>.cc).
+// They are created and drawn in order by GuiApp (ui/gui_app.cc).
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ui/panel.h"
+
+namespace panopose::ui {
+
+class LineRenderer;
+class RenderTarget;
+
+// File / Edit / View / Help menus (main_menu.cc).
+class MainMenuPanel : public Panel {
+ public:
+  const char* Name() const override { return "Menu"; }
+  void Draw(PanelContext& ctx) override;
+};
+
+// Bottom bar: status message, background tasks with cancel, frame, fps (status_bar.cc).
+class StatusBarPanel : public Panel {
+ public:
+  const char* Name() const override { return "Status bar"; }
+  void Draw(PanelContext& ctx) override;
+};
+
+// The 3D view: floor grid, axes, rig cameras; turntable camera (view3d.cc).
+class View3DPanel : public Panel {
+ public:
+  View3DPanel();
+  ~View3DPanel() override;
+  const char* Name() const override { return "3D view"; }
+  void Draw(PanelContext& ctx) override;  // draws into the current ImGui window
+
+ private:
+  std::unique_ptr<LineRenderer> lines_;
+  std::unique_ptr<RenderTarget> target_;
+};
+
+// The central area: tabs "Project" (summary or the empty-state page) and "3D view"
+// (central_view.cc, project_page.cc).
+class CentralPanel : public Panel {
+ public:
+  const char* Name() const override { return "Central"; }
+  void Draw(PanelContext& ctx) override;
+
+ private:
+  void DrawProjectPage(PanelContext& ctx);
+  void DrawEmptyPage(PanelContext& ctx);
+  View3DPanel view3d_;
+  std::string name_edit_;  // the project-name field's text
+  bool editing_name_ = false;
+};
+
+// Every shortcut and mouse gesture, from the actions table (help_panel.cc).
+class HelpPanel : public Panel {
+ public:
+  const char* Name() const override { return "Help"; }
+  void Draw(PanelContext& ctx) override;
+};
+
+// The undo history; click an entry to see it, no jump (history_panel.cc).
+class HistoryPanel : public Panel {
+ public:
+  const char* Name() const override { return "History"; }
+  void Draw(PanelContext& ctx) override;
+};
+
+// The "unsaved changes" question (confirm_dialog.cc).
+class ConfirmPanel : public Panel {
+ public:
+  const char* Name() const override { return "Confirm"; }
+  void Draw(PanelContext& ctx) override;
+};
+
+// A small ImGui file browser for Open / Save As (bookworm has no file-dialog library)
+// (file_browser.cc).
+class FileBrowserPanel : public Panel {
+ public:
+  const char* Name() const override { return "File browser"; }
+  void Draw(PanelContext& ctx) override;
+
+  struct Entry {
+    std::string name;
+    bool is_dir = false;
+    std::uintmax_t size = 0;
+  };
+  // Folders first, then files, each sorted by name; hidden entries ("." prefix)
+  // skipped; with `projects_only`, only *.json files. Unreadable folders give {}.
+  static std::vector<Entry> List(const std::filesystem::path& dir, bool projects_only);
+
+ private:
+  void Open(const PanelContext& ctx);
+  void Navigate(const std::filesystem::path& dir);
+  void Accept(PanelContext& ctx, const std::filesystem::path& file);
+
+  FileBrowserMode mode_ = FileBrowserMode::kClosed;
+  std::filesystem::path dir_;
+  std::vector<Entry> entries_;
+  std::string path_buf_, name_buf_, error_;
+  int selected_ = -1;
+  bool projects_only_ = true;
+};
+
+}  // namespace panopose::ui

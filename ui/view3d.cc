@@ -1,0 +1,121 @@
+#include <algorithm>
+
+#include "ui/line_renderer.h"
+#include "ui/orbit_camera.h"
+#include "ui/panels.h"
+#include "ui/render_target.h"
+
+namespace panopose::ui {
+namespace {
+
+constexpr LineColor kGridMinor{0.28f, 0.30f, 0.34f, 0.7f};
+constexpr LineColor kGridMajor{0.42f, 0.45f, 0.50f, 0.9f};
+constexpr LineColor kInputCam{0.35f, 0.75f, 1.00f, 1.f};
+constexpr LineColor kEvalCam{1.00f, 0.68f, 0.28f, 1.f};
+constexpr LineColor kBaseline{0.35f, 0.75f, 1.00f, 0.45f};
+
+ImU32 ToImU32(LineColor c) { return ImGui::ColorConvertFloat4ToU32(ImVec4(c.r, c.g, c.b, c.a)); }
+
+// The camera's forward direction in world: +X of the equirect body frame, +Z of the
+// pinhole (OpenCV) frame.
+Eigen::Vector3d Forward(const RigCamera& c) {
+  const bool pinhole = c.model && c.model->kind() == CameraModelKind::kPinhole;
+  return c.world_from_model.col(pinhole ? 2 : 0);
+}
+
+void BuildScene(const AppState& s, const ViewSettings& v, LineRenderer* lines) {
+  lines->Clear();
+  if (v.show_grid) lines->AddFloorGrid(10.0, 0.5, 2, kGridMinor, kGridMajor);
+  lines->AddLine({0, 0, 0.001}, {1, 0, 0.001}, {0.95f, 0.30f, 0.30f, 1.f});
+  lines->AddLine({0, 0, 0.001}, {0, 1, 0.001}, {0.40f, 0.90f, 0.40f, 1.f});
+  lines->AddLine({0, 0, 0.001}, {0, 0, 1}, {0.40f, 0.55f, 1.00f, 1.f});
+  if (!s.project) return;
+  const Rig& rig = s.project->rig;
+  for (const RigCamera& c : rig.cameras) {
+    const LineColor col = c.role == CameraRole::kInput ? kInputCam : kEvalCam;
+    const Eigen::Vector3d foot(c.position.x(), c.position.y(), 0.0);
+    lines->AddLine(foot, c.position, col);                        // tripod
+    lines->AddCircle(c.position, 0.18, 24, col);                  // 360° body
+    lines->AddCircle(foot, 0.30, 24, {col.r, col.g, col.b, 0.5f});  // footprint
+    Eigen::Vector3d f = Forward(c);
+    lines->AddLine(c.position, c.position + 0.6 * f, col);  // facing
+  }
+  const std::vector<int> in = rig.InputCameras();
+  for (size_t i = 0; i + 1 < in.size(); ++i)
+    lines->AddLine(rig.cameras[in[i]].position, rig.cameras[in[i + 1]].position, kBaseline);
+}
+
+}  // namespace
+
+View3DPanel::View3DPanel() = default;
+View3DPanel::~View3DPanel() = default;
+
+void View3DPanel::Draw(PanelContext& ctx) {
+  const ImVec2 size = ImGui::GetContentRegionAvail();
+  if (size.x < 8 || size.y < 8) return;
+  if (!lines_) {
+    lines_ = std::make_unique<LineRenderer>();
+    target_ = std::make_unique<RenderTarget>();
+  }
+  const ImVec2 scale = ImGui::GetIO().DisplayFramebufferScale;
+  const int w = std::max(1, static_cast<int>(size.x * scale.x));
+  const int h = std::max(1, static_cast<int>(size.y * scale.y));
+  target_->Resize(w, h);
+
+  // Interaction first, so this frame already shows its effect.
+  const ImVec2 p0 = ImGui::GetCursorScreenPos();
+  ImGui::InvisibleButton("view3d", size,
+                         ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
+                             ImGuiButtonFlags_MouseButtonMiddle);
+  const ImGuiIO& io = ImGui::GetIO();
+  OrbitView& orbit = ctx.view.orbit;
+  if (ImGui::IsItemActive()) {
+    if (ImGui::IsMouseDragging(ImGuiMouseButton_Left, 0.f))
+      OrbitRotate(&orbit, io.MouseDelta.x, io.MouseDelta.y);
+    else if (ImGui::IsMouseDragging(ImGuiMouseButton_Right, 0.f) ||
+             ImGui::IsMouseDragging(ImGuiMouseButton_Middle, 0.f))
+      OrbitPan(&orbit, io.MouseDelta.x, io.MouseDelta.y, size.y);
+  }
+  if (ImGui::IsItemHovered()) {
+    if (io.MouseWheel != 0.f) OrbitZoom(&orbit, io.MouseWheel);
+    if (ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) orbit = OrbitView{};
+  }
+
+  const Eigen::Matrix4d clip_from_world =
+      PerspectiveMatrix(45.0, size.x / size.y, 0.05, 200.0) * OrbitViewMatrix(orbit);
+  BuildScene(ctx.state, ctx.view, lines_.get());
+  target_->Bind();
+  glClearColor(0.105f, 0.115f, 0.135f, 1.f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  lines_->Draw(clip_from_world.cast<float>());
+  target_->Unbind();
+
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  const ImVec2 p1(p0.x + size.x, p0.y + size.y);
+  // The texture's first row is the bottom one: flip v.
+  dl->AddImage(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(target_->texture())), p0, p1,
+               ImVec2(0, 1), ImVec2(1, 0));
+
+  // Labels and hints drawn by ImGui over the image.
+  const Eigen::Vector2d vp(size.x, size.y);
+  if (ctx.state.project && ctx.view.show_camera_labels) {
+    for (const RigCamera& c : ctx.state.project->rig.cameras) {
+      Eigen::Vector2d px;
+      if (!ProjectToViewport(clip_from_world, c.position + Eigen::Vector3d(0, 0, 0.3), vp, &px))
+        continue;
+      const LineColor col = c.role == CameraRole::kInput ? kInputCam : kEvalCam;
+      const ImVec2 ts = ImGui::CalcTextSize(c.name.c_str());
+      dl->AddText(ImVec2(p0.x + float(px.x()) - ts.x * 0.5f, p0.y + float(px.y()) - ts.y),
+                  ToImU32(col), c.name.c_str());
+    }
+  }
+  const ImU32 hint = ImGui::GetColorU32(ImGuiCol_TextDisabled);
+  const char* title = ctx.state.project ? "Rig (input cameras blue, evaluation orange)"
+                                        : "No project: floor grid only";
+  dl->AddText(ImVec2(p0.x + 10, p0.y + 8), ImGui::GetColorU32(ImGuiCol_Text), title);
+  dl->AddText(ImVec2(p0.x + 10, p1.y - ImGui::GetTextLineHeight() - 8), hint,
+              "Left drag: orbit   Right drag: pan   Wheel: zoom   Double click: reset   "
+              "Grid: 1 m");
+}
+
+}  // namespace panopose::ui
