@@ -17,6 +17,19 @@ struct Registry {
   void Add(CLI::App* sub, Action action) { commands.emplace_back(sub, std::move(action)); }
 };
 
+// The shared `panopose bench` parent: benchmarks register as `bench <name>` under
+// it (created on first use, so any number of modules can add one).
+inline CLI::App* BenchCommand(CLI::App& app) {
+  for (CLI::App* sub : app.get_subcommands([](CLI::App* s) { return s->get_name() == "bench"; }))
+    return sub;
+  CLI::App* bench = app.add_subcommand("bench", "Benchmarks: print a table of measured numbers");
+  bench->require_subcommand(1);
+  return bench;
+}
+
 void RegisterInfo(CLI::App& app, Registry& reg);
+void RegisterSynth(CLI::App& app, Registry& reg);
+void RegisterBenchSynth(CLI::App& app, Registry& reg);
+void RegisterBenchVideo(CLI::App& app, Registry& reg);
 
 }  // namespace panopose::cli
