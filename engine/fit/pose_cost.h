@@ -1,0 +1,117 @@
+// Ceres cost functors of the per-frame skeleton fit (COLMAP style: the constructor
+// stores the measurements, a templated operator() computes residuals, Create()
+// builds the AutoDiffCostFunction).
+#pragma once
+
+#include <array>
+#include <memory>
+#include <vector>
+
+#include <ceres/ceres.h>
+
+#include "engine/fit/camera_projector.h"
+#include "engine/fit/eq7_terms.h"
+#include "engine/skeleton/kinematics.h"
+
+namespace panopose {
+
+// What stays fixed during one frame's solve: the base skeleton (previous frame),
+// the bone lengths and the cameras.
+struct PoseFitModel {
+  Eigen::Vector3d base_root = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d base_root_rotation = Eigen::Matrix3d::Identity();
+  std::array<Eigen::Matrix3d, kNumBones> base_local;
+  std::array<double, kNumBones> lengths{};
+  std::vector<CameraProjector> cameras;
+
+  void SetBase(const SkeletonState& s) {
+    base_root = s.root;
+    base_root_rotation = s.root_rotation;
+    base_local = LocalRotations(s);
+  }
+};
+
+// One eq. 7 residual: joint `joint` projected into camera `camera` against `target`
+// (an observation for lambda_cv, a motion target for lambda_mv / lambda_ac).
+struct ProjectionEntry {
+  int camera = 0;  // index into PoseFitModel::cameras
+  int joint = 0;
+  Eigen::Vector2d target = Eigen::Vector2d::Zero();
+  double weight = 1.0;  // lambda weight (x confidence for lambda_cv)
+  bool robust = false;  // apply the Cauchy part of the shaping
+};
+
+// All eq. 7 residuals of one frame in one block: the forward kinematics run once
+// per evaluation and every (camera, joint) projection once. Residuals: 2 per entry.
+class SkeletonProjectionCost {
+ public:
+  SkeletonProjectionCost(std::shared_ptr<const PoseFitModel> model, std::vector<ProjectionEntry> entries,
+                         ResidualShaping shaping)
+      : model_(std::move(model)), entries_(std::move(entries)), shaping_(shaping) {
+    shaping_plain_ = shaping_;
+    shaping_plain_.robust_px = 0;
+  }
+
+  template <typename T>
+  bool operator()(const T* x, T* residuals) const {
+    std::array<std::array<T, 3>, kNumJoints> joints;
+    ForwardKinematics(model_->base_root, model_->base_root_rotation, model_->base_local,
+                      model_->lengths, x, &joints);
+    const int num_cams = static_cast<int>(model_->cameras.size());
+    std::vector<std::array<T, 2>> px(static_cast<size_t>(num_cams) * kNumJoints);
+    std::vector<char> done(px.size(), 0);
+    for (size_t i = 0; i < entries_.size(); ++i) {
+      const ProjectionEntry& e = entries_[i];
+      const size_t k = static_cast<size_t>(e.camera) * kNumJoints + e.joint;
+      const CameraProjector& cam = model_->cameras[e.camera];
+      if (!done[k]) {
+        cam.Project(joints[e.joint].data(), px[k].data());
+        done[k] = 1;
+      }
+      T* r = residuals + 2 * i;
+      cam.Residual(e.target.data(), px[k].data(), r);
+      (e.robust ? shaping_ : shaping_plain_).Apply(e.weight, r);
+    }
+    return true;
+  }
+
+  static ceres::CostFunction* Create(std::shared_ptr<const PoseFitModel> model,
+                                     std::vector<ProjectionEntry> entries, ResidualShaping shaping) {
+    const int n = 2 * static_cast<int>(entries.size());
+    return new ceres::AutoDiffCostFunction<SkeletonProjectionCost, ceres::DYNAMIC, kNumPoseParams>(
+        new SkeletonProjectionCost(std::move(model), std::move(entries), shaping), n);
+  }
+
+ private:
+  std::shared_ptr<const PoseFitModel> model_;
+  std::vector<ProjectionEntry> entries_;
+  ResidualShaping shaping_, shaping_plain_;
+};
+
+// A weak pull of the increments towards zero (the previous frame's skeleton).
+// It fixes the gauge (twist about a bone moves nothing but its children, which can
+// compensate), keeps the normal equations regular, and holds the depth of a person
+// seen by one camera only; its weights are far below the pixel terms
+// (docs/fitting.md). Residuals: sqrt(w_t) * translation (3), sqrt(w_r) * rotations.
+class IncrementDampingCost {
+ public:
+  IncrementDampingCost(double translation_weight, double rotation_weight)
+      : sqrt_t_(std::sqrt(translation_weight)), sqrt_r_(std::sqrt(rotation_weight)) {}
+
+  template <typename T>
+  bool operator()(const T* x, T* residuals) const {
+    for (int i = 0; i < 3; ++i) residuals[i] = T(sqrt_t_) * x[i];
+    for (int i = 3; i < kNumPoseParams; ++i) residuals[i] = T(sqrt_r_) * x[i];
+    return true;
+  }
+
+  static ceres::CostFunction* Create(double translation_weight, double rotation_weight) {
+    return new ceres::AutoDiffCostFunction<IncrementDampingCost, kNumPoseParams, kNumPoseParams>(
+        new IncrementDampingCost(translation_weight, rotation_weight));
+  }
+
+ private:
+  double sqrt_t_, sqrt_r_;
+};
+
+}  // namespace panopose

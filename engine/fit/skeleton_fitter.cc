@@ -1,0 +1,428 @@
+#include "engine/fit/skeleton_fitter.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <thread>
+
+#include <ceres/ceres.h>
+
+#include "engine/core/error.h"
+#include "engine/fit/pose_cost.h"
+#include "engine/skeleton/kinematics.h"
+
+namespace panopose {
+namespace {
+
+using Projections = std::vector<std::array<Eigen::Vector2d, kNumJoints>>;  // [camera][joint]
+
+// Limb groups whose left/right labels detectors swap together.
+constexpr std::array<std::array<int, 3>, 3> kSwapGroups = {{
+    {kRShoulder, kRElbow, kRWrist}, {kRHip, kRKnee, kRAnkle}, {kREye, kREar, -1}}};
+
+Projections ProjectPose(const std::vector<CameraProjector>& cams, const Pose3D& pose) {
+  Projections out(cams.size());
+  for (size_t c = 0; c < cams.size(); ++c)
+    for (int j = 0; j < kNumJoints; ++j) {
+      Eigen::Vector2d px = Eigen::Vector2d::Zero();
+      cams[c].ProjectPoint(pose.joints[j], &px);
+      out[c][j] = px;
+    }
+  return out;
+}
+
+bool Usable(const Keypoint2D& k, double min_conf) { return k.present() && k.confidence >= min_conf; }
+
+// An initial skeleton from the naive triangulation: root at the neck, body frame
+// from shoulders/hips, triangulated bone directions, neutral ones elsewhere.
+bool InitialState(const Pose3D& tri, int min_joints, SkeletonState* state) {
+  int n = 0;
+  for (bool v : tri.valid) n += v;
+  if (n < min_joints) return false;
+  Eigen::Vector3d root;
+  if (tri.valid[kNeck]) root = tri.joints[kNeck];
+  else if (tri.valid[kRShoulder] && tri.valid[kLShoulder])
+    root = 0.5 * (tri.joints[kRShoulder] + tri.joints[kLShoulder]);
+  else return false;
+
+  Eigen::Vector3d left = Eigen::Vector3d::Zero();
+  if (tri.valid[kRShoulder] && tri.valid[kLShoulder]) left += tri.joints[kLShoulder] - tri.joints[kRShoulder];
+  if (tri.valid[kRHip] && tri.valid[kLHip]) left += tri.joints[kLHip] - tri.joints[kRHip];
+  left.z() = 0;
+  if (left.norm() < 1e-6) left = Eigen::Vector3d::UnitY();
+  left.normalize();
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  Eigen::Matrix3d body;
+  body.col(0) = left.cross(up).normalized();
+  body.col(1) = left;
+  body.col(2) = up;
+
+  std::array<Eigen::Vector3d, kNumBones> dirs;
+  for (int b = 0; b < kNumBones; ++b) {
+    const int p = kBones[b].parent, c = kBones[b].child;
+    const Eigen::Vector3d d = tri.joints[c] - tri.joints[p];
+    dirs[b] = tri.valid[p] && tri.valid[c] && d.norm() > 1e-6 ? Eigen::Vector3d(d.normalized())
+                                                              : Eigen::Vector3d(body * NeutralDirection(b));
+  }
+  *state = StateFromDirections(root, body, dirs);
+  return true;
+}
+
+struct FrameHistory {
+  bool valid = false;  // the frame was solved (fitted or single view)
+  Projections proj;
+  Eigen::Vector3d root = Eigen::Vector3d::Zero();
+};
+
+class PersonFitter {
+ public:
+  PersonFitter(const Rig& rig, const PersonObservations& person, const FitOptions& options)
+      : rig_(rig), person_(person), opt_(options), cams_(MakeProjectors(rig)) {
+    for (size_t c = 0; c < rig.cameras.size(); ++c)
+      if (rig.cameras[c].role == CameraRole::kInput) inputs_.push_back(static_cast<int>(c));
+    shaping_.s = opt_.s;
+    shaping_.robust_px = opt_.robust_loss_px;
+  }
+
+  PersonFit Run() {
+    const auto t0 = std::chrono::steady_clock::now();
+    PersonFit out;
+    out.person_id = person_.person_id;
+    const size_t nf = person_.frames.size();
+
+    NaiveTriangulationOptions tri_opt;
+    tri_opt.min_confidence = opt_.min_confidence;
+    out.naive.resize(nf);
+    for (size_t f = 0; f < nf; ++f) out.naive[f] = TriangulatePose(rig_, person_.frames[f], tri_opt).pose;
+
+    BoneLengthOptions bl;
+    bl.trim_fraction = opt_.trim_fraction;
+    bl.symmetric = opt_.symmetric_bones;
+    out.bones = EstimateBoneLengths(out.naive, bl);
+    lengths_ = out.bones.Lengths();
+
+    psi_.assign(cams_.size(), {});
+    for (int c : inputs_) {
+      std::vector<const Pose2D*> seq(nf, nullptr);
+      for (size_t f = 0; f < nf; ++f)
+        if (c < static_cast<int>(person_.frames[f].size()) && person_.frames[f][c])
+          seq[f] = &*person_.frames[f][c];
+      psi_[c] = MeanJointMotion(cams_[c], seq, opt_.min_confidence);
+    }
+
+    out.frames.resize(nf);
+    long total_iterations = 0;
+    for (size_t f = 0; f < nf; ++f) {
+      FitFrame& ff = out.frames[f];
+      FitOne(person_.frames[f], out.naive[f], &ff);
+      total_iterations += ff.iterations;
+      switch (ff.status) {
+        case FitStatus::kFitted: ++out.summary.fitted; break;
+        case FitStatus::kSingleView: ++out.summary.single_view; break;
+        case FitStatus::kCoasting: ++out.summary.coasting; break;
+        case FitStatus::kMissing: ++out.summary.missing; break;
+      }
+    }
+    const int solved = out.summary.fitted + out.summary.single_view;
+    out.summary.mean_iterations = solved > 0 ? static_cast<double>(total_iterations) / solved : 0;
+    out.summary.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return out;
+  }
+
+ private:
+  // Usable observations of this frame per rig camera (null where none / too few).
+  std::vector<const Pose2D*> Views(const MultiViewPose2D& frame, int* num_views) const {
+    std::vector<const Pose2D*> views(cams_.size(), nullptr);
+    *num_views = 0;
+    for (int c : inputs_) {
+      if (c >= static_cast<int>(frame.size()) || !frame[c]) continue;
+      if (frame[c]->NumPresent(0.0) == 0) continue;
+      int n = 0;
+      for (const auto& k : frame[c]->joints) n += Usable(k, opt_.min_confidence);
+      if (n < opt_.min_joints_per_view) continue;
+      views[c] = &*frame[c];
+      ++*num_views;
+    }
+    return views;
+  }
+
+  // Un-swaps left/right limb groups that fit the predicted skeleton much better mirrored.
+  Pose2D FixSwaps(const Pose2D& obs, const std::array<Eigen::Vector2d, kNumJoints>& pred,
+                  const CameraProjector& cam, int* swapped) const {
+    Pose2D out = obs;
+    const double cap = opt_.robust_loss_px > 0 ? 5 * opt_.robust_loss_px : 1e9;
+    for (const auto& g : kSwapGroups) {
+      double direct = 0, mirrored = 0;
+      int n = 0;
+      for (int j : g) {
+        if (j < 0) continue;
+        const int m = kJointMirror[j];
+        const Keypoint2D &kj = obs.joints[j], &km = obs.joints[m];
+        if (!Usable(kj, opt_.min_confidence) || !Usable(km, opt_.min_confidence)) continue;
+        direct += std::min(cap, cam.Difference(kj.px, pred[j]).norm()) +
+                  std::min(cap, cam.Difference(km.px, pred[m]).norm());
+        mirrored += std::min(cap, cam.Difference(km.px, pred[j]).norm()) +
+                    std::min(cap, cam.Difference(kj.px, pred[m]).norm());
+        ++n;
+      }
+      if (n == 0 || mirrored >= opt_.swap_ratio * direct) continue;
+      for (int j : g) {
+        if (j < 0) continue;
+        std::swap(out.joints[j], out.joints[kJointMirror[j]]);
+      }
+      ++*swapped;
+    }
+    return out;
+  }
+
+  void FitOne(const MultiViewPose2D& frame, const Pose3D& tri, FitFrame* ff) {
+    ff->residual_px.fill(-1.0);
+    int num_views = 0;
+    std::vector<const Pose2D*> views = Views(frame, &num_views);
+    ff->num_views = num_views;
+
+    const bool restart = !initialised_ || frames_unseen_ > opt_.reinit_after_frames;
+    bool fresh = false;
+    if (restart && num_views >= 2) {
+      SkeletonState init;
+      if (InitialState(tri, opt_.min_init_joints, &init)) {
+        state_ = init;
+        initialised_ = true;
+        fresh = true;
+        prev_ = prev2_ = FrameHistory{};
+      }
+    }
+    if (!initialised_) {
+      ff->status = FitStatus::kMissing;
+      ff->pose = Pose3D{};
+      frames_unseen_++;
+      return;
+    }
+    if (num_views == 0) {
+      Coast(ff);
+      return;
+    }
+
+    // Start: the previous skeleton, moved by the root velocity.
+    SkeletonState start = state_;
+    if (!fresh && opt_.constant_velocity_init && prev_.valid && prev2_.valid)
+      start.root += prev_.root - prev2_.root;
+
+    auto model = std::make_shared<PoseFitModel>();
+    model->SetBase(start);
+    model->lengths = lengths_;
+    model->cameras = cams_;
+
+    const Pose3D start_pose = StatePose(start, lengths_);
+    const Projections pred = ProjectPose(cams_, start_pose);
+
+    std::vector<ProjectionEntry> entries;
+    std::vector<int> kind;  // 0 cv, 1 mv, 2 ac (parallel to entries)
+    std::vector<Pose2D> used(cams_.size());
+    for (int c : inputs_) {
+      if (!views[c]) continue;
+      used[c] = opt_.swap_check && !fresh ? FixSwaps(*views[c], pred[c], cams_[c], &ff->swapped_groups)
+                                          : *views[c];
+      if (opt_.weight_cv <= 0) continue;
+      for (int j = 0; j < kNumJoints; ++j) {
+        const Keypoint2D& k = used[c].joints[j];
+        if (!Usable(k, opt_.min_confidence)) continue;
+        entries.push_back({c, j, k.px, opt_.weight_cv * k.confidence, true});
+        kind.push_back(0);
+      }
+    }
+    if (!fresh) {
+      for (int c : inputs_)
+        for (int j = 0; j < kNumJoints; ++j) {
+          if (prev_.valid && opt_.weight_mv > 0) {
+            entries.push_back({c, j, MotionTarget(prev_.proj[c][j], psi_[c][j]), opt_.weight_mv, false});
+            kind.push_back(1);
+          }
+          if (prev_.valid && prev2_.valid && opt_.weight_ac > 0) {
+            entries.push_back(
+                {c, j, AccelerationTarget(cams_[c], prev2_.proj[c][j], prev_.proj[c][j]), opt_.weight_ac, false});
+            kind.push_back(2);
+          }
+        }
+    }
+
+    std::array<double, kNumPoseParams> x{};
+    ceres::Problem problem;
+    if (!entries.empty())
+      problem.AddResidualBlock(SkeletonProjectionCost::Create(model, entries, shaping_), nullptr, x.data());
+    problem.AddResidualBlock(
+        IncrementDampingCost::Create(opt_.damping_translation, opt_.damping_rotation), nullptr, x.data());
+
+    ceres::Solver::Options so;
+    so.linear_solver_type = ceres::DENSE_QR;
+    so.max_num_iterations = opt_.max_iterations;
+    so.function_tolerance = opt_.function_tolerance;
+    so.num_threads = 1;
+    so.logging_type = ceres::SILENT;
+    so.minimizer_progress_to_stdout = false;
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &problem, &summary);
+    ff->iterations = static_cast<int>(summary.iterations.size());
+
+    SkeletonState solved = ApplyIncrement(start, x.data());
+    Pose3D pose = StatePose(solved, lengths_);
+    bool finite = true;
+    for (const auto& j : pose.joints) finite = finite && j.allFinite();
+    if (!finite) {  // never NaN: keep the start skeleton
+      solved = start;
+      pose = start_pose;
+    }
+    state_ = solved;
+    ff->pose = pose;
+    ff->status = num_views >= 2 ? FitStatus::kFitted : FitStatus::kSingleView;
+
+    // Per-joint residuals and the literal eq. 7 terms at the solution.
+    const Projections proj = ProjectPose(cams_, pose);
+    std::array<double, kNumJoints> sum{};
+    std::array<int, kNumJoints> cnt{};
+    for (size_t i = 0; i < entries.size(); ++i) {
+      const ProjectionEntry& e = entries[i];
+      const double d = cams_[e.camera].Difference(e.target, proj[e.camera][e.joint]).norm();
+      if (kind[i] == 0) {
+        ff->terms.cv += d;
+        sum[e.joint] += d;
+        cnt[e.joint]++;
+      } else if (kind[i] == 1) {
+        ff->terms.mv += d;
+      } else {
+        ff->terms.ac += d;
+      }
+    }
+    for (int j = 0; j < kNumJoints; ++j) ff->residual_px[j] = cnt[j] > 0 ? sum[j] / cnt[j] : -1.0;
+    ff->objective = Eq7Objective(ff->terms, opt_.s);
+
+    prev2_ = prev_;
+    prev_.valid = true;
+    prev_.proj = proj;
+    prev_.root = solved.root;
+    frames_unseen_ = 0;
+  }
+
+  void Coast(FitFrame* ff) {
+    Eigen::Vector3d v = Eigen::Vector3d::Zero();
+    if (prev_.valid && prev2_.valid) v = prev_.root - prev2_.root;
+    velocity_ = frames_unseen_ == 0 ? v : velocity_;
+    velocity_ *= opt_.coast_decay;
+    state_.root += velocity_;
+    ff->pose = StatePose(state_, lengths_);
+    ff->status = FitStatus::kCoasting;
+    prev_ = prev2_ = FrameHistory{};  // the temporal terms restart after a gap
+    frames_unseen_++;
+  }
+
+  const Rig& rig_;
+  const PersonObservations& person_;
+  FitOptions opt_;
+  std::vector<CameraProjector> cams_;
+  std::vector<int> inputs_;
+  ResidualShaping shaping_;
+  std::array<double, kNumBones> lengths_{};
+  std::vector<std::array<Eigen::Vector2d, kNumJoints>> psi_;
+
+  bool initialised_ = false;
+  int frames_unseen_ = 0;
+  SkeletonState state_;
+  Eigen::Vector3d velocity_ = Eigen::Vector3d::Zero();
+  FrameHistory prev_, prev2_;
+};
+
+}  // namespace
+
+const char* ToString(FitStatus s) {
+  switch (s) {
+    case FitStatus::kFitted: return "fitted";
+    case FitStatus::kSingleView: return "single_view";
+    case FitStatus::kCoasting: return "coasting";
+    case FitStatus::kMissing: return "missing";
+  }
+  return "?";
+}
+
+FitStatus FitStatusFromString(const std::string& s) {
+  for (FitStatus k : {FitStatus::kFitted, FitStatus::kSingleView, FitStatus::kCoasting, FitStatus::kMissing})
+    if (s == ToString(k)) return k;
+  throw Error("unknown fit status '" + s + "'");
+}
+
+FitOptions FitOptions::FromSettings(const Settings& settings) {
+  FitOptions o;
+  const FitSettings& f = settings.fit;
+  o.s = f.s;
+  o.weight_cv = f.weight_cv;
+  o.weight_mv = f.weight_mv;
+  o.weight_ac = f.weight_ac;
+  o.robust_loss_px = f.robust_loss_px;
+  o.min_confidence = f.min_confidence;
+  o.max_iterations = f.max_iterations;
+  o.trim_fraction = settings.skeleton.trim_fraction;
+  return o;
+}
+
+void FitOptions::Check() const {
+  auto need = [](bool ok, const char* what) {
+    if (!ok) throw Error(std::string("fit options: ") + what);
+  };
+  need(s > 0, "s must be positive");
+  need(weight_cv >= 0 && weight_mv >= 0 && weight_ac >= 0, "weights must be >= 0");
+  need(max_iterations >= 1, "max_iterations must be at least 1");
+  need(trim_fraction >= 0 && trim_fraction < 0.5, "trim_fraction must be in [0, 0.5)");
+  need(damping_translation > 0 && damping_rotation > 0, "damping weights must be positive");
+  need(min_init_joints >= 1, "min_init_joints must be at least 1");
+}
+
+std::vector<Pose3D> FittedPoses(const PersonFit& fit) {
+  std::vector<Pose3D> out;
+  out.reserve(fit.frames.size());
+  for (const FitFrame& f : fit.frames) out.push_back(f.pose);
+  return out;
+}
+
+PersonFit FitPerson(const Rig& rig, const PersonObservations& person, const FitOptions& options) {
+  options.Check();
+  if (rig.InputCameras().size() < 2) throw Error("fit: the rig needs at least two input cameras");
+  return PersonFitter(rig, person, options).Run();
+}
+
+std::vector<PersonFit> FitPeople(const Rig& rig, const std::vector<PersonObservations>& people,
+                                 const FitOptions& options, int num_threads,
+                                 const std::function<void(int, int)>& progress) {
+  options.Check();
+  std::vector<PersonFit> out(people.size());
+  int n = num_threads > 0 ? num_threads : static_cast<int>(std::thread::hardware_concurrency());
+  n = std::max(1, std::min<int>(n, static_cast<int>(people.size())));
+  std::atomic<size_t> next{0};
+  std::atomic<int> done{0};
+  std::mutex progress_mutex;
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  auto worker = [&]() {
+    for (size_t i; (i = next++) < people.size();) {
+      try {
+        out[i] = FitPerson(rig, people[i], options);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error) error = std::current_exception();
+      }
+      const int d = ++done;
+      if (progress) {
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        progress(d, static_cast<int>(people.size()));
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int t = 1; t < n; ++t) threads.emplace_back(worker);
+  worker();
+  for (auto& t : threads) t.join();
+  if (error) std::rethrow_exception(error);
+  return out;
+}
+
+}  // namespace panopose

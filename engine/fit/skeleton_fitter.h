@@ -1,0 +1,105 @@
+// The temporally consistent 3D skeleton fit (section 3.3, eq. 7): per person,
+// bone lengths from the naive triangulation (10 %-trimmed mean), then one Ceres
+// solve per frame, initialised from the previous frame's skeleton.
+// Works for any rig with >= 2 input cameras of either model; evaluation cameras
+// are ignored. Output is never NaN: frames without observations hold/coast and are
+// flagged.
+#pragma once
+
+#include <array>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "engine/camera/rig.h"
+#include "engine/fit/eq7_terms.h"
+#include "engine/session/settings.h"
+#include "engine/skeleton/bone_lengths.h"
+#include "engine/skeleton/naive_triangulation.h"
+
+namespace panopose {
+
+// One person's 2D joints: frames[f][c] is the optional skeleton in rig camera c.
+struct PersonObservations {
+  int person_id = 0;
+  std::vector<MultiViewPose2D> frames;
+};
+
+enum class FitStatus {
+  kFitted,      // solved with >= 2 input cameras
+  kSingleView,  // solved with one camera (depth from the temporal terms / damping)
+  kCoasting,    // no observations: the previous skeleton, moved by its decaying velocity
+  kMissing,     // not yet seen well enough to start: pose invalid
+};
+const char* ToString(FitStatus s);
+FitStatus FitStatusFromString(const std::string& s);  // throws Error when unknown
+
+struct FitFrame {
+  Pose3D pose;  // valid[] all true unless kMissing
+  FitStatus status = FitStatus::kMissing;
+  // Mean reprojection error (pixels) of each joint over the input cameras that
+  // observed it; -1 where no camera did.
+  std::array<double, kNumJoints> residual_px{};
+  int num_views = 0;   // input cameras with enough joints
+  int iterations = 0;  // Ceres iterations
+  Eq7Terms terms;      // eq. 7 sums at the solution
+  double objective = 0;  // Eq7Objective(terms, s)
+  int swapped_groups = 0;  // left/right groups un-swapped before the solve
+};
+
+struct FitOptions {
+  // eq. 7
+  double s = 2.0;
+  double weight_cv = 1.0, weight_mv = 1.0, weight_ac = 1.0;
+  double robust_loss_px = 20.0;  // Cauchy knee for lambda_cv (<= 0: none)
+  double min_confidence = 0.1;
+  int max_iterations = 50;
+  double function_tolerance = 1e-6;
+  // Bone lengths
+  double trim_fraction = 0.10;
+  bool symmetric_bones = false;
+  // Gauge / regularity (IncrementDampingCost)
+  double damping_translation = 0.1;  // cost units per m^2
+  double damping_rotation = 0.1;     // cost units per rad^2
+  // Starting and holding
+  int min_joints_per_view = 3;     // a camera counts as seeing the person from here
+  int min_init_joints = 6;         // triangulated joints needed to start (neck included)
+  int reinit_after_frames = 15;    // after this many frames unseen, restart from triangulation
+  double coast_decay = 0.8;        // root velocity factor per coasting frame
+  bool constant_velocity_init = true;  // start each solve at previous root + velocity
+  // Left/right swaps: per camera and limb group, use the mirrored joints when their
+  // error against the predicted skeleton is below this fraction of the direct one.
+  bool swap_check = true;
+  double swap_ratio = 0.5;
+
+  static FitOptions FromSettings(const Settings& settings);
+  void Check() const;  // throws Error on an unusable option
+};
+
+struct PersonFitSummary {
+  int fitted = 0, single_view = 0, coasting = 0, missing = 0;
+  double mean_iterations = 0;
+  double seconds = 0;  // wall time of this person's fit
+};
+
+struct PersonFit {
+  int person_id = 0;
+  BoneLengths bones;
+  std::vector<FitFrame> frames;
+  std::vector<Pose3D> naive;  // the naive triangulation per frame (the baseline)
+  PersonFitSummary summary;
+};
+
+PersonFit FitPerson(const Rig& rig, const PersonObservations& person, const FitOptions& options);
+
+// Per-frame poses of a fit; kMissing frames are all-invalid.
+std::vector<Pose3D> FittedPoses(const PersonFit& fit);
+
+// Fits everyone; people run in parallel on `num_threads` workers (0: hardware
+// concurrency). Results are identical for any thread count. `progress` (may be
+// empty) is called from worker threads with (people done, people total).
+std::vector<PersonFit> FitPeople(const Rig& rig, const std::vector<PersonObservations>& people,
+                                 const FitOptions& options, int num_threads = 0,
+                                 const std::function<void(int, int)>& progress = {});
+
+}  // namespace panopose

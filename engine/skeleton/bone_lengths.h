@@ -1,0 +1,56 @@
+// Person-specific bone lengths (section 3.3): the 10 %-trimmed mean over the
+// sequence of each bone's length in the naive triangulation, with its spread.
+// Units: metres.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "engine/data/pose2d.h"
+#include "engine/skeleton/skeleton_def.h"
+
+namespace panopose {
+
+// Section 3.3: sort, drop the lowest and highest `trim_fraction` of the samples
+// (floor(n * trim_fraction) at each end), average the rest. Empty input gives 0.
+// Example: {1, 2, 3, 4, 100} with 0.2 drops 1 and 100 and returns 3.
+double TrimmedMean(std::vector<double> values, double trim_fraction);
+
+struct BoneLengthStats {
+  double length_m = 0;   // the estimate (trimmed mean, or the fallback)
+  double std_m = 0;      // standard deviation of the kept samples
+  double iqr_m = 0;      // interquartile range of all samples
+  int count = 0;         // number of frames the bone was triangulated in
+  bool estimated = false;  // false: no samples, `length_m` is a fallback
+};
+
+struct BoneLengths {
+  std::array<BoneLengthStats, kNumBones> bones{};  // indexed like kBones
+  double Length(int bone) const { return bones[bone].length_m; }
+  std::array<double, kNumBones> Lengths() const;
+};
+
+struct BoneLengthOptions {
+  double trim_fraction = 0.10;
+  int min_samples = 3;  // fewer samples than this: fall back (mirror bone, then default)
+  // Average each left/right pair (weighted by sample count). Off by default: an
+  // ablation on synthetic data decides (docs/fitting.md).
+  bool symmetric = false;
+  double default_height_m = 1.75;  // scales the generic fallback lengths
+};
+
+// Bone lengths from per-frame 3D joints (only joints marked valid are used).
+BoneLengths EstimateBoneLengths(const std::vector<Pose3D>& frames,
+                                const BoneLengthOptions& options = {});
+
+// Generic adult bone lengths (metres) for a person of `height_m`, indexed like kBones.
+std::array<double, kNumBones> DefaultBoneLengths(double height_m = 1.75);
+
+// Unit direction of each bone (indexed like kBones) in a person-local frame
+// (+X forward, +Y left, +Z up). `RestDirection`: a T-pose (arms out), used as the
+// BVH rest pose. `NeutralDirection`: standing, arms down, used to fill bones that
+// could not be triangulated when a fit starts.
+Eigen::Vector3d RestDirection(int bone);
+Eigen::Vector3d NeutralDirection(int bone);
+
+}  // namespace panopose

@@ -1,0 +1,95 @@
+// The fitted skeleton's parameterisation (section 3.3, after Malleson et al.):
+// a root at the neck and one rotation per bone down the kinematic tree
+// (kJointParent), with fixed bone lengths.
+//
+// Convention: every bone b has a global rotation G_b and points along its local +X:
+//   joint[child] = joint[parent] + length_b * G_b * e_x.
+// The chain composes local rotations: G_b = G_parent(b) * L_b, where G_parent(b) is
+// the rotation of the bone ending at the parent joint (the root rotation G_root for
+// the five bones leaving the neck).
+//
+// Per-frame fit parameters are increments on the previous frame's skeleton (the
+// paper's "base skeleton"), so every solve starts at zero, far from the axis-angle
+// singularity at pi:
+//   x[0..2]   root translation (metres, world)
+//   x[3..5]   axis-angle increment of the root rotation: G_root' = G_root Exp(x[3..5])
+//   x[6+3b..] axis-angle increment of bone b's local rotation: L_b' = L_b Exp(.)
+#pragma once
+
+#include <array>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <ceres/rotation.h>
+
+#include "engine/data/pose2d.h"
+#include "engine/skeleton/skeleton_def.h"
+
+namespace panopose {
+
+constexpr int kNumPoseParams = 6 + 3 * kNumBones;  // 57
+
+struct SkeletonState {
+  Eigen::Vector3d root = Eigen::Vector3d::Zero();  // neck, world metres
+  Eigen::Matrix3d root_rotation = Eigen::Matrix3d::Identity();
+  std::array<Eigen::Matrix3d, kNumBones> bone_rotation;  // global G_b
+  SkeletonState() { bone_rotation.fill(Eigen::Matrix3d::Identity()); }
+};
+
+// The rotation the bone ending at `joint` inherits from (G_root for the neck).
+inline const Eigen::Matrix3d& ParentRotation(const SkeletonState& s, int bone) {
+  const int p = kBones[bone].parent;
+  return p == kNeck ? s.root_rotation : s.bone_rotation[BoneOfJoint(p)];
+}
+
+// Local rotations L_b = G_parent(b)^T G_b (indexed like kBones).
+std::array<Eigen::Matrix3d, kNumBones> LocalRotations(const SkeletonState& s);
+
+// Joint positions of a state (no parameters), all valid.
+Pose3D StatePose(const SkeletonState& s, const std::array<double, kNumBones>& lengths);
+
+// A state whose bones point along `directions` (unit, world, indexed like kBones),
+// with the root at `root` and root rotation `root_rotation`.
+SkeletonState StateFromDirections(const Eigen::Vector3d& root, const Eigen::Matrix3d& root_rotation,
+                                  const std::array<Eigen::Vector3d, kNumBones>& directions);
+
+// Applies the increments `x` (kNumPoseParams values) to `base`; rotations are
+// re-orthonormalised.
+SkeletonState ApplyIncrement(const SkeletonState& base, const double* x);
+
+// Row-major 3x3 helpers for autodiff.
+template <typename T>
+void Mat3Mul(const T* a, const T* b, T* out) {
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
+      out[3 * r + c] = a[3 * r] * b[c] + a[3 * r + 1] * b[3 + c] + a[3 * r + 2] * b[6 + c];
+}
+
+// Forward kinematics of the increments `x` on a base skeleton given by its root,
+// root rotation and local rotations (row-major 3x3 each). Writes 18 joints (3 each).
+template <typename T>
+void ForwardKinematics(const Eigen::Vector3d& base_root, const Eigen::Matrix3d& base_root_rotation,
+                       const std::array<Eigen::Matrix3d, kNumBones>& base_local,
+                       const std::array<double, kNumBones>& lengths, const T* x,
+                       std::array<std::array<T, 3>, kNumJoints>* joints) {
+  std::array<std::array<T, 9>, kNumBones> global;
+  std::array<T, 9> root_rot, inc, tmp, base;
+  ceres::AngleAxisToRotationMatrix(x + 3, ceres::RowMajorAdapter3x3(inc.data()));
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) base[3 * r + c] = T(base_root_rotation(r, c));
+  Mat3Mul(base.data(), inc.data(), root_rot.data());
+  for (int k = 0; k < 3; ++k) (*joints)[kNeck][k] = T(base_root[k]) + x[k];
+  for (int b = 0; b < kNumBones; ++b) {
+    const int p = kBones[b].parent, c = kBones[b].child;
+    const T* parent_rot = p == kNeck ? root_rot.data() : global[BoneOfJoint(p)].data();
+    for (int r = 0; r < 3; ++r)
+      for (int cc = 0; cc < 3; ++cc) base[3 * r + cc] = T(base_local[b](r, cc));
+    Mat3Mul(parent_rot, base.data(), tmp.data());
+    ceres::AngleAxisToRotationMatrix(x + 6 + 3 * b, ceres::RowMajorAdapter3x3(inc.data()));
+    Mat3Mul(tmp.data(), inc.data(), global[b].data());
+    const T len(lengths[b]);
+    for (int k = 0; k < 3; ++k) (*joints)[c][k] = (*joints)[p][k] + len * global[b][3 * k];
+  }
+}
+
+}  // namespace panopose
