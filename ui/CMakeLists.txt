@@ -15,5 +15,5 @@ add_custom_command(
 
 add_library(panopose_ui STATIC ${PANOPOSE_UI_SOURCES} ${PANOPOSE_SHADER_HEADER})
 target_include_directories(panopose_ui PUBLIC ${PROJECT_SOURCE_DIR}
-                                       PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+                                              ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(panopose_ui PUBLIC panopose_engine panopose_imgui Threads::Threads)

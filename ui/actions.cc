@@ -39,11 +39,10 @@ const char* ShortcutKeys(Action action) {
 
 const std::vector<MouseGesture>& MouseGestures() {
   static const std::vector<MouseGesture> k = {
-      {"Left drag (3D view)", "Orbit around the target"},
-      {"Right or middle drag (3D view)", "Pan"},
-      {"Wheel (3D view)", "Zoom towards the target"},
-      {"Double click (3D view)", "Reset the 3D camera"},
-      {"Double click (file browser)", "Enter a folder / pick a file"},
+      {"Left drag", "3D view: orbit around the target"},
+      {"Right or middle drag", "3D view: pan"},
+      {"Wheel", "3D view: zoom towards the target"},
+      {"Double click", "3D view: reset the camera; file browser: open"},
   };
   return k;
 }

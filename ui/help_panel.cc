@@ -9,13 +9,13 @@ void HelpPanel::Draw(PanelContext& ctx) {
   if (!ctx.view.show_help) return;
   const ImVec2 c(ctx.layout.display_size.x * 0.5f, ctx.layout.display_size.y * 0.5f);
   ImGui::SetNextWindowPos(c, ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
-  ImGui::SetNextWindowSize(ImVec2(520, 0), ImGuiCond_Appearing);
+  ImGui::SetNextWindowSize(ImVec2(580, 0), ImGuiCond_Appearing);
   if (ImGui::Begin("Help \xE2\x80\x94 shortcuts", &ctx.view.show_help,
                    ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings)) {
     const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerH |
                                   ImGuiTableFlags_SizingStretchProp;
     if (ImGui::BeginTable("shortcuts", 2, flags)) {
-      ImGui::TableSetupColumn("Keys", ImGuiTableColumnFlags_WidthFixed, 170.f);
+      ImGui::TableSetupColumn("Keys", ImGuiTableColumnFlags_WidthFixed, 190.f);
       ImGui::TableSetupColumn("Action");
       const char* group = "";
       for (const Shortcut& s : Shortcuts()) {
