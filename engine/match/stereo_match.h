@@ -1,0 +1,58 @@
+// Cross-camera person matching (paper section 3.1): eq. 3 cost of pairing segment
+// i of camera a with segment j of camera b, with the scale term eq. 5, solved as an
+// optimal assignment over every segment of the frame.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "engine/camera/rig.h"
+#include "engine/geometry/triangulation.h"
+#include "engine/match/assignment.h"
+#include "engine/match/segment_features.h"
+#include "engine/session/settings.h"
+
+namespace panopose {
+
+// How a paper term is read; the default is ours (a cost), the alternative is the
+// paper's formula taken literally (for the ablation table, docs/tracking.md).
+struct MatchInterpretation {
+  bool literal_loc = false;    // col_loc = Phi * share of similar rows (a similarity)
+  bool literal_scale = false;  // scale = Phi * min(T/rho, rho/T) (a similarity)
+};
+
+// eq. 5 as a cost: Phi_scale * (1 - min(T/rho, rho/T)), 0 when T = rho, towards
+// Phi_scale as T -> 0 or infinity. `literal` returns the paper's value unchanged.
+double ScaleCost(double T, double rho, double phi_scale, bool literal = false);
+
+struct PairCost {
+  ColourCost col;
+  double scale = 0;
+  double T = 0;  // max(tau_a, tau_b), metres
+  AzimuthTriangulation tri;
+  double total = kForbidden;  // eq. 3; kForbidden when the rays cannot meet
+};
+
+// eq. 3: C(i, j) = col(i, j) + scale(i, j). Rays that are parallel or meet behind a
+// camera are physically impossible pairs: total = kForbidden. A person on the
+// baseline (status on-baseline) is allowed, with tau = rho / 2.
+PairCost StereoPairCost(const SegmentFeatures& i, const SegmentFeatures& j, const RigCamera& a,
+                        const RigCamera& b, const AppearanceSettings& appearance,
+                        const MatchSettings& match, const MatchInterpretation& interp = {});
+
+struct StereoMatching {
+  CostMatrix cost;             // eq. 3 for every pair (rows: camera a segments)
+  std::vector<PairCost> pairs;  // row-major, same layout as cost
+  std::vector<int> a_to_b;     // optimal assignment, -1 = unpaired
+  std::vector<int> b_to_a;
+  const PairCost& pair(int i, int j) const { return pairs[size_t(i) * cost.cols + j]; }
+};
+
+// All pairs, then the optimal assignment rejecting pairs with cost >= reject_cost.
+StereoMatching MatchStereo(const std::vector<SegmentFeatures>& seg_a,
+                           const std::vector<SegmentFeatures>& seg_b, const RigCamera& a,
+                           const RigCamera& b, const AppearanceSettings& appearance,
+                           const MatchSettings& match, const MatchInterpretation& interp = {});
+
+}  // namespace panopose

@@ -1,0 +1,95 @@
+#include "engine/eval/track_metrics.h"
+
+#include <gtest/gtest.h>
+
+namespace panopose {
+namespace {
+
+TrackEvalFrame F(std::vector<int> gt, std::vector<int> tr, std::vector<int> visible) {
+  return {std::move(gt), std::move(tr), std::move(visible)};
+}
+
+TEST(TrackMetrics, HandComputedSingleCamera) {
+  // Person 0 and 1 over 4 frames. Frame 2: ids swapped (tracks 5 and 6).
+  // Frame 3: person 1 visible but undetected, track 6 absent (correctly absent).
+  TrackEvalInput in;
+  in.cameras = {"a"};
+  in.jump_min_frames = 15;
+  in.frames = {{F({0, 1}, {5, 6}, {0, 1}), F({1, 0}, {6, 5}, {0, 1}), F({0, 1}, {6, 5}, {0, 1}),
+                F({0}, {5}, {0, 1})}};
+  const TrackEvalReport r = EvaluateTracking(in);
+  // Seeds: person 0 -> 5, person 1 -> 6. Positives: p0 frames 0,1,3 (3); p1 frames 0,1,3 (3).
+  EXPECT_NEAR(r.combined.accuracy, 6.0 / 8.0, 1e-12);
+  EXPECT_EQ(r.per_camera[0].gt_objects, 8);
+  EXPECT_EQ(r.per_camera[0].misses, 1);
+  EXPECT_EQ(r.per_camera[0].false_positives, 0);
+  // ID switches: frame 2 (both), frame 3 (person 0 back to 5) = 3.
+  EXPECT_EQ(r.per_camera[0].id_switches, 3);
+  EXPECT_NEAR(r.per_camera[0].mota, 1.0 - 4.0 / 8.0, 1e-12);
+  // IDF1: best mapping 0->5 (3 frames), 1->6 (2): IDTP 5; 2*5 / (8 + 7).
+  EXPECT_NEAR(r.per_camera[0].idf1, 10.0 / 15.0, 1e-12);
+  EXPECT_EQ(r.combined.jumps, 0);
+}
+
+TEST(TrackMetrics, JumpsAreLongRunsOnAnotherPersonOcclusionsExcluded) {
+  TrackEvalInput in;
+  in.cameras = {"a"};
+  in.jump_min_frames = 3;
+  std::vector<TrackEvalFrame> f;
+  for (int n = 0; n < 2; ++n) f.push_back(F({0, 1}, {5, 6}, {0, 1}));
+  // Track 5 moves to person 1 for 5 frames, with person 0 occluded in the middle 2
+  // (skipped: they neither count nor break the run): 3 counted frames -> not > 3.
+  f.push_back(F({0, 1}, {-1, 5}, {0, 1}));
+  f.push_back(F({1}, {5}, {1}));
+  f.push_back(F({1}, {5}, {1}));
+  f.push_back(F({0, 1}, {-1, 5}, {0, 1}));
+  f.push_back(F({0, 1}, {-1, 5}, {0, 1}));
+  f.push_back(F({0, 1}, {5, 6}, {0, 1}));
+  in.frames = {f};
+  EXPECT_EQ(EvaluateTracking(in).people[0].jumps[0], 0);
+  in.jump_min_frames = 2;
+  EXPECT_EQ(EvaluateTracking(in).people[0].jumps[0], 1);
+}
+
+TEST(TrackMetrics, CombinedNeedsEveryCamera) {
+  TrackEvalInput in;
+  in.cameras = {"a", "b"};
+  in.frames = {{F({0}, {5}, {0}), F({0}, {5}, {0})}, {F({0}, {5}, {0}), F({0}, {7}, {0})}};
+  const TrackEvalReport r = EvaluateTracking(in);
+  EXPECT_NEAR(r.per_camera[0].accuracy, 1.0, 1e-12);
+  EXPECT_NEAR(r.per_camera[1].accuracy, 0.5, 1e-12);
+  EXPECT_NEAR(r.combined.accuracy, 0.5, 1e-12);
+  EXPECT_NE(FormatTrackEvalTable(r).find("combined"), std::string::npos);
+  EXPECT_TRUE(TrackEvalReportToJson(r).contains("combined"));
+}
+
+TEST(TrackMetrics, BadInputIsAnError) {
+  TrackEvalInput in;
+  in.cameras = {"a", "b"};
+  in.frames = {{F({}, {}, {})}, {}};
+  EXPECT_THROW(EvaluateTracking(in), std::exception);
+  in.frames = {{F({0}, {}, {0})}, {F({}, {}, {})}};
+  EXPECT_THROW(EvaluateTracking(in), std::exception);
+}
+
+TEST(TrackMetrics, IoULabelsSegmentsAcrossTheSeam) {
+  auto box = [](int x0, int cols) {
+    WrappedMask m;
+    m.image_width = 100;
+    m.image_height = 50;
+    m.x0 = x0;
+    m.y0 = 10;
+    m.crop = cv::Mat1b(10, cols, uchar(255));
+    return m;
+  };
+  EXPECT_NEAR(MaskIoU(box(95, 10), box(95, 10)), 1.0, 1e-12);
+  EXPECT_NEAR(MaskIoU(box(95, 10), box(0, 5)), 0.5, 1e-12);  // wrapped overlap
+  std::vector<Segment> segs(2);
+  segs[0].mask = box(40, 10);
+  segs[1].mask = box(96, 8);
+  const auto labels = LabelSegmentsByIoU(segs, {{7, box(95, 10)}, {3, box(70, 5)}});
+  EXPECT_EQ(labels, (std::vector<int>{-1, 7}));
+}
+
+}  // namespace
+}  // namespace panopose
