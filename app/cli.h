@@ -28,6 +28,7 @@ inline CLI::App* BenchCommand(CLI::App& app) {
 }
 
 void RegisterInfo(CLI::App& app, Registry& reg);
+void RegisterFit(CLI::App& app, Registry& reg);  // fit, eval-pose, bench fit
 void RegisterSynth(CLI::App& app, Registry& reg);
 void RegisterBenchSynth(CLI::App& app, Registry& reg);
 void RegisterBenchVideo(CLI::App& app, Registry& reg);

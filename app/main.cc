@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
 
   panopose::cli::Registry reg;
   panopose::cli::RegisterInfo(app, reg);
+  panopose::cli::RegisterFit(app, reg);
 
   try {
     app.parse(argc, argv);

@@ -51,7 +51,8 @@ Json FitResultsToJson(const FitResults& r) {
       const BoneLengthStats& s = p.bones.bones[b];
       bones.push_back({{"parent", JointName(kBones[b].parent)}, {"child", JointName(kBones[b].child)},
                        {"length_m", s.length_m}, {"std_m", s.std_m}, {"iqr_m", s.iqr_m},
-                       {"count", s.count}, {"estimated", s.estimated}});
+                       {"count", s.count}, {"estimated", s.estimated},
+                       {"trimmed_mean_m", s.trimmed_mean_m}, {"refined", s.refined}});
     }
     pj["bones"] = bones;
     pj["summary"] = {{"fitted", p.summary.fitted}, {"single_view", p.summary.single_view},
@@ -105,6 +106,8 @@ FitResults FitResultsFromJson(const JsonCursor& root) {
       s.iqr_m = bj.GetDouble("iqr_m", 0);
       s.count = bj.GetInt("count", 0);
       s.estimated = bj.GetBool("estimated", true);
+      s.trimmed_mean_m = bj.GetDouble("trimmed_mean_m", s.length_m);
+      s.refined = bj.GetBool("refined", false);
     }
     if (pj.Has("summary")) {
       const JsonCursor sj = pj["summary"];

@@ -54,9 +54,14 @@ class SkeletonProjectionCost {
 
   template <typename T>
   bool operator()(const T* x, T* residuals) const {
+    return Evaluate(x, model_->lengths.data(), residuals);
+  }
+
+  // The shared body: `lengths` constants (double) or unknowns (T).
+  template <typename T, typename L>
+  bool Evaluate(const T* x, const L* lengths, T* residuals) const {
     std::array<std::array<T, 3>, kNumJoints> joints;
-    ForwardKinematics(model_->base_root, model_->base_root_rotation, model_->base_local,
-                      model_->lengths, x, &joints);
+    ForwardKinematics(model_->base_root, model_->base_root_rotation, model_->base_local, lengths, x, &joints);
     const int num_cams = static_cast<int>(model_->cameras.size());
     std::vector<std::array<T, 2>> px(static_cast<size_t>(num_cams) * kNumJoints);
     std::vector<char> done(px.size(), 0);
@@ -86,6 +91,31 @@ class SkeletonProjectionCost {
   std::shared_ptr<const PoseFitModel> model_;
   std::vector<ProjectionEntry> entries_;
   ResidualShaping shaping_, shaping_plain_;
+};
+
+// The same residuals with the bone lengths as a second parameter block (17
+// values): used to refine the lengths jointly over many frames.
+class SkeletonLengthsProjectionCost {
+ public:
+  SkeletonLengthsProjectionCost(std::shared_ptr<const PoseFitModel> model, std::vector<ProjectionEntry> entries,
+                                ResidualShaping shaping)
+      : inner_(std::move(model), std::move(entries), shaping) {}
+
+  template <typename T>
+  bool operator()(const T* x, const T* lengths, T* residuals) const {
+    return inner_.Evaluate(x, lengths, residuals);
+  }
+
+  static ceres::CostFunction* Create(std::shared_ptr<const PoseFitModel> model,
+                                     std::vector<ProjectionEntry> entries, ResidualShaping shaping) {
+    const int n = 2 * static_cast<int>(entries.size());
+    return new ceres::AutoDiffCostFunction<SkeletonLengthsProjectionCost, ceres::DYNAMIC, kNumPoseParams,
+                                           kNumBones>(
+        new SkeletonLengthsProjectionCost(std::move(model), std::move(entries), shaping), n);
+  }
+
+ private:
+  SkeletonProjectionCost inner_;
 };
 
 // A weak pull of the increments towards zero (the previous frame's skeleton).

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include <ceres/ceres.h>
@@ -111,11 +112,14 @@ class PersonFitter {
       psi_[c] = MeanJointMotion(cams_[c], seq, opt_.min_confidence);
     }
 
-    out.frames.resize(nf);
+    RunPass(out.naive, &out.frames);
+    if (opt_.refine_bone_lengths && RefineLengths(&out.bones)) {
+      lengths_ = out.bones.Lengths();
+      RunPass(out.naive, &out.frames);
+    }
     long total_iterations = 0;
     for (size_t f = 0; f < nf; ++f) {
-      FitFrame& ff = out.frames[f];
-      FitOne(person_.frames[f], out.naive[f], &ff);
+      const FitFrame& ff = out.frames[f];
       total_iterations += ff.iterations;
       switch (ff.status) {
         case FitStatus::kFitted: ++out.summary.fitted; break;
@@ -132,6 +136,68 @@ class PersonFitter {
   }
 
  private:
+  void RunPass(const std::vector<Pose3D>& naive, std::vector<FitFrame>* frames) {
+    initialised_ = false;
+    frames_unseen_ = 0;
+    velocity_.setZero();
+    prev_ = prev2_ = FrameHistory{};
+    const size_t nf = person_.frames.size();
+    frames->assign(nf, FitFrame{});
+    solved_states_.assign(nf, std::nullopt);
+    solved_cv_.assign(nf, {});
+    for (size_t f = 0; f < nf; ++f) FitOne(static_cast<int>(f), person_.frames[f], naive[f], &(*frames)[f]);
+  }
+
+  // Bone lengths by maximum likelihood over a sample of frames (ours, not the
+  // paper's): the poses of up to `refine_frames` two-view frames of the first pass
+  // and the 17 lengths are solved together on their lambda_cv residuals, so the
+  // lengths no longer carry the upward bias of lengths between noisy triangulated
+  // points (E|a - b| > |E a - E b|). Starts from the trimmed means.
+  bool RefineLengths(BoneLengths* bones) {
+    std::vector<int> frames;
+    for (size_t f = 0; f < solved_states_.size(); ++f)
+      if (solved_states_[f] && solved_cv_[f].size() >= 8) frames.push_back(static_cast<int>(f));
+    if (static_cast<int>(frames.size()) < opt_.refine_min_frames) return false;
+    std::vector<int> pick;
+    const int k = std::min<int>(opt_.refine_frames, static_cast<int>(frames.size()));
+    for (int i = 0; i < k; ++i) pick.push_back(frames[(static_cast<long>(i) * frames.size()) / k]);
+
+    std::array<double, kNumBones> lengths = lengths_;
+    std::vector<std::array<double, kNumPoseParams>> xs(pick.size());
+    for (auto& x : xs) x.fill(0.0);
+    ceres::Problem problem;
+    ceres::ParameterBlockOrdering* ordering = new ceres::ParameterBlockOrdering;
+    for (size_t i = 0; i < pick.size(); ++i) {
+      auto model = std::make_shared<PoseFitModel>();
+      model->SetBase(*solved_states_[pick[i]]);
+      model->lengths = lengths_;
+      model->cameras = cams_;
+      problem.AddResidualBlock(SkeletonLengthsProjectionCost::Create(model, solved_cv_[pick[i]], shaping_), nullptr,
+                               xs[i].data(), lengths.data());
+      problem.AddResidualBlock(IncrementDampingCost::Create(opt_.damping_translation, opt_.damping_rotation), nullptr,
+                               xs[i].data());
+      ordering->AddElementToGroup(xs[i].data(), 0);
+    }
+    ordering->AddElementToGroup(lengths.data(), 1);
+    for (int b = 0; b < kNumBones; ++b) problem.SetParameterLowerBound(lengths.data(), b, 0.01);
+    ceres::Solver::Options so;
+    so.linear_solver_type = ceres::DENSE_SCHUR;
+    so.linear_solver_ordering.reset(ordering);
+    so.max_num_iterations = opt_.max_iterations;
+    so.function_tolerance = opt_.function_tolerance;
+    so.num_threads = 1;
+    so.logging_type = ceres::SILENT;
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &problem, &summary);
+    if (!summary.IsSolutionUsable()) return false;
+    for (int b = 0; b < kNumBones; ++b) {
+      if (!std::isfinite(lengths[b])) return false;
+      bones->bones[b].length_m = lengths[b];
+      bones->bones[b].refined = true;
+    }
+    return true;
+  }
+
   // Usable observations of this frame per rig camera (null where none / too few).
   std::vector<const Pose2D*> Views(const MultiViewPose2D& frame, int* num_views) const {
     std::vector<const Pose2D*> views(cams_.size(), nullptr);
@@ -177,7 +243,7 @@ class PersonFitter {
     return out;
   }
 
-  void FitOne(const MultiViewPose2D& frame, const Pose3D& tri, FitFrame* ff) {
+  void FitOne(int frame_index, const MultiViewPose2D& frame, const Pose3D& tri, FitFrame* ff) {
     ff->residual_px.fill(-1.0);
     int num_views = 0;
     std::vector<const Pose2D*> views = Views(frame, &num_views);
@@ -298,6 +364,12 @@ class PersonFitter {
     for (int j = 0; j < kNumJoints; ++j) ff->residual_px[j] = cnt[j] > 0 ? sum[j] / cnt[j] : -1.0;
     ff->objective = Eq7Objective(ff->terms, opt_.s);
 
+    if (num_views >= 2) {
+      solved_states_[frame_index] = solved;
+      for (size_t i = 0; i < entries.size(); ++i)
+        if (kind[i] == 0) solved_cv_[frame_index].push_back(entries[i]);
+    }
+
     prev2_ = prev_;
     prev_.valid = true;
     prev_.proj = proj;
@@ -331,6 +403,8 @@ class PersonFitter {
   SkeletonState state_;
   Eigen::Vector3d velocity_ = Eigen::Vector3d::Zero();
   FrameHistory prev_, prev2_;
+  std::vector<std::optional<SkeletonState>> solved_states_;  // two-view frames of this pass
+  std::vector<std::vector<ProjectionEntry>> solved_cv_;       // their lambda_cv entries
 };
 
 }  // namespace

@@ -58,6 +58,11 @@ struct FitOptions {
   // Bone lengths
   double trim_fraction = 0.10;
   bool symmetric_bones = false;
+  // Refine the trimmed-mean lengths by a joint solve over up to `refine_frames`
+  // two-view frames, then fit again (ours; docs/fitting.md has the ablation).
+  bool refine_bone_lengths = true;
+  int refine_frames = 40;
+  int refine_min_frames = 5;
   // Gauge / regularity (IncrementDampingCost)
   double damping_translation = 0.1;  // cost units per m^2
   double damping_rotation = 0.1;     // cost units per rad^2

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <random>
 
+#include <Eigen/Geometry>
+
 #include "engine/skeleton/bone_lengths.h"
 
 namespace panopose {

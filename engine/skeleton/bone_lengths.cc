@@ -132,6 +132,7 @@ BoneLengths EstimateBoneLengths(const std::vector<Pose3D>& frames,
     const int m = mirror_bone(b);
     out.bones[b].length_m = out.bones[m].estimated ? out.bones[m].length_m : generic[b] * scale;
   }
+  for (auto& s : out.bones) s.trimmed_mean_m = s.length_m;
   return out;
 }
 

@@ -22,6 +22,8 @@ struct BoneLengthStats {
   double iqr_m = 0;      // interquartile range of all samples
   int count = 0;         // number of frames the bone was triangulated in
   bool estimated = false;  // false: no samples, `length_m` is a fallback
+  double trimmed_mean_m = 0;  // the section 3.3 estimate (or the fallback)
+  bool refined = false;       // `length_m` was refined by the fitter
 };
 
 struct BoneLengths {

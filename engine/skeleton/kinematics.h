@@ -65,30 +65,37 @@ void Mat3Mul(const T* a, const T* b, T* out) {
       out[3 * r + c] = a[3 * r] * b[c] + a[3 * r + 1] * b[3 + c] + a[3 * r + 2] * b[6 + c];
 }
 
-// Forward kinematics of the increments `x` on a base skeleton given by its root,
-// root rotation and local rotations (row-major 3x3 each). Writes 18 joints (3 each).
+// a (T) times b (constant), row-major.
 template <typename T>
+void Mat3MulConst(const T* a, const Eigen::Matrix3d& b, T* out) {
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
+      out[3 * r + c] = a[3 * r] * b(0, c) + a[3 * r + 1] * b(1, c) + a[3 * r + 2] * b(2, c);
+}
+
+// Forward kinematics of the increments `x` on a base skeleton given by its root,
+// root rotation and local rotations. `lengths` (kNumBones values) may be constants
+// (L = double) or unknowns (L = T). Writes 18 joints (3 each).
+template <typename T, typename L>
 void ForwardKinematics(const Eigen::Vector3d& base_root, const Eigen::Matrix3d& base_root_rotation,
-                       const std::array<Eigen::Matrix3d, kNumBones>& base_local,
-                       const std::array<double, kNumBones>& lengths, const T* x,
+                       const std::array<Eigen::Matrix3d, kNumBones>& base_local, const L* lengths, const T* x,
                        std::array<std::array<T, 3>, kNumJoints>* joints) {
   std::array<std::array<T, 9>, kNumBones> global;
-  std::array<T, 9> root_rot, inc, tmp, base;
+  std::array<T, 9> root_rot, inc, tmp;
   ceres::AngleAxisToRotationMatrix(x + 3, ceres::RowMajorAdapter3x3(inc.data()));
+  // root_rot = base_root_rotation * inc (constant times T).
   for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) base[3 * r + c] = T(base_root_rotation(r, c));
-  Mat3Mul(base.data(), inc.data(), root_rot.data());
+    for (int c = 0; c < 3; ++c)
+      root_rot[3 * r + c] = base_root_rotation(r, 0) * inc[c] + base_root_rotation(r, 1) * inc[3 + c] +
+                            base_root_rotation(r, 2) * inc[6 + c];
   for (int k = 0; k < 3; ++k) (*joints)[kNeck][k] = T(base_root[k]) + x[k];
   for (int b = 0; b < kNumBones; ++b) {
     const int p = kBones[b].parent, c = kBones[b].child;
     const T* parent_rot = p == kNeck ? root_rot.data() : global[BoneOfJoint(p)].data();
-    for (int r = 0; r < 3; ++r)
-      for (int cc = 0; cc < 3; ++cc) base[3 * r + cc] = T(base_local[b](r, cc));
-    Mat3Mul(parent_rot, base.data(), tmp.data());
+    Mat3MulConst(parent_rot, base_local[b], tmp.data());
     ceres::AngleAxisToRotationMatrix(x + 6 + 3 * b, ceres::RowMajorAdapter3x3(inc.data()));
     Mat3Mul(tmp.data(), inc.data(), global[b].data());
-    const T len(lengths[b]);
-    for (int k = 0; k < 3; ++k) (*joints)[c][k] = (*joints)[p][k] + len * global[b][3 * k];
+    for (int k = 0; k < 3; ++k) (*joints)[c][k] = (*joints)[p][k] + lengths[b] * global[b][3 * k];
   }
 }
 

@@ -1,0 +1,306 @@
+// `panopose fit`, `panopose eval-pose` and `panopose bench fit`: the 3D skeleton
+// fit of a project, its evaluation against ground truth, and the fitter benchmark
+// on the built-in synthetic test bed (docs/fitting.md).
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <thread>
+
+#include "app/cli.h"
+#include "engine/core/error.h"
+#include "engine/eval/pose_metrics.h"
+#include "engine/export/skeleton_export.h"
+#include "engine/fit/fit_inputs.h"
+#include "engine/fit/fit_results_io.h"
+#include "engine/fit/synthetic_walker.h"
+#include "engine/session/project.h"
+
+namespace panopose::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path SkeletonsPath(const Project& p) {
+  return p.Resolve(p.results.skeletons.empty() ? fs::path("results/skeletons.json") : p.results.skeletons);
+}
+
+struct FitArgs {
+  std::string project;
+  int threads = 0;
+  std::string export_dir;
+  bool no_gt = false;
+  bool quiet = false;
+};
+
+int RunFit(const FitArgs& a) {
+  const Project project = LoadProject(a.project);
+  const FitOptions options = FitOptions::FromSettings(project.settings);
+  GroundTruth gt;
+  if (!a.no_gt) gt = LoadGroundTruth(project);
+  const LoadedObservations obs = LoadProjectObservations(project, a.no_gt ? nullptr : &gt);
+  if (obs.people.empty()) throw Error(a.project + ": no 2D skeletons found in the project's openpose_json detections");
+  if (!a.quiet)
+    std::printf("fit: %s: %d frames, %zu people, %d OpenPose files, %zu input cameras, s = %g\n",
+                project.name.c_str(), obs.frame_count, obs.people.size(), obs.files,
+                project.rig.InputCameras().size(), options.s);
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<PersonFit> fits =
+      FitPeople(project.rig, obs.people, options, a.threads, [&](int done, int total) {
+        if (!a.quiet) std::fprintf(stderr, "fit: %d/%d people done\n", done, total);
+      });
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  FitResults results;
+  results.fps = project.fps;
+  results.settings = SettingsToJson(project.settings)["fit"];
+  results.people = fits;
+  const fs::path out = SkeletonsPath(project);
+  SaveFitResults(results, out);
+  if (!a.quiet) {
+    for (const PersonFit& p : fits)
+      std::printf("  person %d: fitted %d, single view %d, coasting %d, missing %d; %.1f iterations/frame; %.2f s\n",
+                  p.person_id, p.summary.fitted, p.summary.single_view, p.summary.coasting,
+                  p.summary.missing, p.summary.mean_iterations, p.summary.seconds);
+    std::printf("fit: %.2f s wall; wrote %s\n", secs, out.string().c_str());
+  }
+  if (!a.export_dir.empty()) {
+    ExportOptions eo;
+    eo.fps = project.fps;
+    for (const PersonFit& p : fits) ExportPerson(p, project.Resolve(a.export_dir), eo);
+    if (!a.quiet) std::printf("fit: exported BVH/CSV/JSON/TRC to %s\n", project.Resolve(a.export_dir).string().c_str());
+  }
+  return 0;
+}
+
+// Fit and naive errors of one person against ground truth.
+struct PersonScore {
+  PoseErrors fit, naive, fit_common;
+  double bone_max = 0, bone_mean = 0;  // relative errors
+};
+
+PersonScore Score(const PersonFit& fit, const std::vector<Pose3D>& gt, const std::array<double, kNumBones>& gt_bones) {
+  PersonScore s;
+  const std::vector<Pose3D> poses = FittedPoses(fit);
+  s.fit = ComputePoseErrors(poses, gt);
+  s.naive = ComputePoseErrors(fit.naive, gt);
+  const auto common = IntersectValid(poses, fit.naive);
+  s.fit_common = ComputePoseErrors(poses, gt, &common);
+  for (int b = 0; b < kNumBones; ++b) {
+    const double e = gt_bones[b] > 0 ? std::fabs(fit.bones.Length(b) / gt_bones[b] - 1) : 0;
+    s.bone_max = std::max(s.bone_max, e);
+    s.bone_mean += e / kNumBones;
+  }
+  return s;
+}
+
+struct EvalArgs {
+  std::string project, results;
+};
+
+int RunEvalPose(const EvalArgs& a) {
+  const Project project = LoadProject(a.project);
+  const FitResults res = LoadFitResults(a.results.empty() ? SkeletonsPath(project) : project.Resolve(a.results));
+  const GroundTruth gt = LoadGroundTruth(project);
+  if (gt.joints3d.empty()) throw Error(a.project + ": the project has no 3D ground truth (ground_truth/joints3d.json)");
+  const LoadedObservations obs = LoadProjectObservations(project, &gt);
+  std::printf("eval-pose: %s (%zu people)\n", project.name.c_str(), res.people.size());
+  std::printf("| person | MPJPE fit (mm) | MPJPE naive (mm) | fit on naive's joints | PA-MPJPE fit | PA-MPJPE naive | naive coverage | bone err max / mean |\n");
+  std::printf("|---|---|---|---|---|---|---|---|\n");
+  for (const PersonFit& p : res.people) {
+    if (p.person_id < 0 || p.person_id >= static_cast<int>(gt.joints3d.size())) continue;
+    const PersonScore s = Score(p, gt.joints3d[p.person_id], gt.BoneLengths(p.person_id));
+    std::printf("| %d | %.1f | %.1f | %.1f | %.1f | %.1f | %.0f %% | %.1f %% / %.1f %% |\n", p.person_id,
+                s.fit.mpjpe_mm, s.naive.mpjpe_mm, s.fit_common.mpjpe_mm, s.fit.pa_mpjpe_mm,
+                s.naive.pa_mpjpe_mm, s.fit.joints > 0 ? 100.0 * s.naive.joints / s.fit.joints : 0.0,
+                100 * s.bone_max, 100 * s.bone_mean);
+  }
+  // Table 3: reprojection onto each evaluation camera.
+  for (int c : project.rig.EvaluationCameras()) {
+    const RigCamera& cam = project.rig.cameras[c];
+    std::printf("\nTable 3 protocol, evaluation camera %s (px; raw / distance-normalised)\n", cam.name.c_str());
+    std::printf("| person | fit vs detections | naive vs detections | fit vs GT 2D | naive vs GT 2D |\n|---|---|---|---|---|\n");
+    for (const PersonFit& p : res.people) {
+      std::vector<std::optional<Pose2D>> det(p.frames.size()), ref(p.frames.size());
+      for (const PersonObservations& o : obs.people)
+        if (o.person_id == p.person_id)
+          for (size_t f = 0; f < det.size() && f < o.frames.size(); ++f) det[f] = o.frames[f][c];
+      if (c < static_cast<int>(gt.joints2d.size()))
+        for (size_t f = 0; f < ref.size() && f < gt.joints2d[c].size(); ++f)
+          if (p.person_id < static_cast<int>(gt.joints2d[c][f].size())) ref[f] = gt.joints2d[c][f][p.person_id];
+      const auto poses = FittedPoses(p);
+      const auto fd = ComputeReprojectionErrors(cam, poses, det), nd = ComputeReprojectionErrors(cam, p.naive, det);
+      const auto fg = ComputeReprojectionErrors(cam, poses, ref), ng = ComputeReprojectionErrors(cam, p.naive, ref);
+      std::printf("| %d | %.1f / %.1f | %.1f / %.1f | %.1f / %.1f | %.1f / %.1f |\n", p.person_id, fd.mean_px,
+                  fd.normalised_px, nd.mean_px, nd.normalised_px, fg.mean_px, fg.normalised_px, ng.mean_px,
+                  ng.normalised_px);
+    }
+  }
+  return 0;
+}
+
+// ---- bench fit -------------------------------------------------------------
+
+struct BenchArgs {
+  int frames = 150;
+  int people = 2;
+  std::string noise = "openpose-like";
+  bool ablate = false;
+  uint64_t seed = 1;
+};
+
+Rig BenchRig(int cameras) {
+  Stereo360RigOptions ro;
+  ro.evaluation_position = Eigen::Vector3d(0, 6.5, 1.4);
+  ro.evaluation_yaw_deg = -90;
+  Rig rig = MakeStereo360Rig(ro);
+  const std::vector<Eigen::Vector3d> extra = {{0, 6.5, 1.5}, {-4, 3, 1.3}, {4, 3, 1.45}, {-3, 6, 1.35}};
+  for (int i = 0; i + 2 < cameras; ++i) {
+    RigCamera c = rig.cameras[0];
+    c.name = "extra" + std::to_string(i);
+    c.position = extra[i];
+    rig.cameras.push_back(c);
+  }
+  return rig;
+}
+
+SyntheticSceneSpec BenchScene(const BenchArgs& a) {
+  SyntheticSceneSpec s;
+  s.frames = a.frames;
+  s.seed = a.seed;
+  s.noise = a.noise == "clean" ? Noise2DSpec::Clean() : Noise2DSpec::OpenPoseLike();
+  if (a.noise == "hard") s.noise = {6.0, 0.1, 0.05, 0.03, 0.2, 1.0};
+  for (int p = 0; p < a.people; ++p) {
+    WalkerSpec w;
+    w.height_m = 1.6 + 0.07 * (p % 4);
+    w.arm_ratio = 1.0 + 0.03 * (p % 3);
+    if (p % 2) {
+      w.radius_m = 0;
+      w.from = Eigen::Vector2d(-2.5, 1.5 + 0.6 * p), w.to = Eigen::Vector2d(2.5, 2.0 + 0.6 * p);
+      w.phase = 0.13 * p;
+    } else {
+      w.centre = Eigen::Vector2d(0.4 * p, 3.0 + 0.5 * p);
+      w.radius_m = 1.2 + 0.2 * p;
+      w.phase = 0.9 * p;
+    }
+    s.people.push_back(w);
+  }
+  return s;
+}
+
+struct BenchRow {
+  double iterations = 0;
+  double ms_per_person_frame = 0, mpjpe = 0, naive = 0, pa = 0, naive_pa = 0, bone_max = 0, reproj = 0,
+         naive_reproj = 0;
+};
+
+BenchRow RunOne(const Rig& rig, const SyntheticScene& scene, const FitOptions& opt) {
+  BenchRow r;
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto fits = FitPeople(rig, scene.observed, opt, 1);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const int eval_cam = rig.EvaluationCameras().empty() ? -1 : rig.EvaluationCameras()[0];
+  long n = 0;
+  for (size_t p = 0; p < fits.size(); ++p) {
+    const PersonScore s = Score(fits[p], scene.gt[p], scene.gt_bones[p]);
+    r.mpjpe += s.fit.mpjpe_mm / fits.size();
+    r.naive += s.naive.mpjpe_mm / fits.size();
+    r.pa += s.fit.pa_mpjpe_mm / fits.size();
+    r.naive_pa += s.naive.pa_mpjpe_mm / fits.size();
+    r.bone_max = std::max(r.bone_max, s.bone_max);
+    n += static_cast<long>(fits[p].frames.size());
+    r.iterations += fits[p].summary.mean_iterations / fits.size();
+    if (eval_cam >= 0) {
+      std::vector<std::optional<Pose2D>> ref;
+      for (const auto& f : scene.observed[p].frames) ref.push_back(f[eval_cam]);
+      r.reproj += ComputeReprojectionErrors(rig.cameras[eval_cam], FittedPoses(fits[p]), ref).normalised_px / fits.size();
+      r.naive_reproj += ComputeReprojectionErrors(rig.cameras[eval_cam], fits[p].naive, ref).normalised_px / fits.size();
+    }
+  }
+  r.ms_per_person_frame = n > 0 ? 1000.0 * secs / n : 0;
+  return r;
+}
+
+void PrintRow(const char* label, const BenchRow& r) {
+  std::printf("| %s | %.2f (%.1f it) | %.1f | %.1f | %.1f | %.1f | %.1f %% | %.1f | %.1f |\n", label, r.ms_per_person_frame,
+              r.iterations, r.mpjpe, r.naive, r.pa, r.naive_pa, 100 * r.bone_max, r.reproj, r.naive_reproj);
+}
+
+int RunBench(const BenchArgs& a) {
+  std::printf("panopose bench fit: %u hardware threads, %d frames, %d people, noise %s, 1 fitting thread\n",
+              std::thread::hardware_concurrency(), a.frames, a.people, a.noise.c_str());
+  std::printf("| cameras | ms / person / frame | MPJPE fit (mm) | MPJPE naive | PA-MPJPE fit | PA-MPJPE naive | bone err max | "
+              "eval-cam px fit | eval-cam px naive |\n|---|---|---|---|---|---|---|---|---|\n");
+  const SyntheticSceneSpec spec = BenchScene(a);
+  for (int cams : {2, 3, 4, 6}) {
+    const Rig rig = BenchRig(cams);
+    const SyntheticScene scene = MakeSyntheticScene(rig, spec);
+    PrintRow(std::to_string(cams).c_str(), RunOne(rig, scene, FitOptions{}));
+    std::fflush(stdout);
+  }
+  if (!a.ablate) return 0;
+  std::printf("\nAblation (2 cameras)\n| variant | ms / person / frame | MPJPE fit (mm) | MPJPE naive | PA-MPJPE fit | "
+              "PA-MPJPE naive | bone err max | eval-cam px fit | eval-cam px naive |\n|---|---|---|---|---|---|---|---|---|\n");
+  const Rig rig = BenchRig(2);
+  const SyntheticScene scene = MakeSyntheticScene(rig, spec);
+  struct Variant {
+    const char* name;
+    std::function<void(FitOptions*)> apply;
+  };
+  const std::vector<Variant> variants = {
+      {"default (s=2, weights 1,1,1, Cauchy 20 px)", [](FitOptions*) {}},
+      {"s = 0.5", [](FitOptions* o) { o->s = 0.5; }},
+      {"s = 1", [](FitOptions* o) { o->s = 1.0; }},
+      {"s = 3", [](FitOptions* o) { o->s = 3.0; }},
+      {"no lambda_mv", [](FitOptions* o) { o->weight_mv = 0; }},
+      {"no lambda_ac", [](FitOptions* o) { o->weight_ac = 0; }},
+      {"lambda_cv only", [](FitOptions* o) { o->weight_mv = o->weight_ac = 0; }},
+      {"weights 1, 0.3, 0.3", [](FitOptions* o) { o->weight_mv = o->weight_ac = 0.3; }},
+      {"weights 1, 0.1, 0.3", [](FitOptions* o) { o->weight_mv = 0.1, o->weight_ac = 0.3; }},
+      {"weights 1, 0.3, 1", [](FitOptions* o) { o->weight_mv = 0.3; }},
+      {"no robust loss", [](FitOptions* o) { o->robust_loss_px = 0; }},
+      {"Cauchy 10 px", [](FitOptions* o) { o->robust_loss_px = 10; }},
+      {"no L/R swap check", [](FitOptions* o) { o->swap_check = false; }},
+      {"symmetric bones", [](FitOptions* o) { o->symmetric_bones = true; }},
+      {"no constant-velocity start", [](FitOptions* o) { o->constant_velocity_init = false; }},
+      {"no length refinement (paper: trimmed mean only)", [](FitOptions* o) { o->refine_bone_lengths = false; }},
+      {"trim 0 (plain mean)", [](FitOptions* o) { o->trim_fraction = 0; }},
+      {"trim 0.25", [](FitOptions* o) { o->trim_fraction = 0.25; }},
+  };
+  for (const Variant& v : variants) {
+    FitOptions o;
+    v.apply(&o);
+    PrintRow(v.name, RunOne(rig, scene, o));
+    std::fflush(stdout);
+  }
+  return 0;
+}
+
+}  // namespace
+
+void RegisterFit(CLI::App& app, Registry& reg) {
+  auto a = std::make_shared<FitArgs>();
+  CLI::App* sub = app.add_subcommand("fit", "Fit temporally consistent 3D skeletons (writes results.skeletons)");
+  sub->add_option("project", a->project, "Project file")->required();
+  sub->add_option("--threads", a->threads, "Worker threads across people (0: all cores)")->check(CLI::NonNegativeNumber);
+  sub->add_option("--export", a->export_dir, "Also write BVH, CSV, JSON and TRC per person into this directory");
+  sub->add_flag("--no-gt-association", a->no_gt, "Associate detections by OpenPose person_id / order, not ground truth");
+  sub->add_flag("--quiet", a->quiet, "No progress output");
+  reg.Add(sub, [a]() { return RunFit(*a); });
+
+  auto e = std::make_shared<EvalArgs>();
+  CLI::App* ev = app.add_subcommand("eval-pose", "Score fitted skeletons against 3D ground truth (MPJPE, Table 3)");
+  ev->add_option("project", e->project, "Project file")->required();
+  ev->add_option("--results", e->results, "Skeleton results (default: the project's results.skeletons)");
+  reg.Add(ev, [e]() { return RunEvalPose(*e); });
+
+  auto b = std::make_shared<BenchArgs>();
+  CLI::App* bs = BenchCommand(app)->add_subcommand("fit", "Skeleton fit timings and accuracy on the synthetic test bed");
+  bs->add_option("--frames", b->frames, "Frames per scene")->check(CLI::PositiveNumber);
+  bs->add_option("--people", b->people, "People per scene")->check(CLI::PositiveNumber);
+  bs->add_option("--noise", b->noise, "2D noise")->check(CLI::IsMember({"clean", "openpose-like", "hard"}));
+  bs->add_option("--seed", b->seed, "Scene seed");
+  bs->add_flag("--ablate", b->ablate, "Also run the eq. 7 ablation table");
+  reg.Add(bs, [b]() { return RunBench(*b); });
+}
+
+}  // namespace panopose::cli

@@ -1,0 +1,120 @@
+// Gradient checks for every cost functor of the fit (ceres::GradientChecker).
+#include "engine/fit/pose_cost.h"
+
+#include <gtest/gtest.h>
+
+#include <ceres/gradient_checker.h>
+
+#include "engine/camera/pinhole_camera.h"
+#include "engine/skeleton/bone_lengths.h"
+
+namespace panopose {
+namespace {
+
+std::shared_ptr<PoseFitModel> TestModel() {
+  auto m = std::make_shared<PoseFitModel>();
+  std::array<Eigen::Vector3d, kNumBones> dirs;
+  for (int b = 0; b < kNumBones; ++b) dirs[b] = NeutralDirection(b);
+  Eigen::Matrix3d body = Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  for (auto& d : dirs) d = body * d;
+  m->SetBase(StateFromDirections(Eigen::Vector3d(0.3, 3.0, 1.45), body, dirs));
+  m->lengths = DefaultBoneLengths();
+  Stereo360RigOptions ro;
+  Rig rig = MakeStereo360Rig(ro);
+  RigCamera pin;
+  pin.name = "pin";
+  PinholeIntrinsics in;
+  in.fx = in.fy = 800, in.cx = 640, in.cy = 360;
+  in.dist = {0.05, -0.01, 0.001, 0.002, 0.0};
+  pin.model = std::make_shared<PinholeCamera>(1280, 720, in);
+  // Looking along +Y from (0, -1, 1.5): OpenCV frame x right (+X), y down (-Z), z forward (+Y).
+  pin.world_from_model << 1, 0, 0, 0, 0, 1, 0, -1, 0;
+  pin.position = Eigen::Vector3d(0, -1, 1.5);
+  rig.cameras.push_back(pin);
+  m->cameras = MakeProjectors(rig);
+  return m;
+}
+
+std::vector<ProjectionEntry> TestEntries(const PoseFitModel& m) {
+  std::vector<ProjectionEntry> e;
+  std::array<double, kNumPoseParams> zero{};
+  std::array<std::array<double, 3>, kNumJoints> joints;
+  ForwardKinematics(m.base_root, m.base_root_rotation, m.base_local, m.lengths.data(), zero.data(), &joints);
+  for (int c = 0; c < 3; ++c)
+    for (int j = 0; j < kNumJoints; ++j) {
+      Eigen::Vector2d px;
+      m.cameras[c].Project(joints[j].data(), px.data());
+      // Targets 3..20 px away so the shaping is away from its smoothed core.
+      px += Eigen::Vector2d(3 + j, -4 - 0.5 * c);
+      e.push_back({c, j, px, 0.5 + 0.03 * j, j % 2 == 0});
+    }
+  return e;
+}
+
+void CheckGradient(ceres::CostFunction* cost, double scale) {
+  std::unique_ptr<ceres::CostFunction> owned(cost);
+  std::array<double, kNumPoseParams> x;
+  for (int i = 0; i < kNumPoseParams; ++i) x[i] = scale * std::sin(0.9 * i + 0.2);
+  const double* params[] = {x.data()};
+  ceres::NumericDiffOptions nd;
+  nd.relative_step_size = 1e-7;
+  const std::vector<const ceres::Manifold*>* no_manifolds = nullptr;
+  ceres::GradientChecker checker(owned.get(), no_manifolds, nd);
+  ceres::GradientChecker::ProbeResults results;
+  EXPECT_TRUE(checker.Probe(params, 1e-5, &results)) << results.error_log;
+}
+
+TEST(SkeletonProjectionCost, GradientLeastSquares) {
+  auto m = TestModel();
+  ResidualShaping shaping;
+  CheckGradient(SkeletonProjectionCost::Create(m, TestEntries(*m), shaping), 0.03);
+}
+
+TEST(SkeletonProjectionCost, GradientCauchyAndPowerHalf) {
+  auto m = TestModel();
+  ResidualShaping shaping;
+  shaping.s = 0.5;
+  shaping.robust_px = 10;
+  CheckGradient(SkeletonProjectionCost::Create(m, TestEntries(*m), shaping), 0.03);
+  shaping.s = 2.0;
+  CheckGradient(SkeletonProjectionCost::Create(m, TestEntries(*m), shaping), 0.03);
+}
+
+TEST(SkeletonProjectionCost, ZeroResidualAtBaseAndFiniteBehindPinhole) {
+  auto m = TestModel();
+  auto entries = TestEntries(*m);
+  for (auto& e : entries) e.target -= Eigen::Vector2d(3 + e.joint, -4 - 0.5 * e.camera);
+  std::unique_ptr<ceres::CostFunction> cost(SkeletonProjectionCost::Create(m, entries, ResidualShaping{}));
+  std::array<double, kNumPoseParams> x{};
+  const double* params[] = {x.data()};
+  std::vector<double> r(cost->num_residuals());
+  ASSERT_TRUE(cost->Evaluate(params, r.data(), nullptr));
+  for (double v : r) EXPECT_NEAR(v, 0, 1e-9);
+  x[1] = -5;  // moves the whole skeleton behind the pinhole camera
+  ASSERT_TRUE(cost->Evaluate(params, r.data(), nullptr));
+  for (double v : r) EXPECT_TRUE(std::isfinite(v));
+}
+
+TEST(SkeletonProjectionCost, WrapsAtTheSeam) {
+  // A joint straight behind camera 0 projects near the seam; a target on the other
+  // side of the seam gives a small residual.
+  auto m = TestModel();
+  std::array<double, kNumPoseParams> zero{};
+  std::array<std::array<double, 3>, kNumJoints> joints;
+  ForwardKinematics(m->base_root, m->base_root_rotation, m->base_local, m->lengths.data(), zero.data(), &joints);
+  Eigen::Vector2d px;
+  m->cameras[0].Project(joints[kNeck].data(), px.data());
+  ProjectionEntry e{0, kNeck, Eigen::Vector2d(px.x() + 1920 + 2, px.y()), 1.0, false};
+  std::unique_ptr<ceres::CostFunction> cost(SkeletonProjectionCost::Create(m, {e}, ResidualShaping{}));
+  const double* params[] = {zero.data()};
+  double r[2];
+  ASSERT_TRUE(cost->Evaluate(params, r, nullptr));
+  EXPECT_NEAR(r[0], 2, 1e-9);
+}
+
+TEST(IncrementDampingCost, Gradient) {
+  CheckGradient(IncrementDampingCost::Create(0.1, 0.3), 0.2);
+}
+
+}  // namespace
+}  // namespace panopose

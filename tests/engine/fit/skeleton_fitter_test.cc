@@ -1,0 +1,207 @@
+#include "engine/fit/skeleton_fitter.h"
+
+#include <gtest/gtest.h>
+
+#include "engine/camera/pinhole_camera.h"
+#include "engine/core/error.h"
+#include "engine/eval/pose_metrics.h"
+#include "engine/fit/synthetic_walker.h"
+
+namespace panopose {
+namespace {
+
+Rig StereoRig(int extra = 0) {
+  Stereo360RigOptions ro;
+  ro.evaluation_position = Eigen::Vector3d(0, 6.5, 1.4);
+  ro.evaluation_yaw_deg = -90;
+  Rig rig = MakeStereo360Rig(ro);
+  for (int i = 0; i < extra; ++i) {
+    RigCamera c = rig.cameras[0];
+    c.name = "extra" + std::to_string(i);
+    c.role = CameraRole::kInput;
+    c.position = Eigen::Vector3d(i % 2 ? 3.5 : -3.5, 6.0, 1.3 + 0.1 * i);
+    rig.cameras.push_back(c);
+  }
+  return rig;
+}
+
+// Four pinhole cameras round the walking area, looking at its centre (0, 3, 1).
+Rig PinholeRig() {
+  Rig rig;
+  PinholeIntrinsics in;
+  in.fx = in.fy = 700, in.cx = 640, in.cy = 480;
+  const std::vector<Eigen::Vector3d> pos = {{-5, 3, 2}, {5, 3, 2.2}, {0, -2.5, 1.8}, {0, 8.5, 2.5}};
+  for (size_t i = 0; i < pos.size(); ++i) {
+    RigCamera c;
+    c.name = "pin" + std::to_string(i);
+    c.model = std::make_shared<PinholeCamera>(1280, 960, in);
+    const Eigen::Vector3d z = (Eigen::Vector3d(0, 3, 1) - pos[i]).normalized();
+    const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
+    const Eigen::Vector3d y = z.cross(x);
+    c.world_from_model.col(0) = x;
+    c.world_from_model.col(1) = y;
+    c.world_from_model.col(2) = z;
+    c.position = pos[i];
+    rig.cameras.push_back(c);
+  }
+  return rig;
+}
+
+SyntheticSceneSpec OneWalker(int frames, Noise2DSpec noise, uint64_t seed = 3) {
+  SyntheticSceneSpec s;
+  s.people.push_back(WalkerSpec{});
+  s.frames = frames;
+  s.noise = noise;
+  s.seed = seed;
+  return s;
+}
+
+double BoneError(const PersonFit& fit, const std::array<double, kNumBones>& gt) {
+  double worst = 0;
+  for (int b = 0; b < kNumBones; ++b) worst = std::max(worst, std::fabs(fit.bones.Length(b) / gt[b] - 1));
+  return worst;
+}
+
+void ExpectFinite(const PersonFit& fit) {
+  for (const FitFrame& f : fit.frames)
+    for (const auto& j : f.pose.joints) ASSERT_TRUE(j.allFinite());
+}
+
+TEST(FitPerson, ExactRecoveryNoiseFreeStereo360) {
+  const Rig rig = StereoRig();
+  const SyntheticScene scene = MakeSyntheticScene(rig, OneWalker(60, Noise2DSpec::Clean()));
+  const PersonFit fit = FitPerson(rig, scene.observed[0], FitOptions{});
+  EXPECT_LT(BoneError(fit, scene.gt_bones[0]), 1e-4);
+  EXPECT_EQ(fit.summary.fitted, 60);
+  const PoseErrors e = ComputePoseErrors(FittedPoses(fit), scene.gt[0]);
+  EXPECT_LT(e.mpjpe_mm, 1.0);
+  ExpectFinite(fit);
+}
+
+TEST(FitPerson, ExactRecoveryNoiseFreeThreeAndFourPinholeCameras) {
+  for (int extra : {1}) {
+    const Rig rig = StereoRig(extra);
+    const SyntheticScene scene = MakeSyntheticScene(rig, OneWalker(30, Noise2DSpec::Clean()));
+    const PersonFit fit = FitPerson(rig, scene.observed[0], FitOptions{});
+    EXPECT_LT(ComputePoseErrors(FittedPoses(fit), scene.gt[0]).mpjpe_mm, 1.0);
+  }
+  const Rig pin = PinholeRig();
+  const SyntheticScene scene = MakeSyntheticScene(pin, OneWalker(30, Noise2DSpec::Clean()));
+  const PersonFit fit = FitPerson(pin, scene.observed[0], FitOptions{});
+  EXPECT_LT(BoneError(fit, scene.gt_bones[0]), 1e-4);
+  EXPECT_LT(ComputePoseErrors(FittedPoses(fit), scene.gt[0]).mpjpe_mm, 1.0);
+}
+
+TEST(FitPerson, HalvesNaiveErrorUnderOpenPoseLikeNoise) {
+  const Rig rig = StereoRig();
+  const SyntheticScene scene = MakeSyntheticScene(rig, OneWalker(150, Noise2DSpec::OpenPoseLike()));
+  const PersonFit fit = FitPerson(rig, scene.observed[0], FitOptions{});
+  const PoseErrors fitted = ComputePoseErrors(FittedPoses(fit), scene.gt[0]);
+  const PoseErrors naive = ComputePoseErrors(fit.naive, scene.gt[0]);
+  EXPECT_LT(fitted.mpjpe_mm, 0.5 * naive.mpjpe_mm) << fitted.mpjpe_mm << " vs " << naive.mpjpe_mm;
+  EXPECT_LT(fitted.mpjpe_mm, 80);
+  EXPECT_LT(BoneError(fit, scene.gt_bones[0]), 0.03);
+  ExpectFinite(fit);
+}
+
+TEST(FitPerson, MissingForTenFramesCoastsAndRecovers) {
+  const Rig rig = StereoRig();
+  SyntheticSceneSpec spec = OneWalker(60, Noise2DSpec::Clean());
+  spec.hide_person = 0, spec.hide_from = 20, spec.hide_to = 30;
+  const SyntheticScene scene = MakeSyntheticScene(rig, spec);
+  const PersonFit fit = FitPerson(rig, scene.observed[0], FitOptions{});
+  ExpectFinite(fit);
+  for (int f = 20; f < 30; ++f) {
+    EXPECT_EQ(fit.frames[f].status, FitStatus::kCoasting) << f;
+    for (bool v : fit.frames[f].pose.valid) EXPECT_TRUE(v);
+  }
+  EXPECT_EQ(fit.summary.coasting, 10);
+  // Coasting keeps the person near the true path (1.2 m/s for at most 1/3 s).
+  for (int f = 20; f < 30; ++f)
+    EXPECT_LT((fit.frames[f].pose.joints[kNeck] - scene.gt[0][f].joints[kNeck]).norm(), 0.45);
+  // Back on track right after.
+  const PoseErrors after = ComputePoseErrors(
+      std::vector<Pose3D>(FittedPoses(fit).begin() + 32, FittedPoses(fit).end()),
+      std::vector<Pose3D>(scene.gt[0].begin() + 32, scene.gt[0].end()));
+  EXPECT_LT(after.mpjpe_mm, 2.0);
+}
+
+TEST(FitPerson, MissingAtTheStartIsFlaggedInvalid) {
+  const Rig rig = StereoRig();
+  SyntheticSceneSpec spec = OneWalker(20, Noise2DSpec::Clean());
+  spec.hide_person = 0, spec.hide_from = 0, spec.hide_to = 5;
+  const SyntheticScene scene = MakeSyntheticScene(rig, spec);
+  const PersonFit fit = FitPerson(rig, scene.observed[0], FitOptions{});
+  for (int f = 0; f < 5; ++f) {
+    EXPECT_EQ(fit.frames[f].status, FitStatus::kMissing);
+    for (bool v : fit.frames[f].pose.valid) EXPECT_FALSE(v);
+  }
+  EXPECT_EQ(fit.frames[5].status, FitStatus::kFitted);
+  ExpectFinite(fit);
+}
+
+TEST(FitPerson, JointSeenByOneCameraStaysClose) {
+  const Rig rig = StereoRig();
+  SyntheticScene scene = MakeSyntheticScene(rig, OneWalker(60, Noise2DSpec::Clean()));
+  // Camera 1 never sees the right wrist; from frame 30 on camera 1 sees nothing.
+  for (int f = 0; f < 60; ++f) {
+    auto& v = scene.observed[0].frames[f];
+    if (v[1]) v[1]->joints[kRWrist] = Keypoint2D{};
+    if (f >= 30) v[1].reset();
+  }
+  const PersonFit fit = FitPerson(rig, scene.observed[0], FitOptions{});
+  ExpectFinite(fit);
+  for (int f = 30; f < 60; ++f) EXPECT_EQ(fit.frames[f].status, FitStatus::kSingleView);
+  double wrist = 0;
+  for (int f = 0; f < 30; ++f)
+    wrist = std::max(wrist, (fit.frames[f].pose.joints[kRWrist] - scene.gt[0][f].joints[kRWrist]).norm());
+  EXPECT_LT(wrist, 0.01);  // one ray + the fixed forearm length pin it down
+  const std::vector<Pose3D> fitted = FittedPoses(fit);
+  const PoseErrors single = ComputePoseErrors(std::vector<Pose3D>(fitted.begin() + 30, fitted.end()),
+                                              std::vector<Pose3D>(scene.gt[0].begin() + 30, scene.gt[0].end()));
+  EXPECT_LT(single.mpjpe_mm, 150);  // depth drifts but stays bounded
+  EXPECT_LT(fit.frames[59].residual_px[kNeck], 1.0);
+}
+
+TEST(FitPerson, PersonCrossingTheBaseline) {
+  // Walks from in front of the pair to behind it, straight through the midpoint of
+  // the baseline, where the two cameras' rays are collinear.
+  const Rig rig = StereoRig();
+  SyntheticSceneSpec spec = OneWalker(120, Noise2DSpec::Clean());
+  spec.people[0].radius_m = 0;
+  spec.people[0].from = Eigen::Vector2d(0.0, 2.5);
+  spec.people[0].to = Eigen::Vector2d(0.0, -2.5);
+  const SyntheticScene scene = MakeSyntheticScene(rig, spec);
+  const PersonFit fit = FitPerson(rig, scene.observed[0], FitOptions{});
+  ExpectFinite(fit);
+  EXPECT_LT(BoneError(fit, scene.gt_bones[0]), 0.03);
+  const PoseErrors e = ComputePoseErrors(FittedPoses(fit), scene.gt[0]);
+  EXPECT_LT(e.mpjpe_mm, 30);
+}
+
+TEST(FitPeople, DeterministicAcrossThreadCounts) {
+  const Rig rig = StereoRig();
+  SyntheticSceneSpec spec = OneWalker(40, Noise2DSpec::OpenPoseLike());
+  spec.people.push_back(WalkerSpec{});
+  spec.people[1].centre = Eigen::Vector2d(1, -3);
+  spec.people[1].height_m = 1.6;
+  spec.people.push_back(WalkerSpec{});
+  spec.people[2].radius_m = 0;
+  const SyntheticScene scene = MakeSyntheticScene(rig, spec);
+  const auto a = FitPeople(rig, scene.observed, FitOptions{}, 1);
+  const auto b = FitPeople(rig, scene.observed, FitOptions{}, 3);
+  ASSERT_EQ(a.size(), 3u);
+  for (size_t p = 0; p < a.size(); ++p)
+    for (size_t f = 0; f < a[p].frames.size(); ++f)
+      for (int j = 0; j < kNumJoints; ++j)
+        ASSERT_EQ(a[p].frames[f].pose.joints[j], b[p].frames[f].pose.joints[j]);
+}
+
+TEST(FitPerson, RejectsRigWithOneInputCamera) {
+  Rig rig = StereoRig();
+  rig.cameras[1].role = CameraRole::kEvaluation;
+  EXPECT_THROW(FitPerson(rig, PersonObservations{}, FitOptions{}), Error);
+}
+
+}  // namespace
+}  // namespace panopose
