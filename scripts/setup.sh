@@ -17,6 +17,7 @@ pkgs=(
   build-essential cmake pkg-config ninja-build
   libopencv-dev libeigen3-dev libceres-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  python3-numpy python3-onnx
 )
 if [ "$headless" -eq 0 ]; then
   pkgs+=(

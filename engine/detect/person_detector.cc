@@ -1,0 +1,215 @@
+#include "engine/detect/person_detector.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "engine/core/angles.h"
+
+namespace panopose {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Ms(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+// The person's size in source pixels: the larger side of the present joints' box.
+double PoseSize(const Pose2D& p, double wrap_width) {
+  double x0 = 1e18, x1 = -1e18, y0 = 1e18, y1 = -1e18;
+  Eigen::Vector2d ref;
+  bool first = true;
+  for (const auto& k : p.joints) {
+    if (!k.present()) continue;
+    double x = k.px.x();
+    if (first) ref = k.px, first = false;
+    if (wrap_width > 0) x = ref.x() + WrapSymmetric(x - ref.x(), wrap_width);
+    x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, k.px.y()), y1 = std::max(y1, k.px.y());
+  }
+  return first ? 0.0 : std::max(x1 - x0, y1 - y0);
+}
+
+}  // namespace
+
+GnomonicCrop CropForAngularBox(const EquirectCamera& camera, const AngularBox& box, double scale,
+                               double max_half_fov, int size) {
+  const double elev = 0.5 * (box.elevation_top + box.elevation_bottom);
+  const Eigen::Vector3d f = AzimuthElevationToBearing(box.azimuth, elev);
+  const Eigen::Vector3d r(-std::sin(box.azimuth), -std::cos(box.azimuth), 0.0);
+  const Eigen::Vector3d u = r.cross(f);
+  double ext = 1e-3;
+  const int n = 6;
+  for (int i = 0; i <= n; ++i) {
+    const double t = static_cast<double>(i) / n;
+    const double az = box.azimuth - box.half_width + 2 * box.half_width * t;
+    const double el = box.elevation_bottom + (box.elevation_top - box.elevation_bottom) * t;
+    for (const auto& [a, e] : {std::pair{az, box.elevation_top}, std::pair{az, box.elevation_bottom},
+                               std::pair{box.azimuth - box.half_width, el}, std::pair{box.azimuth + box.half_width, el}}) {
+      const Eigen::Vector3d b = AzimuthElevationToBearing(a, e);
+      const double z = b.dot(f);
+      if (z <= 1e-6) {
+        ext = 1e6;
+        continue;
+      }
+      ext = std::max({ext, std::abs(b.dot(r) / z), std::abs(b.dot(u) / z)});
+    }
+  }
+  const double half_fov = std::min(std::atan(scale * ext), max_half_fov);
+  return GnomonicCrop(camera, box.azimuth, elev, half_fov, size);
+}
+
+PersonDetector::PersonDetector(const std::filesystem::path& landmark_model, const PersonDetectorOptions& options)
+    : landmarker_(landmark_model), options_(options) {}
+
+std::optional<DetectedPerson> PersonDetector::Finish(const BlazePoseResult& r, const CropView& crop,
+                                                     DetectTimings* timings) {
+  if (r.pose_score < options_.min_pose_score) return std::nullopt;
+  const auto t0 = Clock::now();
+  DetectedPerson d;
+  d.score = r.pose_score;
+  Pose2D in_crop = BlazePoseToCoco18(r, options_.joints);
+  d.pose.score = r.pose_score;
+  for (int j = 0; j < kNumJoints; ++j) {
+    const Keypoint2D& k = in_crop.joints[j];
+    if (!k.present()) continue;
+    const auto s = crop.ToSource(k.px);
+    if (!s) continue;
+    d.pose.joints[j].px = *s;
+    d.pose.joints[j].confidence = k.confidence;
+  }
+  d.mask = crop.MaskToSource(r.segmentation, options_.mask_threshold);
+  if (timings) timings->map_back_ms += Ms(t0, Clock::now());
+  return d;
+}
+
+std::optional<DetectedPerson> PersonDetector::DetectInCrop(const cv::Mat& image, const CropView& crop,
+                                                           DetectTimings* timings) {
+  const auto t0 = Clock::now();
+  const cv::Mat c = crop.Render(image);
+  const auto t1 = Clock::now();
+  const BlazePoseResult r = landmarker_.Run(c);
+  const auto t2 = Clock::now();
+  if (timings) timings->crop_ms += Ms(t0, t1), timings->landmark_ms += Ms(t1, t2), ++timings->crops;
+  return Finish(r, crop, timings);
+}
+
+std::vector<DetectedPerson> PersonDetector::DetectEquirect(const cv::Mat& image,
+                                                           const std::vector<AngularBox>& proposals,
+                                                           DetectTimings* timings) {
+  const EquirectCamera cam(image.cols, image.rows);
+  const double max_fov = options_.max_half_fov_deg * kDeg;
+  std::vector<DetectedPerson> people;
+  for (const AngularBox& box : proposals) {
+    GnomonicCrop crop = CropForAngularBox(cam, box, options_.crop_scale, max_fov, kBlazePoseInput);
+    auto t0 = Clock::now();
+    cv::Mat c = crop.Render(image);
+    auto t1 = Clock::now();
+    BlazePoseResult r = landmarker_.Run(c);
+    auto t2 = Clock::now();
+    if (timings) timings->crop_ms += Ms(t0, t1), timings->landmark_ms += Ms(t1, t2), ++timings->crops;
+    for (int pass = 0; pass < options_.refine_passes && r.pose_score >= options_.min_pose_score; ++pass) {
+      // MediaPipe's tracking crop: centred on the body centre, side 2 x scale distance.
+      const Eigen::Vector3d centre = crop.CropToBearing(r.body_centre);
+      const double half_px = options_.crop_scale * (r.body_scale_point - r.body_centre).norm();
+      // Angular half-size: measured at the new centre from the crop's focal length.
+      const double half_fov = std::min(std::atan(half_px / crop.focal_px()), max_fov);
+      const double az = std::atan2(-centre.y(), centre.x());
+      const double el = std::atan2(centre.z(), std::hypot(centre.x(), centre.y()));
+      GnomonicCrop refined(cam, az, el, std::max(half_fov, 2 * kDeg), kBlazePoseInput);
+      t0 = Clock::now();
+      c = refined.Render(image);
+      t1 = Clock::now();
+      BlazePoseResult r2 = landmarker_.Run(c);
+      t2 = Clock::now();
+      if (timings) timings->crop_ms += Ms(t0, t1), timings->landmark_ms += Ms(t1, t2), ++timings->crops;
+      if (r2.pose_score < options_.min_pose_score) break;
+      r = std::move(r2);
+      crop = std::move(refined);
+    }
+    auto d = Finish(r, crop, timings);
+    if (!d) continue;
+    d->source = box.source;
+    people.push_back(std::move(*d));
+  }
+  return RemoveDuplicates(std::move(people), image.cols);
+}
+
+std::vector<DetectedPerson> PersonDetector::DetectPerspective(const cv::Mat& image,
+                                                              const std::vector<PixelBox>& proposals,
+                                                              DetectTimings* timings) {
+  std::vector<DetectedPerson> people;
+  for (const PixelBox& box : proposals) {
+    AffineCrop crop(box.Centre(), options_.crop_scale * std::max(box.w, box.h), kBlazePoseInput, image.cols,
+                    image.rows);
+    auto t0 = Clock::now();
+    cv::Mat c = crop.Render(image);
+    auto t1 = Clock::now();
+    BlazePoseResult r = landmarker_.Run(c);
+    auto t2 = Clock::now();
+    if (timings) timings->crop_ms += Ms(t0, t1), timings->landmark_ms += Ms(t1, t2), ++timings->crops;
+    for (int pass = 0; pass < options_.refine_passes && r.pose_score >= options_.min_pose_score; ++pass) {
+      const Eigen::Vector2d centre = *crop.ToSource(r.body_centre);
+      const double scale = kBlazePoseInput / (options_.crop_scale * std::max(box.w, box.h));
+      const double side = 2 * options_.crop_scale * (r.body_scale_point - r.body_centre).norm() / scale;
+      AffineCrop refined(centre, std::max(side, 8.0), kBlazePoseInput, image.cols, image.rows);
+      t0 = Clock::now();
+      c = refined.Render(image);
+      t1 = Clock::now();
+      BlazePoseResult r2 = landmarker_.Run(c);
+      t2 = Clock::now();
+      if (timings) timings->crop_ms += Ms(t0, t1), timings->landmark_ms += Ms(t1, t2), ++timings->crops;
+      if (r2.pose_score < options_.min_pose_score) break;
+      r = std::move(r2);
+      crop = refined;
+    }
+    auto d = Finish(r, crop, timings);
+    if (!d) continue;
+    d->source = "box";
+    people.push_back(std::move(*d));
+  }
+  return RemoveDuplicates(std::move(people), 0.0);
+}
+
+std::vector<DetectedPerson> PersonDetector::RemoveDuplicates(std::vector<DetectedPerson> people,
+                                                             double wrap_width) const {
+  std::stable_sort(people.begin(), people.end(),
+                   [](const DetectedPerson& a, const DetectedPerson& b) { return a.score > b.score; });
+  std::vector<DetectedPerson> kept;
+  for (auto& p : people) {
+    bool dup = false;
+    for (const auto& k : kept) {
+      double sum = 0;
+      int n = 0;
+      for (int j = 0; j < kNumJoints; ++j) {
+        if (!p.pose.joints[j].present() || !k.pose.joints[j].present()) continue;
+        Eigen::Vector2d d = p.pose.joints[j].px - k.pose.joints[j].px;
+        if (wrap_width > 0) d.x() = WrapSymmetric(d.x(), wrap_width);
+        sum += d.norm();
+        ++n;
+      }
+      const double size = std::max(PoseSize(k.pose, wrap_width), 1.0);
+      if (n >= 4 && sum / n < options_.duplicate_distance * size) dup = true;
+    }
+    if (!dup) kept.push_back(std::move(p));
+  }
+  return kept;
+}
+
+FrameDetections ToFrameDetections(const std::vector<DetectedPerson>& people) {
+  FrameDetections f;
+  for (const auto& p : people) {
+    if (!p.mask.empty()) {
+      Segment s;
+      s.mask = p.mask;
+      s.score = p.score;
+      s.pose = p.pose;
+      f.segments.push_back(std::move(s));
+    } else {
+      f.poses.push_back(p.pose);
+    }
+  }
+  return f;
+}
+
+}  // namespace panopose
