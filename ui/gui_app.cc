@@ -8,6 +8,7 @@
 #include <imgui_impl_opengl3.h>
 
 #include "engine/core/error.h"
+#include "engine/synth/demo.h"
 #include "ui/actions.h"
 #include "ui/app_commands.h"
 #include "ui/recent_files.h"
@@ -58,6 +59,17 @@ GuiApp::GuiApp(const GuiOptions& options) : options_(options) {
       queue_.Emplace<OpenProjectCommand>(options_.project);
       ApplyCommands(queue_, state_);
     }
+  } else if (!options_.deterministic) {
+    // No project given: open the built-in demo scene, generated into the cache
+    // directory on first run (in the background, with progress in the status bar).
+    tasks_.Submit("Preparing the demo scene", [](TaskContext& ctx) -> CommandPtr {
+      const std::filesystem::path demo = synth::EnsureDemoProject(
+          [&ctx](double fraction, const std::string& stage) {
+            ctx.SetProgress(static_cast<float>(fraction), stage);
+          });
+      if (ctx.Cancelled()) return nullptr;
+      return std::make_unique<OpenProjectCommand>(demo);
+    });
   }
   if (options_.frame > 0) {
     queue_.Emplace<SetFrameCommand>(options_.frame);
