@@ -22,7 +22,7 @@ pkgs=(
 if [ "$headless" -eq 0 ]; then
   pkgs+=(
     libimgui-dev libglfw3-dev libgl-dev libegl-dev libosmesa6-dev
-    libgl1-mesa-dri libegl-mesa0 xvfb xauth
+    libgl1-mesa-dri libegl-mesa0 xvfb xauth fonts-dejavu-core
   )
 fi
 
