@@ -124,7 +124,7 @@ Appearance ComputeSegmentAppearance(const cv::Mat3b& image, const WrappedMask& m
 }
 
 double ColGlo(const Appearance& i, const Appearance& j, const AppearanceSettings& s) {
-  if (i.empty() || j.empty()) return s.phi_glo * 2.0;  // midpoint of [0, 4]
+  if (i.empty() || j.empty()) return 0.0;  // no colour (no video): no evidence
   double sum = 0;
   const size_t n = std::min(i.eta.size(), j.eta.size());
   for (size_t k = 0; k < n; ++k)
@@ -150,6 +150,7 @@ double ColRegCost(const std::vector<float>& hue_i, const std::vector<float>& sat
 }
 
 double ColReg(const Appearance& i, const Appearance& j, const AppearanceSettings& s) {
+  if (i.empty() || j.empty()) return 0.0;
   return s.phi_reg *
          ColRegCost(i.band_hue, i.band_sat, i.band_valid, j.band_hue, j.band_sat, j.band_valid);
 }
@@ -167,6 +168,7 @@ double SimilarRowShare(const Appearance& i, const Appearance& j, const Appearanc
 }
 
 double ColLoc(const Appearance& i, const Appearance& j, const AppearanceSettings& s) {
+  if (i.empty() || j.empty()) return 0.0;
   return s.phi_loc * (1.0 - SimilarRowShare(i, j, s));
 }
 

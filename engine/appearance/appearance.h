@@ -64,7 +64,8 @@ struct ColourCost {
   double glo = 0, reg = 0, loc = 0;
   double total() const { return glo + reg + loc; }
 };
-// col = col_glo + col_reg + col_loc (eq. 3's first term).
+// col = col_glo + col_reg + col_loc (eq. 3's first term). Each of the three is 0
+// when either segment has no colour model (no video frame): no evidence either way.
 ColourCost Col(const Appearance& i, const Appearance& j, const AppearanceSettings& s);
 
 }  // namespace panopose

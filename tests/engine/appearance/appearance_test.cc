@@ -106,7 +106,7 @@ TEST(Appearance, EmptySegmentHasNeutralCosts) {
   const Appearance e = ComputeAppearance(cv::Mat3b(), cv::Mat1b(), s);
   EXPECT_TRUE(e.empty());
   const Appearance a = Banded({0, 60, 120, 30}, 200, s);
-  EXPECT_TRUE(std::isfinite(Col(a, e, s).total()));
+  EXPECT_EQ(Col(a, e, s).total(), 0.0);  // no colour: no evidence
 }
 
 }  // namespace

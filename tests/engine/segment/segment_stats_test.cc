@@ -107,8 +107,8 @@ TEST(SkeletonSegment, WrapsAtTheSeam) {
   const auto m = SegmentFromPose(pose, 960, 480);
   ASSERT_TRUE(m.has_value());
   EXPECT_TRUE(m->wraps());
-  EXPECT_TRUE(m->Contains(2, 200));
-  EXPECT_TRUE(m->Contains(957, 200));
+  EXPECT_TRUE(m->Contains(2, 150));
+  EXPECT_TRUE(m->Contains(957, 150));
   const SegmentStats s = ComputeSegmentStats(*m);
   EXPECT_LT(CircularDist(s.x, 0.0, 960), 3.0);
 }

@@ -1,0 +1,198 @@
+// `panopose track`, `panopose eval` (tracking) and `panopose bench track`.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <set>
+#include <sstream>
+
+#include "app/cli.h"
+#include "engine/core/atomic_file.h"
+#include "engine/core/error.h"
+#include "engine/eval/track_metrics.h"
+#include "engine/session/project.h"
+#include "engine/track/synthetic_bed.h"
+#include "engine/track/track_project.h"
+#include "engine/track/track_variants.h"
+
+namespace panopose::cli {
+namespace fs = std::filesystem;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Ms(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+std::vector<int> ParseIntList(const std::string& s) {
+  std::vector<int> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) out.push_back(std::stoi(item));
+  return out;
+}
+
+TrackEvalInput BedEval(const BedSequence& seq, const TrackResult& result, int jump_min_frames) {
+  TrackEvalInput in;
+  in.jump_min_frames = jump_min_frames;
+  in.cameras = {seq.detections[0].camera, seq.detections[1].camera};
+  in.frames.resize(2);
+  for (int c = 0; c < 2; ++c)
+    for (size_t n = 0; n < result.frames.size(); ++n)
+      in.frames[c].push_back({seq.truth[c][n].segment_person, result.frames[n].segment_person[c],
+                              seq.truth[c][n].visible});
+  return in;
+}
+
+int BenchTrack(const std::string& people_list, int frames, int width, bool presets,
+               const std::string& variants_list, uint64_t seed) {
+  const auto people = ParseIntList(people_list);
+  if (presets) {
+    std::vector<std::string> variants;
+    if (variants_list == "all") variants = TrackerVariantNames();
+    else {
+      std::stringstream ss(variants_list);
+      std::string v;
+      while (std::getline(ss, v, ',')) variants.push_back(v);
+    }
+    std::printf("| preset | variant | accuracy %% | jumps | MOTA %% | IDF1 %% | IDSW |\n|---|---|---|---|---|---|---|\n");
+    for (const std::string& name : BedPresetNames()) {
+      BedScene scene = MakeBedPreset(name, seed);
+      scene.frames = frames;
+      scene.rig.width = width;
+      scene.rig.height = width / 2;
+      const BedSequence seq = RenderBed(scene);
+      const auto inputs = seq.rig.InputCameras();
+      for (const std::string& v : variants) {
+        TrackerOptions o;
+        o.fps = scene.fps;
+        ApplyTrackerVariant(v, &o);
+        Tracker t(seq.rig.cameras[inputs[0]], seq.rig.cameras[inputs[1]], &seq.features, o);
+        const TrackEvalReport r = EvaluateTracking(BedEval(seq, t.Run({}), o.track.jump_min_frames));
+        std::printf("| %s | %s | %.1f | %d | %.1f | %.1f | %d |\n", name.c_str(), v.c_str(),
+                    100 * r.combined.accuracy, r.combined.jumps, 100 * r.combined.mota, 100 * r.combined.idf1,
+                    r.combined.id_switches);
+        std::fflush(stdout);
+      }
+    }
+    return 0;
+  }
+  std::printf("| people | frames | segments/frame | tracking ms/frame | features ms/frame | accuracy %% | IDF1 %% |\n"
+              "|---|---|---|---|---|---|---|\n");
+  for (int n : people) {
+    BedScene scene = MakeBedPreset("crowd-" + std::to_string(n), seed);
+    scene.frames = frames;
+    scene.rig.width = width;
+    scene.rig.height = width / 2;
+    BedRenderOptions ro;
+    ro.compute_features = false;
+    ro.keep_images = false;
+    // Features: timed on their own (segmentation itself is excluded).
+    BedSequence seq = RenderBed(scene, ro);
+    double feat_ms = 0;
+    int segments = 0;
+    {
+      BedScene short_scene = scene;
+      short_scene.frames = std::min(frames, 30);
+      BedRenderOptions keep;
+      keep.compute_features = false;
+      keep.keep_images = true;
+      const BedSequence imgs = RenderBed(short_scene, keep);
+      const auto t0 = Clock::now();
+      for (int c = 0; c < 2; ++c)
+        for (int f = 0; f < short_scene.frames; ++f)
+          ComputeFrameFeatures(imgs.images[c][f], imgs.detections[c].frames[f], AppearanceSettings{});
+      feat_ms = Ms(t0, Clock::now()) / short_scene.frames;
+    }
+    ro.compute_features = true;
+    seq = RenderBed(scene, ro);
+    for (int c = 0; c < 2; ++c)
+      for (const auto& f : seq.features.cam[c]) segments += static_cast<int>(f.size());
+    const auto inputs = seq.rig.InputCameras();
+    TrackerOptions o;
+    Tracker t(seq.rig.cameras[inputs[0]], seq.rig.cameras[inputs[1]], &seq.features, o);
+    t.Run({});  // warm-up
+    const int reps = 3;
+    const auto t0 = Clock::now();
+    for (int r = 0; r < reps; ++r) t.Run({});
+    const double track_ms = Ms(t0, Clock::now()) / (reps * frames);
+    const TrackEvalReport rep = EvaluateTracking(BedEval(seq, t.result(), o.track.jump_min_frames));
+    std::printf("| %d | %d | %.1f | %.3f | %.2f | %.1f | %.1f |\n", n, frames, segments / (2.0 * frames), track_ms,
+                feat_ms, 100 * rep.combined.accuracy, 100 * rep.combined.idf1);
+    std::fflush(stdout);
+  }
+  return 0;
+}
+
+}  // namespace
+
+void RegisterTrack(CLI::App& app, Registry& reg) {
+  struct Args {
+    std::string project, out, mot_dir, variant = "ours";
+    bool quiet = false;
+  };
+  auto a = std::make_shared<Args>();
+  CLI::App* sub = app.add_subcommand("track", "Track people across both cameras; writes tracks JSON and MOT CSVs");
+  sub->add_option("project", a->project, "Project file")->required();
+  sub->add_option("--out", a->out, "Tracks file (default: the project's results.tracks, else results/tracks.json)");
+  sub->add_option("--mot-dir", a->mot_dir, "Directory for per-camera MOTChallenge CSVs (default: beside --out)");
+  sub->add_option("--variant", a->variant, "Tracker variant: ours, baseline-nearest-centroid, no-<term>, literal-<term>");
+  sub->add_flag("--quiet", a->quiet, "Print nothing but errors");
+  reg.Add(sub, [a]() {
+    const Project p = LoadProject(a->project);
+    const auto t0 = Clock::now();
+    const ProjectSegments segs = LoadProjectSegments(p);
+    std::vector<std::string> warnings = segs.warnings;
+    const SequenceFeatures features = ComputeProjectFeatures(p, segs, &warnings);
+    const auto t1 = Clock::now();
+    TrackerOptions o = TrackerOptionsFromProject(p);
+    ApplyTrackerVariant(a->variant, &o);
+    const Rig& rig = p.rig;
+    Tracker tracker(rig.cameras[rig.Find(segs.cameras[0])], rig.cameras[rig.Find(segs.cameras[1])], &features, o);
+    const TrackResult& result = tracker.Run(p.edits);
+    const auto t2 = Clock::now();
+    fs::path out = a->out.empty() ? (p.results.tracks.empty() ? fs::path("results/tracks.json") : p.results.tracks)
+                                  : fs::path(a->out);
+    if (a->out.empty()) out = p.Resolve(out);
+    if (out.has_parent_path()) fs::create_directories(out.parent_path());
+    WriteTracks(out, segs.cameras, result);
+    const fs::path mot = a->mot_dir.empty() ? out.parent_path() : fs::path(a->mot_dir);
+    if (!mot.empty()) fs::create_directories(mot);
+    for (int c = 0; c < 2; ++c)
+      WriteFileAtomic(mot / (segs.cameras[c] + ".mot.txt"), TracksToMotCsv(segs.detections[c], result, c));
+    if (!a->quiet) {
+      for (const auto& w : warnings) std::cerr << "panopose: warning: " << w << "\n";
+      std::set<int> ids;
+      for (const auto& f : result.frames)
+        for (const auto& q : f.people) ids.insert(q.id);
+      std::printf("tracked %zu people over %d frames (%s); features %.1f ms/frame, tracking %.3f ms/frame\n",
+                  ids.size(), segs.frame_count(), a->variant.c_str(), Ms(t0, t1) / std::max(1, segs.frame_count()),
+                  Ms(t1, t2) / std::max(1, segs.frame_count()));
+      std::printf("wrote %s and %s/<camera>.mot.txt\n", out.string().c_str(), mot.string().c_str());
+    }
+    return 0;
+  });
+
+  struct BenchArgs {
+    std::string people = "2,4,6,8,16", variants = "ours,baseline-nearest-centroid";
+    int frames = 300, width = 1920;
+    bool presets = false;
+    uint64_t seed = 1;
+  };
+  auto b = std::make_shared<BenchArgs>();
+  CLI::App* bench = BenchCommand(app)->add_subcommand(
+      "track", "Tracking ms/frame for crowds of 2..16 people on the built-in synthetic bed (segmentation excluded); "
+               "--presets prints accuracy tables of tracker variants instead");
+  bench->add_option("--people", b->people, "Comma-separated crowd sizes");
+  bench->add_option("--frames", b->frames, "Frames per scene")->check(CLI::PositiveNumber);
+  bench->add_option("--width", b->width, "Equirect width (height = width / 2)")->check(CLI::Range(64, 8192));
+  bench->add_flag("--presets", b->presets, "Accuracy of --variants on every bed preset");
+  bench->add_option("--variants", b->variants, "Comma-separated tracker variants, or 'all'");
+  bench->add_option("--seed", b->seed, "Scene seed");
+  reg.Add(bench, [b]() { return BenchTrack(b->people, b->frames, b->width, b->presets, b->variants, b->seed); });
+}
+
+}  // namespace panopose::cli

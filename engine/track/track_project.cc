@@ -1,0 +1,144 @@
+#include "engine/track/track_project.h"
+
+#include <cstdio>
+#include <sstream>
+
+#include "engine/core/atomic_file.h"
+#include "engine/core/error.h"
+#include "engine/video/video_reader.h"
+
+namespace panopose {
+
+TrackerOptions TrackerOptionsFromProject(const Project& project) {
+  TrackerOptions o;
+  o.appearance = project.settings.appearance;
+  o.match = project.settings.match;
+  o.track = project.settings.track;
+  o.fps = project.fps > 0 ? project.fps : 30.0;
+  return o;
+}
+
+SequenceFeatures ComputeProjectFeatures(const Project& project, const ProjectSegments& segments,
+                                        std::vector<std::string>* warnings) {
+  SequenceFeatures f;
+  const int n_frames = segments.frame_count();
+  for (int c = 0; c < 2; ++c) {
+    const int ci = project.rig.Find(segments.cameras[c]);
+    f.image_width = project.rig.cameras[ci].model->width();
+    const VideoSource* vs = project.VideoFor(segments.cameras[c]);
+    std::unique_ptr<VideoReader> reader;
+    if (vs) {
+      reader = std::make_unique<VideoReader>(project.Resolve(vs->path));
+    } else {
+      warnings->push_back("camera '" + segments.cameras[c] + "' has no video: tracking uses geometry only");
+    }
+    int undecodable = 0;
+    f.cam[c].resize(n_frames);
+    cv::Mat frame;
+    for (int n = 0; n < n_frames; ++n) {
+      cv::Mat3b image;
+      if (reader) {
+        const int src = n + vs->time_offset_frames;
+        if (src >= 0 && reader->Read(src, &frame) && frame.type() == CV_8UC3 &&
+            frame.cols == project.rig.cameras[ci].model->width() &&
+            frame.rows == project.rig.cameras[ci].model->height())
+          image = frame;
+        else
+          ++undecodable;
+      }
+      f.cam[c][n] = ComputeFrameFeatures(image, segments.detections[c].frames[n], project.settings.appearance);
+    }
+    if (undecodable > 0)
+      warnings->push_back("camera '" + segments.cameras[c] + "': " + std::to_string(undecodable) +
+                          " video frame(s) could not be read at the rig's image size; those frames use geometry only");
+  }
+  return f;
+}
+
+Json TracksToJson(const std::array<std::string, 2>& cameras, const TrackResult& result) {
+  Json j;
+  j["schema"] = "panopose.tracks";
+  j["version"] = 1;
+  j["cameras"] = {cameras[0], cameras[1]};
+  j["frame_count"] = result.frames.size();
+  Json frames = Json::array();
+  for (size_t n = 0; n < result.frames.size(); ++n) {
+    const TrackFrame& f = result.frames[n];
+    Json fj;
+    fj["frame"] = n;
+    fj["segments"] = {{cameras[0], f.segment_person[0]}, {cameras[1], f.segment_person[1]}};
+    Json people = Json::array();
+    for (const TrackedPerson& p : f.people) {
+      Json pj = {{"id", p.id}, {"segments", {p.segment[0], p.segment[1]}}};
+      pj["floor"] = p.floor_valid ? Json{p.floor.x(), p.floor.y()} : Json(nullptr);
+      people.push_back(pj);
+    }
+    fj["people"] = people;
+    frames.push_back(fj);
+  }
+  j["frames"] = frames;
+  return j;
+}
+
+TracksFile TracksFromJson(const JsonCursor& root) {
+  TracksFile t;
+  root.RequireObject();
+  if (root["schema"].AsString() != "panopose.tracks") root["schema"].Fail("not a panopose tracks file");
+  const JsonCursor cams = root["cameras"];
+  if (cams.Size() != 2) cams.Fail("expected two camera names");
+  t.cameras = {cams.At(0).AsString(), cams.At(1).AsString()};
+  const JsonCursor frames = root["frames"];
+  for (size_t n = 0; n < frames.Size(); ++n) {
+    const JsonCursor fj = frames.At(n);
+    if (fj["frame"].AsInt() != static_cast<int>(n)) fj["frame"].Fail("frames must be listed in order from 0");
+    TrackFrame f;
+    for (int c = 0; c < 2; ++c) {
+      const JsonCursor s = fj["segments"][t.cameras[c]];
+      for (size_t k = 0; k < s.Size(); ++k) f.segment_person[c].push_back(s.At(k).AsInt());
+    }
+    const JsonCursor people = fj["people"];
+    for (size_t k = 0; k < people.Size(); ++k) {
+      const JsonCursor pj = people.At(k);
+      TrackedPerson p;
+      p.id = pj["id"].AsInt();
+      p.segment = {pj["segments"].At(0).AsInt(), pj["segments"].At(1).AsInt()};
+      if (pj.Has("floor") && !pj["floor"].raw().is_null()) {
+        const auto xy = pj["floor"].AsFixed<2>();
+        p.floor = {xy[0], xy[1]};
+        p.floor_valid = true;
+      }
+      f.people.push_back(p);
+    }
+    t.result.frames.push_back(std::move(f));
+  }
+  return t;
+}
+
+void WriteTracks(const std::filesystem::path& file, const std::array<std::string, 2>& cameras,
+                 const TrackResult& result) {
+  WriteFileAtomic(file, TracksToJson(cameras, result).dump(1) + "\n");
+}
+
+TracksFile ReadTracks(const std::filesystem::path& file) {
+  const Json doc = ReadJsonFile(file);
+  return TracksFromJson(JsonCursor(doc, file.string()));
+}
+
+std::string TracksToMotCsv(const CameraDetections& det, const TrackResult& result, int camera) {
+  std::ostringstream os;
+  char line[160];
+  for (size_t n = 0; n < result.frames.size() && n < det.frames.size(); ++n) {
+    const auto& ids = result.frames[n].segment_person[camera];
+    for (size_t s = 0; s < ids.size() && s < det.frames[n].segments.size(); ++s) {
+      if (ids[s] < 0) continue;
+      const Segment& seg = det.frames[n].segments[s];
+      if (seg.mask.empty()) continue;
+      std::snprintf(line, sizeof line, "%zu,%d,%d,%d,%d,%d,%.3f,-1,-1,-1\n", n + 1, ids[s], seg.mask.x0,
+                    seg.mask.y0, seg.mask.crop.cols, seg.mask.crop.rows, seg.score);
+      os << line;
+    }
+  }
+  return os.str();
+}
+
+}  // namespace panopose

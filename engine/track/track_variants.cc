@@ -1,0 +1,42 @@
+#include "engine/track/track_variants.h"
+
+#include "engine/core/error.h"
+
+namespace panopose {
+
+std::vector<std::string> TrackerVariantNames() {
+  return {"ours",          "baseline-nearest-centroid", "no-col-glo",        "no-col-reg",
+          "no-col-loc",    "no-scale",                  "no-app-prev",       "no-app-first",
+          "no-height",     "no-azimuth",                "no-agreement",      "no-triangulation-check",
+          "no-world-prediction", "no-recovery",         "literal-col-loc",   "literal-scale",
+          "literal-height-prediction", "literal-azimuth-prediction", "literal-reject"};
+}
+
+void ApplyTrackerVariant(const std::string& v, TrackerOptions* o) {
+  if (v == "ours") return;
+  if (v == "baseline-nearest-centroid") o->nearest_centroid_baseline = true;
+  else if (v == "no-col-glo") o->appearance.phi_glo = 0;
+  else if (v == "no-col-reg") o->appearance.phi_reg = 0;
+  else if (v == "no-col-loc") o->appearance.phi_loc = 0;
+  else if (v == "no-scale") o->match.phi_scale = 0;
+  else if (v == "no-app-prev") o->track.phi_p = 0;
+  else if (v == "no-app-first") o->track.phi_o = 0;
+  else if (v == "no-height") o->track.phi_d = 0;
+  else if (v == "no-azimuth") o->track.phi_a = 0;
+  else if (v == "no-agreement") o->agreement = false;
+  else if (v == "no-triangulation-check") o->triangulation_check = false;
+  else if (v == "no-world-prediction") o->world_prediction = false;
+  else if (v == "no-recovery") o->track.position_gate = 0;
+  else if (v == "literal-col-loc") o->match_interp.literal_loc = true;
+  else if (v == "literal-scale") o->match_interp.literal_scale = true;
+  else if (v == "literal-height-prediction") o->track_interp.literal_height_prediction = true;
+  else if (v == "literal-azimuth-prediction") o->track_interp.literal_azimuth_prediction = true;
+  else if (v == "literal-reject") o->track_interp.literal_reject = true;
+  else {
+    std::string known;
+    for (const auto& n : TrackerVariantNames()) known += (known.empty() ? "" : ", ") + n;
+    throw Error("unknown tracker variant '" + v + "' (known: " + known + ")");
+  }
+}
+
+}  // namespace panopose

@@ -1,0 +1,538 @@
+#include "engine/track/tracker.h"
+
+#include <algorithm>
+#include <climits>
+#include <cmath>
+
+#include "engine/core/angles.h"
+#include "engine/core/error.h"
+
+namespace panopose {
+namespace {
+
+constexpr double kForced = -1e6;  // cost of a user-forced (hard) assignment
+
+struct Forced {
+  int cam, seg, person;
+  bool reset_first;
+};
+
+int FindTrack(const TrackerState& s, int id) {
+  for (size_t k = 0; k < s.tracks.size(); ++k)
+    if (s.tracks[k].id == id) return static_cast<int>(k);
+  return -1;
+}
+
+// Azimuth (radians) at which camera `cam` sees a floor point, at the camera's height.
+std::optional<double> AzimuthOfFloorPoint(const RigCamera& cam, const Eigen::Vector2d& p, int width) {
+  const auto px = cam.ProjectWorld(Eigen::Vector3d(p.x(), p.y(), cam.position.z()));
+  if (!px) return std::nullopt;
+  return ColumnToAzimuth(px->x(), width);
+}
+
+}  // namespace
+
+struct Tracker::FrameConstraints {
+  std::vector<Forced> forced;
+  std::vector<std::pair<int, int>> occluded;  // (person, camera)
+  std::vector<int> protected_people;          // inside an occluded range: never retired
+  std::vector<const Edit*> renames;           // swap / split / merge at this frame
+};
+
+int EarliestEditDifference(const std::vector<Edit>& a, const std::vector<Edit>& b) {
+  int earliest = INT_MAX;
+  auto scan = [&](const std::vector<Edit>& x, const std::vector<Edit>& y) {
+    for (const Edit& e : x)
+      if (std::find(y.begin(), y.end(), e) == y.end())
+        earliest = std::min(earliest, EarliestAffectedFrame({e}));
+  };
+  scan(a, b);
+  scan(b, a);
+  return earliest;
+}
+
+Tracker::Tracker(const RigCamera& camera_a, const RigCamera& camera_b,
+                 const SequenceFeatures* features, TrackerOptions options)
+    : cams_{camera_a, camera_b}, features_(features), options_(std::move(options)) {
+  if (!features_) throw Error("tracker: no segment features");
+  if (features_->cam[0].size() != features_->cam[1].size())
+    throw Error("tracker: camera '" + cams_[0].name + "' has " +
+                std::to_string(features_->cam[0].size()) + " frames but camera '" + cams_[1].name +
+                "' has " + std::to_string(features_->cam[1].size()));
+  if (options_.nearest_centroid_baseline) {
+    options_.appearance.phi_glo = options_.appearance.phi_reg = options_.appearance.phi_loc = 0;
+    options_.track.phi_p = options_.track.phi_o = 0;
+    options_.agreement = options_.triangulation_check = options_.world_prediction = false;
+  }
+}
+
+int Tracker::CameraIndex(const std::string& name) const {
+  for (int c = 0; c < 2; ++c)
+    if (cams_[c].name == name) return c;
+  return -1;
+}
+
+void Tracker::ValidateEdits(const std::vector<Edit>& edits) const {
+  const int n_frames = features_->frame_count();
+  for (size_t k = 0; k < edits.size(); ++k) {
+    const Edit& e = edits[k];
+    const std::string where = "edit " + std::to_string(k) + " (" + ToString(e.kind) + ")";
+    if (e.kind == EditKind::kJointFix) continue;
+    if (e.frame < 0 || e.frame >= n_frames)
+      throw Error(where + ": frame " + std::to_string(e.frame) + " is outside the sequence [0, " +
+                  std::to_string(n_frames) + ")");
+    if (e.person < 0) throw Error(where + ": person must be a non-negative id");
+    if (!e.camera.empty() && CameraIndex(e.camera) < 0)
+      throw Error(where + ": camera '" + e.camera + "' is not an input camera of the tracker");
+    if (e.kind == EditKind::kSeed || e.kind == EditKind::kReassign) {
+      const int c = CameraIndex(e.camera);
+      if (c < 0) throw Error(where + ": needs a camera");
+      const int n_seg = static_cast<int>(features_->cam[c][e.frame].size());
+      if (e.segment < 0 || e.segment >= n_seg)
+        throw Error(where + ": camera '" + e.camera + "' frame " + std::to_string(e.frame) + " has " +
+                    std::to_string(n_seg) + " segments; segment " + std::to_string(e.segment) +
+                    " does not exist");
+    }
+    if ((e.kind == EditKind::kSwap || e.kind == EditKind::kSplit || e.kind == EditKind::kMerge) &&
+        (e.other_person < 0 || e.other_person == e.person))
+      throw Error(where + ": needs a different other_person");
+  }
+}
+
+Tracker::FrameConstraints Tracker::ConstraintsAt(int n) const {
+  FrameConstraints fc;
+  for (const Edit& e : edits_) {
+    switch (e.kind) {
+      case EditKind::kSeed:
+      case EditKind::kReassign:
+        if (e.frame == n) fc.forced.push_back({CameraIndex(e.camera), e.segment, e.person, e.kind == EditKind::kSeed});
+        break;
+      case EditKind::kSwap:
+      case EditKind::kSplit:
+      case EditKind::kMerge:
+        if (e.frame == n) fc.renames.push_back(&e);
+        break;
+      case EditKind::kOccluded: {
+        const int end = e.frame_end < 0 ? e.frame : e.frame_end;
+        if (n >= e.frame && n <= end) {
+          for (int c = 0; c < 2; ++c)
+            if (e.camera.empty() || CameraIndex(e.camera) == c) fc.occluded.push_back({e.person, c});
+          fc.protected_people.push_back(e.person);
+        }
+        break;
+      }
+      case EditKind::kJointFix:
+        break;
+    }
+  }
+  return fc;
+}
+
+const TrackResult& Tracker::Run(const std::vector<Edit>& edits) {
+  ValidateEdits(edits);
+  edits_ = edits;
+  before_.assign(features_->frame_count(), TrackerState{});
+  result_.frames.assign(features_->frame_count(), TrackFrame{});
+  RunFrom(0);
+  return result_;
+}
+
+int Tracker::Update(const std::vector<Edit>& edits) {
+  ValidateEdits(edits);
+  const int n_frames = features_->frame_count();
+  if (static_cast<int>(before_.size()) != n_frames) {
+    Run(edits);
+    return 0;
+  }
+  const int diff = EarliestEditDifference(edits_, edits);
+  edits_ = edits;
+  if (diff >= n_frames) {
+    frames_processed_last_ = 0;
+    return n_frames;
+  }
+  const int start = std::max(0, diff);
+  RunFrom(start);
+  return start;
+}
+
+void Tracker::RunFrom(int frame) {
+  const int n_frames = features_->frame_count();
+  TrackerState state = frame < n_frames ? before_[frame] : TrackerState{};
+  for (int n = frame; n < n_frames; ++n) {
+    before_[n] = state;
+    ProcessFrame(n, &state, &result_.frames[n]);
+  }
+  frames_processed_last_ = n_frames - frame;
+}
+
+void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
+  const FrameConstraints fc = ConstraintsAt(n);
+  const TrackSettings& ts = options_.track;
+  const int width = features_->image_width > 0 ? features_->image_width : 1;
+  const std::vector<SegmentFeatures>* segs[2] = {&features_->cam[0][n], &features_->cam[1][n]};
+  auto& tracks = state->tracks;
+
+  // 1. Identity edits effective at this frame.
+  for (const Edit* e : fc.renames) {
+    const int p = FindTrack(*state, e->person), q = FindTrack(*state, e->other_person);
+    if (e->kind == EditKind::kSwap) {
+      if (p >= 0) tracks[p].id = e->other_person;
+      if (q >= 0) tracks[q].id = e->person;
+    } else if (e->kind == EditKind::kSplit) {
+      if (q >= 0) tracks[q].id = state->next_id++;
+      if (p >= 0) tracks[p].id = e->other_person;
+    } else if (e->kind == EditKind::kMerge && q >= 0) {
+      if (p >= 0) {
+        for (int c = 0; c < 2; ++c)
+          if (!tracks[p].cam[c].first.empty()) tracks[q].cam[c].first = tracks[p].cam[c].first;
+        tracks[q].id = e->person;
+        tracks.erase(tracks.begin() + p);
+      } else {
+        tracks[q].id = e->person;
+      }
+    }
+    state->next_id = std::max({state->next_id, e->person + 1, e->other_person + 1});
+  }
+  auto occluded = [&](int t, int c) {
+    for (const auto& [p, cc] : fc.occluded)
+      if (p == tracks[t].id && cc == c) return true;
+    return false;
+  };
+  // 3. Inter-frame costs (eq. 6) of camera c for the current tracks.
+  CostMatrix F[2];
+  std::vector<TemporalPrediction> preds[2];
+  auto build_costs = [&](int c) {
+    const int nt = static_cast<int>(tracks.size());
+    const int ns = static_cast<int>(segs[c]->size());
+    F[c] = CostMatrix(nt, ns);
+    preds[c].assign(nt, TemporalPrediction{});
+    for (int t = 0; t < nt; ++t) {
+      const TrackState& tr = tracks[t];
+      const CameraTrackState& cs = tr.cam[c];
+      const CameraTrackState& other = tr.cam[1 - c];
+      TemporalPrediction pred;
+      bool have_pred = true;
+      const int gap1 = n - cs.frame1;
+      const bool world = options_.world_prediction && tr.floor_frame >= 0;
+      Eigen::Vector2d floor_pred = tr.floor;
+      if (world) floor_pred += tr.velocity * std::min(n - tr.floor_frame, 30);
+      if (cs.frame1 >= 0 && (gap1 == 1 || !world)) {
+        const int gap12 = cs.frame2 >= 0 ? cs.frame1 - cs.frame2 : 0;
+        pred.theta = PredictAzimuth(cs.theta1, cs.theta2, gap1, gap12,
+                                    options_.track_interp.literal_azimuth_prediction);
+        pred.iota = PredictHeight(cs.iota1, cs.iota2, gap1, gap12,
+                                  options_.track_interp.literal_height_prediction);
+        if (options_.nearest_centroid_baseline) {
+          pred.theta = cs.theta1;
+          pred.iota = cs.iota1;
+        }
+      } else if (world) {
+        const auto th = AzimuthOfFloorPoint(cams_[c], floor_pred, width);
+        const double dist = (floor_pred - cams_[c].position.head<2>()).norm();
+        if (!th || dist < 1e-3) {
+          have_pred = false;
+        } else {
+          pred.theta = *th;
+          if (cs.frame1 >= 0 && cs.dist1 > 0) pred.iota = cs.iota1 * cs.dist1 / dist;
+          else if (other.frame1 >= 0 && other.dist1 > 0) pred.iota = other.iota1 * other.dist1 / dist;
+          else pred.iota = cs.frame1 >= 0 ? cs.iota1 : other.iota1;
+        }
+      } else {
+        have_pred = false;
+      }
+      const int missed = cs.frame1 >= 0 ? gap1 - 1 : n - tr.created;
+      pred.widen = 1.0 + ts.lost_gate_growth * std::max(0, missed);
+      preds[c][t] = pred;
+      if (!have_pred || occluded(t, c)) continue;
+      const BandModel& prev = cs.last.empty() ? other.last : cs.last;
+      const BandModel& first = cs.first.empty() ? other.first : cs.first;
+      for (int s = 0; s < ns; ++s) {
+        const SegmentFeatures& sf = (*segs[c])[s];
+        if (!sf.stats.valid) continue;
+        if (options_.nearest_centroid_baseline) {
+          // No wraparound: the plain column difference, as a perspective tracker sees it.
+          const double x_pred = AzimuthToColumn(pred.theta, width);
+          const double cost = std::fabs(sf.stats.x - x_pred) / std::max(1.0, pred.iota);
+          if (cost < 0.5 * pred.widen) F[c](t, s) = cost;
+          continue;
+        }
+        const TemporalCost tc = TemporalAssociationCost(sf, prev, first, pred, width, ts, options_.track_interp);
+        if (!tc.rejected) F[c](t, s) = tc.total;
+      }
+    }
+  };
+  // 2. Seed / reassign name the track that would take the segment (or start a new
+  // one): the track through that segment is P from this frame on.
+  for (const Forced& f : fc.forced) {
+    build_costs(f.cam);
+    const std::vector<int> natural = InvertAssignment(SolveAssignment(F[f.cam], 1e6), F[f.cam].cols);
+    const int t_star = natural[f.seg], tp = FindTrack(*state, f.person);
+    if (t_star >= 0 && tracks[t_star].id != f.person) {
+      if (tp >= 0) tracks[tp].id = tracks[t_star].id;
+      tracks[t_star].id = f.person;
+    } else if (t_star < 0 && tp < 0) {
+      TrackState t;
+      t.id = f.person;
+      t.created = n;
+      tracks.push_back(t);
+    }
+    state->next_id = std::max(state->next_id, f.person + 1);
+  }
+  const int nt = static_cast<int>(tracks.size());
+  std::vector<std::vector<char>> locked(2, std::vector<char>(nt, 0));
+  for (int c = 0; c < 2; ++c) {
+    build_costs(c);
+    const int ns = static_cast<int>(segs[c]->size());
+    // Hard constraints: a forced segment belongs to its person only.
+    for (const Forced& f : fc.forced) {
+      if (f.cam != c) continue;
+      const int t = FindTrack(*state, f.person);
+      for (int r = 0; r < nt; ++r) F[c](r, f.seg) = kForbidden;
+      for (int s = 0; s < ns; ++s) F[c](t, s) = kForbidden;
+      F[c](t, f.seg) = kForced;
+      locked[c][t] = 1;
+    }
+  }
+  std::vector<int> asg[2], owner[2];
+  for (int c = 0; c < 2; ++c) {
+    asg[c] = SolveAssignment(F[c], 1e6);
+    owner[c] = InvertAssignment(asg[c], F[c].cols);
+  }
+  // 3b. Recovery pass (ours): tracks the rejection rule left unmatched are offered
+  // the segments no track took, ranked by the full eq. 6 cost but gated on its
+  // position part alone (widened after misses) at position_gate: appearance
+  // changes under partial occlusion and mask noise, position does not jump. A
+  // recovered pair costs the rejection gate plus F, so it ranks below every
+  // first-pass pair.
+  if (!options_.nearest_centroid_baseline && ts.position_gate > 0) {
+    const double gate = TemporalRejectCost(ts);
+    for (int c = 0; c < 2; ++c) {
+      std::vector<int> rows, cols;
+      for (int t = 0; t < nt; ++t)
+        if (asg[c][t] < 0 && !occluded(t, c) && !locked[c][t]) rows.push_back(t);
+      for (int s = 0; s < F[c].cols; ++s)
+        if (owner[c][s] < 0 && (*segs[c])[s].stats.valid) cols.push_back(s);
+      if (rows.empty() || cols.empty()) continue;
+      CostMatrix P(static_cast<int>(rows.size()), static_cast<int>(cols.size()));
+      bool forced_col = false;
+      for (const Forced& f : fc.forced) forced_col = forced_col || f.cam == c;
+      for (size_t r = 0; r < rows.size(); ++r) {
+        const TrackState& tr = tracks[rows[r]];
+        const bool known = tr.cam[c].frame1 >= 0 || (options_.world_prediction && tr.floor_frame >= 0);
+        if (!known) continue;
+        for (size_t k = 0; k < cols.size(); ++k) {
+          bool is_forced = false;
+          for (const Forced& f : fc.forced) is_forced = is_forced || (f.cam == c && f.seg == cols[k]);
+          if (is_forced) continue;
+          const TemporalPrediction& pred = preds[c][rows[r]];
+          const SegmentFeatures& sf = (*segs[c])[cols[k]];
+          const CameraTrackState& cs = tr.cam[c];
+          const BandModel& prev = cs.last.empty() ? tr.cam[1 - c].last : cs.last;
+          const BandModel& first = cs.first.empty() ? tr.cam[1 - c].first : cs.first;
+          const TemporalCost tc = TemporalAssociationCost(sf, prev, first, pred, width, ts, options_.track_interp);
+          const double pos = tc.total - tc.app_prev - tc.app_first;
+          if (pos <= ts.position_gate) P(r, k) = tc.total;
+        }
+      }
+      (void)forced_col;
+      const std::vector<int> a = SolveAssignment(P, 1e6);
+      for (size_t r = 0; r < rows.size(); ++r) {
+        if (a[r] < 0) continue;
+        const int t = rows[r], s = cols[a[r]];
+        asg[c][t] = s;
+        owner[c][s] = t;
+        F[c](t, s) = gate + P(r, a[r]);  // P holds F
+      }
+    }
+  }
+
+  // 4. Inter-camera matching set (eq. 3, eq. 5).
+  const StereoMatching M = MatchStereo(*segs[0], *segs[1], cams_[0], cams_[1], options_.appearance,
+                                       options_.match, options_.match_interp);
+  auto pair_cost = [&](int i, int j) { return M.cost(i, j); };
+  std::vector<char> adopted[2] = {std::vector<char>(nt, 0), std::vector<char>(nt, 0)};
+
+  // 5. Agreement between the inter-frame sets and the inter-camera set: where they
+  // disagree, the option of lowest total cost (pair cost + both temporal costs) wins.
+  if (options_.agreement) {
+    std::vector<char> agree(nt, 0);
+    for (int t = 0; t < nt; ++t) {
+      const int i = asg[0][t], j = asg[1][t];
+      agree[t] = i >= 0 && j >= 0 && M.a_to_b[i] == j;
+    }
+    for (int t = 0; t < nt; ++t) {
+      const int i = asg[0][t], j = asg[1][t];
+      if (i < 0 || j < 0 || agree[t]) continue;
+      double best = pair_cost(i, j) + F[0](t, i) + F[1](t, j);
+      int choice_cam = -1, choice_seg = -1;
+      const int j2 = M.a_to_b[i];
+      if (j2 >= 0 && !locked[1][t] && !(owner[1][j2] >= 0 && agree[owner[1][j2]]) &&
+          std::isfinite(F[1](t, j2))) {
+        const double cost = pair_cost(i, j2) + F[0](t, i) + F[1](t, j2);
+        if (cost < best) best = cost, choice_cam = 1, choice_seg = j2;
+      }
+      const int i2 = M.b_to_a[j];
+      if (i2 >= 0 && !locked[0][t] && !(owner[0][i2] >= 0 && agree[owner[0][i2]]) &&
+          std::isfinite(F[0](t, i2))) {
+        const double cost = pair_cost(i2, j) + F[0](t, i2) + F[1](t, j);
+        if (cost < best) best = cost, choice_cam = 0, choice_seg = i2;
+      }
+      if (choice_cam < 0) continue;
+      const int c = choice_cam, old_seg = asg[c][t], u = owner[c][choice_seg];
+      if (u >= 0 && locked[c][u]) continue;
+      asg[c][t] = choice_seg;
+      owner[c][choice_seg] = t;
+      owner[c][old_seg] = -1;
+      if (u >= 0) {
+        const bool can_take = std::isfinite(F[c](u, old_seg));
+        asg[c][u] = can_take ? old_seg : -1;
+        if (can_take) owner[c][old_seg] = u;
+      }
+      agree[t] = 1;
+    }
+    // A track seen in one camera adopts the inter-camera partner of its segment when
+    // that partner is free (re-acquisition after a one-camera occlusion).
+    for (int t = 0; t < nt; ++t)
+      for (int c = 0; c < 2; ++c) {
+        const int mine = asg[c][t];
+        if (mine < 0 || asg[1 - c][t] >= 0 || occluded(t, 1 - c)) continue;
+        const int partner = c == 0 ? M.a_to_b[mine] : M.b_to_a[mine];
+        if (partner < 0 || owner[1 - c][partner] >= 0) continue;
+        asg[1 - c][t] = partner;
+        owner[1 - c][partner] = t;
+        adopted[1 - c][t] = 1;
+      }
+  }
+
+  // 6. Triangulation validity: the pair must meet in front of both cameras, near
+  // where the person can have walked to.
+  std::vector<const PairCost*> tri(nt, nullptr);
+  for (int t = 0; t < nt; ++t) {
+    const int i = asg[0][t], j = asg[1][t];
+    if (i < 0 || j < 0) continue;
+    const PairCost& pc = M.pair(i, j);
+    bool valid = std::isfinite(pc.total) || !options_.triangulation_check;
+    const TrackState& tr = tracks[t];
+    if (valid && options_.triangulation_check && tr.floor_frame >= 0 &&
+        pc.tri.status == TriangulationStatus::kOk) {
+      const int gap = n - tr.floor_frame;
+      const Eigen::Vector2d predicted = tr.floor + tr.velocity * std::min(gap, 30);
+      // Depth is only known since the last two-camera frame: the slack grows from there.
+      const int unsure = n - (tr.tri_frame >= 0 ? tr.tri_frame : tr.floor_frame);
+      const double slack = ts.triangulation_slack_m + ts.max_speed_mps * unsure / options_.fps;
+      valid = (pc.tri.point - predicted).norm() <= slack;
+    }
+    if (valid) {
+      tri[t] = &pc;
+      continue;
+    }
+    // Drop the weaker observation: an adopted one first, then the costlier one.
+    int drop;
+    if (adopted[0][t] || adopted[1][t]) drop = adopted[0][t] ? 0 : 1;
+    else if (locked[0][t] && locked[1][t]) continue;
+    else if (locked[0][t]) drop = 1;
+    else if (locked[1][t]) drop = 0;
+    else drop = F[0](t, i) > F[1](t, j) ? 0 : 1;
+    owner[drop][asg[drop][t]] = -1;
+    asg[drop][t] = -1;
+  }
+
+  // 7. New people: inter-camera pairs of segments no track took.
+  for (int i = 0; i < static_cast<int>(segs[0]->size()); ++i) {
+    const int j = M.a_to_b[i];
+    if (j < 0 || owner[0][i] >= 0 || owner[1][j] >= 0) continue;
+    if (!(*segs[0])[i].stats.valid || !(*segs[1])[j].stats.valid) continue;
+    TrackState t;
+    t.id = state->next_id++;
+    t.created = n;
+    tracks.push_back(t);
+    asg[0].push_back(i);
+    asg[1].push_back(j);
+    owner[0][i] = owner[1][j] = static_cast<int>(tracks.size()) - 1;
+    tri.push_back(&M.pair(i, j));
+  }
+
+  // 8. State update and output.
+  out->segment_person[0].assign(segs[0]->size(), -1);
+  out->segment_person[1].assign(segs[1]->size(), -1);
+  out->people.clear();
+  for (int t = 0; t < static_cast<int>(tracks.size()); ++t) {
+    TrackState& tr = tracks[t];
+    const bool reset_first_any = std::any_of(fc.forced.begin(), fc.forced.end(), [&](const Forced& f) {
+      return f.person == tr.id && f.reset_first;
+    });
+    bool seen = false;
+    for (int c = 0; c < 2; ++c) {
+      const int s = asg[c][t];
+      if (s < 0) continue;
+      const SegmentFeatures& sf = (*segs[c])[s];
+      CameraTrackState& cs = tr.cam[c];
+      cs.frame2 = cs.frame1;
+      cs.theta2 = cs.theta1;
+      cs.iota2 = cs.iota1;
+      cs.frame1 = n;
+      cs.theta1 = sf.stats.theta;
+      cs.iota1 = sf.stats.iota;
+      cs.dist1 = 0;
+      if (!sf.app.empty()) {
+        cs.last = BandModel::From(sf.app);
+        if (cs.first.empty() || reset_first_any) cs.first = cs.last;
+      }
+      out->segment_person[c][s] = tr.id;
+      seen = true;
+    }
+    if (!seen) continue;
+    tr.last_seen = n;
+    // Floor position: triangulated when both cameras see the person, else the
+    // predicted point moved onto the one observed ray.
+    bool floor_valid = false;
+    if (t < static_cast<int>(tri.size()) && tri[t] && tri[t]->tri.status == TriangulationStatus::kOk) {
+      const Eigen::Vector2d p = tri[t]->tri.point;
+      if (tr.floor_frame >= 0 && n > tr.floor_frame) {
+        Eigen::Vector2d v = (p - tr.floor) / (n - tr.floor_frame);
+        const double vmax = ts.max_speed_mps / options_.fps;
+        if (v.norm() > vmax) v *= vmax / v.norm();
+        tr.velocity = 0.5 * tr.velocity + 0.5 * v;
+      }
+      tr.floor = p;
+      tr.floor_frame = n;
+      tr.tri_frame = n;
+      floor_valid = true;
+    } else if (tr.floor_frame >= 0) {
+      const int c = asg[0][t] >= 0 ? 0 : 1;
+      if (asg[c][t] >= 0) {
+        const Eigen::Vector2d origin = cams_[c].position.head<2>();
+        Eigen::Vector2d dir = cams_[c].AzimuthToWorldDirection((*segs[c])[asg[c][t]].stats.theta).head<2>();
+        if (dir.norm() > 1e-9) {
+          dir.normalize();
+          const Eigen::Vector2d predicted = tr.floor + tr.velocity * std::min(n - tr.floor_frame, 30);
+          const double along = std::max(0.3, (predicted - origin).dot(dir));
+          tr.floor = origin + along * dir;
+          tr.floor_frame = n;
+        }
+      }
+    }
+    for (int c = 0; c < 2; ++c)
+      if (asg[c][t] >= 0 && tr.floor_frame == n)
+        tr.cam[c].dist1 = (tr.floor - cams_[c].position.head<2>()).norm();
+    TrackedPerson person;
+    person.id = tr.id;
+    person.segment = {asg[0][t], asg[1][t]};
+    person.floor = tr.floor;
+    person.floor_valid = floor_valid;
+    out->people.push_back(person);
+  }
+  std::sort(out->people.begin(), out->people.end(),
+            [](const TrackedPerson& a, const TrackedPerson& b) { return a.id < b.id; });
+  // 9. Retire people lost for too long (never those the user marked occluded now).
+  tracks.erase(std::remove_if(tracks.begin(), tracks.end(),
+                              [&](const TrackState& tr) {
+                                const int since = n - std::max(tr.last_seen, tr.created);
+                                const bool prot = std::find(fc.protected_people.begin(), fc.protected_people.end(),
+                                                            tr.id) != fc.protected_people.end();
+                                return !prot && since > ts.max_lost_frames;
+                              }),
+               tracks.end());
+}
+
+}  // namespace panopose

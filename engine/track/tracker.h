@@ -1,0 +1,118 @@
+// Multi-person tracking across a stereo pair of 360 cameras (paper section 3.2):
+// per camera inter-frame association with eq. 6, inter-camera pairing with eq. 3,
+// the agreement step between the two matching sets, and a triangulation validity
+// check; user edits (session/edit.h) are hard constraints.
+//
+// Re-tracking after an edit costs time proportional to the frames after it: the
+// tracker keeps its state before every frame and resumes from the earliest frame
+// where the edit list changed.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "engine/camera/rig.h"
+#include "engine/match/segment_features.h"
+#include "engine/match/stereo_match.h"
+#include "engine/session/edit.h"
+#include "engine/session/settings.h"
+#include "engine/track/temporal_cost.h"
+
+namespace panopose {
+
+struct TrackerOptions {
+  AppearanceSettings appearance;
+  MatchSettings match;
+  TrackSettings track;
+  double fps = 30.0;
+  // Ablation and interpretation switches (all true/ours by default).
+  bool agreement = true;            // the agreement step between the matching sets
+  bool triangulation_check = true;  // reject pairs whose floor point is impossible
+  bool world_prediction = true;     // predict an unseen camera's azimuth from the floor track
+  MatchInterpretation match_interp;
+  TrackInterpretation track_interp;
+  // Baseline (a): nearest centroid per camera, no appearance, no wraparound
+  // (what a perspective tracker does at the seam).
+  bool nearest_centroid_baseline = false;
+};
+
+// Names of the two input cameras, in the order the tracker indexes them.
+struct TrackedPerson {
+  int id = -1;
+  std::array<int, 2> segment{-1, -1};  // per camera, -1 = not seen
+  Eigen::Vector2d floor = Eigen::Vector2d::Zero();
+  bool floor_valid = false;
+};
+
+struct TrackFrame {
+  std::array<std::vector<int>, 2> segment_person;  // per camera, per segment: id or -1
+  std::vector<TrackedPerson> people;
+};
+
+struct TrackResult {
+  std::vector<TrackFrame> frames;
+};
+
+struct CameraTrackState {
+  int frame1 = -1, frame2 = -1;  // last and previous observation frames
+  double theta1 = 0, theta2 = 0, iota1 = 0, iota2 = 0;
+  double dist1 = 0;  // floor distance from this camera at frame1 (0 = unknown)
+  BandModel last, first;
+};
+
+struct TrackState {
+  int id = -1;
+  int created = 0;
+  int last_seen = -1;
+  std::array<CameraTrackState, 2> cam;
+  Eigen::Vector2d floor = Eigen::Vector2d::Zero(), velocity = Eigen::Vector2d::Zero();
+  int floor_frame = -1;
+  int tri_frame = -1;  // last frame the floor point came from both cameras
+};
+
+struct TrackerState {
+  int next_id = 0;
+  std::vector<TrackState> tracks;
+};
+
+class Tracker {
+ public:
+  // `camera_a`, `camera_b` are the rig cameras of features.cam[0] and cam[1];
+  // `camera_names` maps edit camera names to 0/1.
+  Tracker(const RigCamera& camera_a, const RigCamera& camera_b, const SequenceFeatures* features,
+          TrackerOptions options);
+
+  // Tracks every frame under `edits`. Throws Error for an edit that names a
+  // segment, camera or frame that does not exist.
+  const TrackResult& Run(const std::vector<Edit>& edits);
+  // Re-tracks from the earliest frame where `edits` differ from the last run's
+  // list (nothing when equal); returns that frame (frame_count when nothing changed).
+  int Update(const std::vector<Edit>& edits);
+
+  const TrackResult& result() const { return result_; }
+  int frames_processed_last() const { return frames_processed_last_; }
+
+ private:
+  struct FrameConstraints;
+  void RunFrom(int frame);
+  void ProcessFrame(int n, TrackerState* state, TrackFrame* out);
+  FrameConstraints ConstraintsAt(int n) const;
+  void ValidateEdits(const std::vector<Edit>& edits) const;
+  int CameraIndex(const std::string& name) const;
+
+  RigCamera cams_[2];
+  const SequenceFeatures* features_;
+  TrackerOptions options_;
+  std::vector<Edit> edits_;
+  std::vector<TrackerState> before_;  // state before each frame
+  TrackResult result_;
+  int frames_processed_last_ = 0;
+};
+
+// The earliest frame any edit present in only one of the lists affects; INT_MAX
+// when both lists hold the same edits.
+int EarliestEditDifference(const std::vector<Edit>& old_edits, const std::vector<Edit>& new_edits);
+
+}  // namespace panopose

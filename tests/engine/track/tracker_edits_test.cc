@@ -1,0 +1,193 @@
+// User constraints as hard constraints, and re-propagation from the edited frame.
+#include <gtest/gtest.h>
+
+#include "engine/track/tracker.h"
+#include "track_test_util.h"
+
+namespace panopose {
+namespace {
+
+using test::MakeBedTracker;
+
+const BedSequence& Seq() {
+  static const BedSequence seq = [] {
+    BedScene s = MakeBedPreset("double-square-8");
+    s.rig.width = 960;
+    s.rig.height = 480;
+    s.frames = 120;
+    return RenderBed(s);
+  }();
+  return seq;
+}
+
+// The tracked id on ground-truth person p in camera c at frame n (-1 none).
+int IdOn(const BedSequence& seq, const TrackResult& r, int c, int n, int p) {
+  const auto& gt = seq.truth[c][n].segment_person;
+  for (size_t s = 0; s < gt.size(); ++s)
+    if (gt[s] == p) return r.frames[n].segment_person[c][s];
+  return -2;  // not detected
+}
+int SegmentOf(const BedSequence& seq, int c, int n, int p) {
+  const auto& gt = seq.truth[c][n].segment_person;
+  for (size_t s = 0; s < gt.size(); ++s)
+    if (gt[s] == p) return static_cast<int>(s);
+  return -1;
+}
+// A frame where person p is detected in camera c, at or after n.
+int DetectedFrom(const BedSequence& seq, int c, int n, int p) {
+  while (SegmentOf(seq, c, n, p) < 0) ++n;
+  return n;
+}
+
+Edit Make(EditKind k, int frame, int person, int other = -1) {
+  Edit e;
+  e.kind = k;
+  e.frame = frame;
+  e.person = person;
+  e.other_person = other;
+  return e;
+}
+
+TEST(TrackerEdits, SeedNamesAPersonAndPropagates) {
+  const BedSequence& seq = Seq();
+  Tracker t = MakeBedTracker(seq);
+  const int n = DetectedFrom(seq, 0, 0, 1);
+  Edit e = Make(EditKind::kSeed, n, 42);
+  e.camera = seq.detections[0].camera;
+  e.segment = SegmentOf(seq, 0, n, 1);
+  const TrackResult& r = t.Run({e});
+  EXPECT_EQ(IdOn(seq, r, 0, n, 1), 42);
+  // Later frames: person 1 carries id 42 in both cameras (nearly always).
+  int detected = 0, named = 0;
+  for (int k = n + 1; k < 120; ++k)
+    for (int c = 0; c < 2; ++c) {
+      const int id = IdOn(seq, r, c, k, 1);
+      if (id == -2) continue;
+      ++detected;
+      named += id == 42;
+    }
+  EXPECT_GE(named, 0.9 * detected) << named << " of " << detected;
+}
+
+TEST(TrackerEdits, SwapFromFrameExchangesIdentities) {
+  const BedSequence& seq = Seq();
+  Tracker t = MakeBedTracker(seq);
+  const TrackResult before = t.Run({});
+  const int n = DetectedFrom(seq, 0, 50, 0);
+  const int id0 = IdOn(seq, before, 0, n, 0);
+  const int m = DetectedFrom(seq, 0, n, 1);
+  const int id1 = IdOn(seq, before, 0, m, 1);
+  ASSERT_GE(id0, 0);
+  ASSERT_GE(id1, 0);
+  ASSERT_NE(id0, id1);
+  t.Update({Make(EditKind::kSwap, 50, id0, id1)});
+  const TrackResult& after = t.result();
+  EXPECT_EQ(IdOn(seq, after, 0, n, 0), id1);
+  EXPECT_EQ(IdOn(seq, after, 0, m, 1), id0);
+  // Before the edit nothing changed.
+  for (int k = 0; k < 50; ++k)
+    for (int c = 0; c < 2; ++c) EXPECT_EQ(after.frames[k].segment_person[c], before.frames[k].segment_person[c]);
+  EXPECT_EQ(t.frames_processed_last(), 120 - 50);
+}
+
+TEST(TrackerEdits, SplitAndMerge) {
+  const BedSequence& seq = Seq();
+  Tracker t = MakeBedTracker(seq);
+  const TrackResult before = t.Run({});
+  const int n = DetectedFrom(seq, 0, 60, 0);
+  const int id0 = IdOn(seq, before, 0, n, 0);
+  t.Update({Make(EditKind::kSplit, 60, id0, 77)});
+  EXPECT_EQ(IdOn(seq, t.result(), 0, n, 0), 77);
+  for (int k = 0; k < 60; ++k) EXPECT_EQ(t.result().frames[k].segment_person[0], before.frames[k].segment_person[0]);
+  // Merging 77 back into id0 from frame 60 restores the original identity.
+  t.Update({Make(EditKind::kSplit, 60, id0, 77), Make(EditKind::kMerge, 60, id0, 77)});
+  EXPECT_EQ(IdOn(seq, t.result(), 0, n, 0), id0);
+}
+
+TEST(TrackerEdits, OccludedMeansAbsentAndKeepsTheIdentity) {
+  // Person 0 really is hidden over frames 30..45 (its segments removed) and the
+  // user says so: the id is never used in that range and comes back afterwards.
+  BedSequence seq = Seq();
+  for (int k = 30; k <= 45; ++k)
+    for (int c = 0; c < 2; ++c) {
+      auto& gt = seq.truth[c][k].segment_person;
+      for (size_t s = gt.size(); s-- > 0;)
+        if (gt[s] == 0) {
+          gt.erase(gt.begin() + s);
+          seq.features.cam[c][k].erase(seq.features.cam[c][k].begin() + s);
+        }
+    }
+  Tracker t = MakeBedTracker(seq);
+  const TrackResult before = t.Run({});
+  const int n = DetectedFrom(seq, 0, 25, 0);
+  const int id0 = IdOn(seq, before, 0, n, 0);
+  ASSERT_GE(id0, 0);
+  Edit occ = Make(EditKind::kOccluded, 30, id0);
+  occ.frame_end = 45;
+  t.Update({occ});
+  for (int k = 30; k <= 45; ++k)
+    for (int c = 0; c < 2; ++c)
+      for (int id : t.result().frames[k].segment_person[c]) EXPECT_NE(id, id0) << "frame " << k;
+  const int after = DetectedFrom(seq, 0, 60, 0);
+  EXPECT_EQ(IdOn(seq, t.result(), 0, after, 0), id0);
+}
+
+TEST(TrackerEdits, ReassignForcesTheSegment) {
+  const BedSequence& seq = Seq();
+  Tracker t = MakeBedTracker(seq);
+  const TrackResult before = t.Run({});
+  const int n = DetectedFrom(seq, 1, 70, 2);
+  const int id0 = IdOn(seq, before, 0, DetectedFrom(seq, 0, 70, 0), 0);
+  Edit e = Make(EditKind::kReassign, n, id0);
+  e.camera = seq.detections[1].camera;
+  e.segment = SegmentOf(seq, 1, n, 2);
+  t.Update({e});
+  EXPECT_EQ(IdOn(seq, t.result(), 1, n, 2), id0);
+}
+
+TEST(TrackerEdits, RetrackCostIsProportionalToFramesAfterTheEdit) {
+  const BedSequence& seq = Seq();
+  Tracker t = MakeBedTracker(seq);
+  t.Run({});
+  EXPECT_EQ(t.frames_processed_last(), 120);
+  const std::vector<Edit> edits = {Make(EditKind::kSwap, 100, 0, 1)};
+  EXPECT_EQ(t.Update(edits), 100);
+  EXPECT_EQ(t.frames_processed_last(), 20);
+  EXPECT_EQ(t.Update(edits), 120);  // unchanged list: nothing to do
+  EXPECT_EQ(t.frames_processed_last(), 0);
+  // Removing the edit re-runs from 100 again and restores the first result.
+  Tracker fresh = MakeBedTracker(seq);
+  const TrackResult ref = fresh.Run({});
+  t.Update({});
+  EXPECT_EQ(t.frames_processed_last(), 20);
+  for (size_t n = 0; n < ref.frames.size(); ++n)
+    for (int c = 0; c < 2; ++c) EXPECT_EQ(t.result().frames[n].segment_person[c], ref.frames[n].segment_person[c]);
+  // Incremental == full run with the same edits.
+  t.Update(edits);
+  Tracker full = MakeBedTracker(seq);
+  const TrackResult& fr = full.Run(edits);
+  for (size_t n = 0; n < fr.frames.size(); ++n)
+    for (int c = 0; c < 2; ++c) EXPECT_EQ(t.result().frames[n].segment_person[c], fr.frames[n].segment_person[c]);
+}
+
+TEST(TrackerEdits, BadEditsAreClearErrors) {
+  const BedSequence& seq = Seq();
+  Tracker t = MakeBedTracker(seq);
+  Edit e = Make(EditKind::kSeed, 5, 3);
+  e.camera = seq.detections[0].camera;
+  e.segment = 99;
+  try {
+    t.Run({e});
+    FAIL();
+  } catch (const std::exception& ex) {
+    EXPECT_NE(std::string(ex.what()).find("segment 99 does not exist"), std::string::npos) << ex.what();
+  }
+  e.segment = 0;
+  e.camera = "nope";
+  EXPECT_THROW(t.Run({e}), std::exception);
+  EXPECT_THROW(t.Run({Make(EditKind::kSwap, 500, 0, 1)}), std::exception);
+  EXPECT_THROW(t.Run({Make(EditKind::kSwap, 5, 1, 1)}), std::exception);
+}
+
+}  // namespace
+}  // namespace panopose

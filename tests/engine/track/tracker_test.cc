@@ -1,0 +1,94 @@
+#include "engine/track/tracker.h"
+
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "engine/core/angles.h"
+
+#include "track_test_util.h"
+
+namespace panopose {
+namespace {
+
+using test::BedEvalInput;
+using test::MakeBedTracker;
+
+BedScene Small(BedScene s, int frames) {
+  s.rig.width = 960;
+  s.rig.height = 480;
+  s.frames = frames;
+  return s;
+}
+
+TEST(Tracker, OnePersonBehindACrateKeepsItsIdentity) {
+  const BedSequence seq = RenderBed(Small(MakeBedPreset("occluded-crate"), 200));
+  Tracker tracker = MakeBedTracker(seq);
+  const TrackEvalReport r = EvaluateTracking(BedEvalInput(seq, tracker.Run({})));
+  EXPECT_GE(r.combined.accuracy, 0.97) << FormatTrackEvalTable(r);
+  EXPECT_EQ(r.combined.jumps, 0);
+  EXPECT_LE(r.combined.id_switches, 1);
+}
+
+TEST(Tracker, WalkingRoundTheBackOfTheCamerasCrossesTheSeam) {
+  // One person on a circle round camera b: it crosses camera b's seam (behind it).
+  BedScene s = Small(MakeBedPreset("occluded-crate"), 240);
+  s.boxes.clear();
+  s.people[0].waypoints.clear();
+  for (int k = 0; k < 16; ++k)
+    s.people[0].waypoints.push_back(Eigen::Vector2d(1.8 + 2.2 * std::cos(k * kPi / 8), 2.2 * std::sin(k * kPi / 8)));
+  s.people[0].closed = true;
+  s.people[0].start_m = 5.0;
+  const BedSequence seq = RenderBed(s);
+  bool crossed = false;
+  for (const auto& f : seq.features.cam[1])
+    for (const auto& sf : f) crossed = crossed || std::fabs(sf.stats.theta) > DegToRad(170);
+  ASSERT_TRUE(crossed);
+  Tracker tracker = MakeBedTracker(seq);
+  const TrackEvalReport r = EvaluateTracking(BedEvalInput(seq, tracker.Run({})));
+  EXPECT_GE(r.combined.accuracy, 0.97) << FormatTrackEvalTable(r);
+  EXPECT_EQ(r.combined.id_switches, 0);
+  // The nearest-centroid baseline without wraparound loses the person at the seam.
+  TrackerOptions base;
+  base.nearest_centroid_baseline = true;
+  Tracker baseline = MakeBedTracker(seq, base);
+  const TrackEvalReport rb = EvaluateTracking(BedEvalInput(seq, baseline.Run({})));
+  EXPECT_LT(rb.combined.accuracy, r.combined.accuracy);
+  EXPECT_GT(rb.combined.id_switches + rb.combined.misses, r.combined.id_switches + r.combined.misses);
+}
+
+TEST(Tracker, FourPeopleRandomWalk) {
+  const BedSequence seq = RenderBed(Small(MakeBedPreset("random-walk"), 300));
+  Tracker tracker = MakeBedTracker(seq);
+  const TrackEvalReport r = EvaluateTracking(BedEvalInput(seq, tracker.Run({})));
+  EXPECT_GE(r.combined.accuracy, 0.95) << FormatTrackEvalTable(r);
+  EXPECT_GE(r.combined.idf1, 0.9);
+}
+
+TEST(Tracker, DifferentFrameCountsBetweenCamerasIsAnError) {
+  SequenceFeatures f;
+  f.cam[0].resize(3);
+  f.cam[1].resize(2);
+  const Rig rig = MakeStereo360Rig({});
+  EXPECT_THROW(Tracker(rig.cameras[0], rig.cameras[1], &f, {}), std::exception);
+}
+
+TEST(Tracker, EmptyFramesAndEmptyMasksAreHandled) {
+  BedSequence seq = RenderBed(Small(MakeBedPreset("double-square-8"), 40));
+  // Camera b sees nobody in frames 10..14; an empty mask appears in frame 20.
+  for (int n = 10; n < 15; ++n) seq.features.cam[1][n].clear();
+  seq.features.cam[0][20].push_back(SegmentFeatures{});
+  Tracker tracker = MakeBedTracker(seq);
+  const TrackResult& r = tracker.Run({});
+  ASSERT_EQ(r.frames.size(), 40u);
+  EXPECT_TRUE(r.frames[12].segment_person[1].empty());
+  EXPECT_EQ(r.frames[20].segment_person[0].back(), -1);  // the empty mask stays untracked
+  // Identities survive the one-camera gap.
+  std::set<int> ids;
+  for (const auto& f : r.frames)
+    for (const auto& p : f.people) ids.insert(p.id);
+  EXPECT_LE(ids.size(), 4u);
+}
+
+}  // namespace
+}  // namespace panopose
