@@ -29,6 +29,8 @@ inline CLI::App* BenchCommand(CLI::App& app) {
 
 void RegisterInfo(CLI::App& app, Registry& reg);
 void RegisterFit(CLI::App& app, Registry& reg);  // fit, eval-pose, bench fit
+void RegisterTrack(CLI::App& app, Registry& reg);  // track, bench track
+void RegisterEval(CLI::App& app, Registry& reg);   // eval (tracking)
 void RegisterSynth(CLI::App& app, Registry& reg);
 void RegisterBenchSynth(CLI::App& app, Registry& reg);
 void RegisterBenchVideo(CLI::App& app, Registry& reg);

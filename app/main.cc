@@ -26,6 +26,8 @@ int main(int argc, char** argv) {
   panopose::cli::RegisterSynth(app, reg);
   panopose::cli::RegisterBenchSynth(app, reg);
   panopose::cli::RegisterFit(app, reg);
+  panopose::cli::RegisterTrack(app, reg);  // track, bench track
+  panopose::cli::RegisterEval(app, reg);   // eval (tracking)
 
   try {
     app.parse(argc, argv);

@@ -51,7 +51,8 @@ using F = FitSettings;
 #define MATCH_FIELDS {PP_D(M, phi_scale), PP_D(M, reject_cost)}
 #define TRACK_FIELDS                                                                        \
   {PP_D(T, phi_p), PP_D(T, phi_o), PP_D(T, phi_d), PP_D(T, phi_a), PP_D(T, reject_threshold), \
-   PP_I(T, jump_min_frames)}
+   PP_I(T, jump_min_frames), PP_I(T, max_lost_frames), PP_D(T, lost_gate_growth),                \
+   PP_D(T, max_speed_mps), PP_D(T, triangulation_slack_m), PP_D(T, position_gate)}
 #define SKELETON_FIELDS {PP_D(K, trim_fraction)}
 #define FIT_FIELDS                                                                      \
   {PP_D(F, s), PP_D(F, weight_cv), PP_D(F, weight_mv), PP_D(F, weight_ac),              \
@@ -90,6 +91,13 @@ Settings SettingsFromJson(const JsonCursor& c) {
     Read<T>(t, &s.track, TRACK_FIELDS);
     if (t.Has("jump_min_frames"))
       Check(t, s.track.jump_min_frames >= 1, "jump_min_frames", "must be at least 1");
+    if (t.Has("reject_threshold"))
+      Check(t, s.track.reject_threshold > 0 && s.track.reject_threshold <= 1, "reject_threshold",
+            "must be in (0, 1]");
+    if (t.Has("max_lost_frames"))
+      Check(t, s.track.max_lost_frames >= 0, "max_lost_frames", "must be non-negative");
+    if (t.Has("max_speed_mps"))
+      Check(t, s.track.max_speed_mps > 0, "max_speed_mps", "must be positive");
   }
   if (c.Has("skeleton")) {
     const JsonCursor k = c["skeleton"];

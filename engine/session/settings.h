@@ -30,6 +30,12 @@ struct TrackSettings {  // eq. 6
   double phi_a = 2.0;  // azimuth prediction
   double reject_threshold = 0.6;  // the paper's F < 0.6 rule (see docs/algorithms.md)
   int jump_min_frames = 15;       // a "jump" lasts more than this many frames
+  // (ours, docs/tracking.md) Track management around eq. 6.
+  int max_lost_frames = 150;          // a person unseen in both cameras this long is retired
+  double lost_gate_growth = 0.1;      // position terms divided by 1 + this per missed frame
+  double max_speed_mps = 3.0;         // fastest plausible walk (triangulation validity)
+  double triangulation_slack_m = 1.0;  // allowed floor-point jump beyond max_speed
+  double position_gate = 0.6;  // recovery pass: max Phi_D D + Phi_A A (0 = no recovery pass)
 };
 
 struct SkeletonSettings {  // section 3.3, bone lengths
