@@ -28,6 +28,7 @@ inline CLI::App* BenchCommand(CLI::App& app) {
 }
 
 void RegisterInfo(CLI::App& app, Registry& reg);
+void RegisterDetect(CLI::App& app, Registry& reg);  // detect, bench detect
 void RegisterFit(CLI::App& app, Registry& reg);  // fit, eval-pose, bench fit
 void RegisterTrack(CLI::App& app, Registry& reg);  // track, bench track
 void RegisterEval(CLI::App& app, Registry& reg);   // eval (tracking)

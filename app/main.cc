@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
 
   panopose::cli::Registry reg;
   panopose::cli::RegisterInfo(app, reg);
+  panopose::cli::RegisterDetect(app, reg);
   panopose::cli::RegisterSynth(app, reg);
   panopose::cli::RegisterBenchSynth(app, reg);
   panopose::cli::RegisterFit(app, reg);

@@ -104,6 +104,7 @@ std::vector<AngularBox> BackgroundProposer::Process(const cv::Mat& frame) {
                static_cast<double>(c.crop.rows), 1.0};
     AngularBox a = AngularBoxFromPixels(cam, b);
     if ((a.elevation_top - a.elevation_bottom) * 180.0 / 3.14159265358979 < options_.min_height_deg) continue;
+    if (a.elevation_bottom * 180.0 / 3.14159265358979 > options_.max_bottom_elevation_deg) continue;
     const double pad_h = options_.pad_fraction * (a.elevation_top - a.elevation_bottom);
     a.half_width *= 1.0 + options_.pad_fraction;
     a.elevation_top = std::min(a.elevation_top + pad_h, 1.5707);

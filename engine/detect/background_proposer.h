@@ -24,6 +24,9 @@ struct BackgroundProposerOptions {
   double min_height_deg = 8.0;      // a blob must span at least this elevation
   int open_px = 1, close_px = 4;    // morphology radii at the working size
   double pad_fraction = 0.08;       // proposals grow by this share of their size
+  // People stand on the floor below the lens: a blob whose lowest point is above
+  // this elevation (ceilings, flicker, reflections) is not a person.
+  double max_bottom_elevation_deg = -5.0;
 };
 
 class BackgroundProposer {
