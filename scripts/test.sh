@@ -16,6 +16,13 @@ while [ $# -gt 0 ]; do
   shift
 done
 scripts/build.sh
+# The built-in detector's models (npm registry + the project's own converter, cached
+# outside the tree); without them the detector tests skip with a message.
+if command -v npm >/dev/null 2>&1; then
+  scripts/fetch_models.sh || echo "test.sh: model fetch failed; detector tests will skip" >&2
+else
+  echo "test.sh: npm not found; detector tests will skip (see docs/detection.md)" >&2
+fi
 jobs=$(nproc)
 echo "== ctest: full suite (build/) =="
 xvfb-run -a -s "-screen 0 1920x1080x24" \
