@@ -59,8 +59,9 @@ struct FitOptions {
   double trim_fraction = 0.10;
   bool symmetric_bones = false;
   // Refine the trimmed-mean lengths by a joint solve over up to `refine_frames`
-  // two-view frames, then fit again (ours; docs/fitting.md has the ablation).
-  bool refine_bone_lengths = true;
+  // two-view frames, then fit again (ours). Off: on the test bed it costs ~6x the
+  // fit time for ~1 mm MPJPE (docs/fitting.md, ablation).
+  bool refine_bone_lengths = false;
   int refine_frames = 40;
   int refine_min_frames = 5;
   // Gauge / regularity (IncrementDampingCost)
