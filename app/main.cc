@@ -24,11 +24,12 @@ int main(int argc, char** argv) {
   panopose::cli::Registry reg;
   panopose::cli::RegisterInfo(app, reg);
   panopose::cli::RegisterDetect(app, reg);
-  panopose::cli::RegisterSynth(app, reg);
-  panopose::cli::RegisterBenchSynth(app, reg);
   panopose::cli::RegisterFit(app, reg);
   panopose::cli::RegisterTrack(app, reg);  // track, bench track
   panopose::cli::RegisterEval(app, reg);   // eval (tracking)
+  panopose::cli::RegisterSynth(app, reg);
+  panopose::cli::RegisterBenchSynth(app, reg);
+  panopose::cli::RegisterBenchVideo(app, reg);
 
   try {
     app.parse(argc, argv);
