@@ -300,8 +300,8 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
   }
   // 3b. Recovery pass (ours): tracks the rejection rule left unmatched are offered
   // the segments no track took, ranked by the full eq. 6 cost but gated on its
-  // position part alone (widened after misses) at position_gate: appearance
-  // changes under partial occlusion and mask noise, position does not jump. A
+  // position part (Phi_D D + Phi_A A, widened after misses) at position_gate:
+  // appearance changes under partial occlusion and mask noise, position does not jump. A
   // recovered pair costs the rejection gate plus F, so it ranks below every
   // first-pass pair.
   if (!options_.nearest_centroid_baseline && ts.position_gate > 0) {
