@@ -112,7 +112,7 @@ CocoRle RleFromString(const std::string& str, int height, int width) {
       more = (c & 0x20) != 0;
       ++p;
       ++k;
-      if (!more && (c & 0x10)) x |= -1LL << (5 * k);
+      if (!more && (c & 0x10)) x |= static_cast<long long>(~0ULL << (5 * k));  // sign-extend
     }
     const size_t m = rle.counts.size();
     if (m > 2) x += rle.counts[m - 2];

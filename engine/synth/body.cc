@@ -49,7 +49,12 @@ void PlaceFaceJoints(const BodyShape& shape, BodyPose* pose) {
   pose->joints[kLEar] = on_surface(-0.05, 1.0, 0.0);
 }
 
-double StrideLength(const BodyShape& s) { return 1.55 * (s.thigh + s.shin); }
+double StrideLength(const BodyShape& s, double amplitude) {
+  // The stance foot stays put while the hip swings from +A to -A: one step is
+  // 2 L sin A, a stride two steps.
+  const double a = std::clamp(amplitude, 0.0, 1.5);
+  return std::max(0.2, 4.0 * (s.thigh + s.shin) * std::sin(DegToRad(kHipSwingDeg) * a));
+}
 
 BodyPose ProceduralPose(const BodyShape& s, const Eigen::Vector2d& xy, double heading,
                         double phase, double amplitude, double sway) {
@@ -59,31 +64,45 @@ BodyPose ProceduralPose(const BodyShape& s, const Eigen::Vector2d& xy, double he
   const Eigen::Vector3d u = Eigen::Vector3d::UnitZ();
   const double a = std::clamp(amplitude, 0.0, 1.5);
 
-  // Legs: hip flexion (forward positive) and knee flexion, per side (0 = right).
+  // Legs, per side (0 = right): the ankle's forward offset from the hip is
+  // prescribed and the hip angle solved from it. Stance (ph in (pi/2, 3pi/2)): the
+  // offset falls linearly from +D to -D while the pelvis advances 2D at constant
+  // speed, so the planted foot does not slide. Swing: it returns as D sin(ph),
+  // the knee flexing up to ~49 deg. D = L sin(A amplitude).
+  const double leg = s.thigh + s.shin;
+  const double reach = leg * std::sin(DegToRad(kHipSwingDeg) * a);
   double hip_ang[2], knee_ang[2], drop[2];
   for (int side = 0; side < 2; ++side) {
-    const double ph = phase + (side == 0 ? 0.0 : kPi);
-    hip_ang[side] = a * DegToRad(24.0) * std::sin(ph) + DegToRad(2.0);
-    // Knee flexes most in early swing (hip moving forward), a little at heel strike.
-    // Peak flexion (~50 deg) while the hip swings forward, so the shin trails at
-    // about 40 deg from vertical rather than kicking out backwards.
-    const double swing = std::max(0.0, std::cos(ph - 0.4));
-    knee_ang[side] = DegToRad(4.0) + a * (DegToRad(48.0) * swing * swing +
-                                          DegToRad(8.0) * 0.5 * (1 + std::sin(ph)));
-    const double shin_ang = hip_ang[side] - knee_ang[side];
-    drop[side] = s.thigh * std::cos(hip_ang[side]) + s.shin * std::cos(shin_ang);
+    const double phw = WrapRad(phase + (side == 0 ? 0.0 : kPi));
+    double offset, swing = 0.0;
+    if (std::fabs(phw) < kPi / 2) {
+      offset = reach * std::sin(phw);
+      const double u = (phw + kPi / 2) / kPi;  // 0..1 through swing
+      swing = std::pow(std::sin(kPi * std::pow(u, 1.6)), 2.0);
+    } else {
+      const double t = WrapPositive(phw - kPi / 2, kTwoPi) / kPi;  // 0..1 through stance
+      offset = reach * (1.0 - 2.0 * t);
+    }
+    const double k = DegToRad(4.0) + a * DegToRad(45.0) * swing;
+    // Solve thigh sin(h) + shin sin(h - k) = offset (fixed point, converges fast).
+    double h = std::asin(std::clamp(offset / leg, -0.95, 0.95));
+    for (int it = 0; it < 4; ++it)
+      h = std::asin(std::clamp((offset + s.shin * (std::sin(h) - std::sin(h - k))) / leg, -0.95, 0.95));
+    hip_ang[side] = h;
+    knee_ang[side] = k;
+    drop[side] = s.thigh * std::cos(h) + s.shin * std::cos(h - k);
   }
   // The stance leg (the longer vertical reach) carries the pelvis.
   const double pelvis_z = s.ankle_height + std::max(drop[0], drop[1]);
   const double lateral = a * 0.015 * s.height_m * std::sin(phase);  // weight shift
-  const Eigen::Vector3d pelvis = Eigen::Vector3d(xy.x(), xy.y(), pelvis_z) + l * lateral;
+  const Eigen::Vector3d pelvis(xy.x(), xy.y(), pelvis_z);
   pose.pelvis = pelvis;
   pose.body_forward = f;
 
   // Trunk: slight forward lean, a little counter-rotation of the shoulders.
   const double lean = DegToRad(3.0) * a + 0.3 * sway;
   const Eigen::Vector3d trunk_dir = (u * std::cos(lean) + f * std::sin(lean)).normalized();
-  const Eigen::Vector3d neck = pelvis + trunk_dir * s.trunk;
+  const Eigen::Vector3d neck = pelvis + trunk_dir * s.trunk + l * lateral;  // weight shift
   const double twist = -a * DegToRad(6.0) * std::sin(phase) + sway;
   const Eigen::Vector3d fs = f * std::cos(twist) + l * std::sin(twist);  // shoulder frame
   const Eigen::Vector3d ls = u.cross(fs);
@@ -110,7 +129,9 @@ BodyPose ProceduralPose(const BodyShape& s, const Eigen::Vector2d& xy, double he
     pose.joints[ankle] = pose.joints[knee] + shin_dir * s.shin;
     // Foot: flat in stance, toe lifted a little in swing.
     const double ph = phase + (side == 0 ? 0.0 : kPi);
-    const double toe_lift = a * 0.35 * std::max(0.0, std::cos(ph - 0.4));
+    const double phw = WrapRad(ph);
+    const double toe_lift =
+        std::fabs(phw) < kPi / 2 ? a * 0.35 * std::sin(kPi * (phw + kPi / 2) / kPi) : 0.0;
     const Eigen::Vector3d foot_dir = (f * std::cos(toe_lift) + u * std::sin(toe_lift)).normalized();
     pose.toe[side] = pose.joints[ankle] + foot_dir * (0.72 * s.foot) - u * (0.6 * s.ankle_height);
   }

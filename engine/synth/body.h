@@ -50,7 +50,10 @@ void PlaceFaceJoints(const BodyShape& shape, BodyPose* pose);
 BodyPose ProceduralPose(const BodyShape& shape, const Eigen::Vector2d& xy, double heading,
                         double phase, double amplitude, double sway = 0.0);
 
-// Distance walked per gait cycle (two steps) for a shape, metres.
-double StrideLength(const BodyShape& shape);
+// Hip flexion/extension amplitude of a normal walk (amplitude 1), degrees.
+constexpr double kHipSwingDeg = 21.0;
+// Distance walked per gait cycle (two steps) at a swing amplitude, metres, so
+// the stance foot does not slide.
+double StrideLength(const BodyShape& shape, double amplitude);
 
 }  // namespace panopose::synth

@@ -187,8 +187,9 @@ SimulatedDetections SimulateDetections(const NoiseModel& noise,
         // Place this span near c0 (shortest way round).
         int rel = ((s - c0) % w + w) % w;
         if (rel > w / 2) rel -= w;
-        c0 = std::min(c0, c0 + rel);
-        c1 = std::max(c1, c0 + rel + l - 1);
+        const int start = c0 + rel;
+        c1 = std::max(c1, start + l - 1);
+        c0 = std::min(c0, start);
         r0 = std::min(r0, v.y0);
         r1 = std::max(r1, v.y1);
       }

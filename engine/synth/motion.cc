@@ -183,8 +183,8 @@ std::vector<std::vector<BodyPose>> ComputeSceneMotion(const SceneSpec& spec) {
       continue;
     }
     const FloorPath path = MakeMotionPath(m, spec.seed, static_cast<int>(pi));
-    const double stride = StrideLength(shape);
     const double amplitude = std::clamp(m.speed_mps / 1.25, 0.45, 1.25);
+    const double stride = StrideLength(shape, amplitude);
     for (int f = 0; f < spec.frames; ++f) {
       const double t = f / spec.fps + m.start_s;
       const double s = m.speed_mps * t;
