@@ -10,7 +10,8 @@ uint64_t CocoRle::Area() const {
   return a;
 }
 
-CocoRle EncodeRle(const cv::Mat& mask, int value, int row_begin, int row_end) {
+CocoRle EncodeRle(const cv::Mat& mask, int value, int row_begin, int row_end,
+                  const std::vector<uint8_t>* columns) {
   CV_Assert(mask.type() == CV_8UC1);
   CocoRle rle;
   rle.height = mask.rows;
@@ -31,7 +32,18 @@ CocoRle EncodeRle(const cv::Mat& mask, int value, int row_begin, int row_end) {
   };
   const uint32_t above = static_cast<uint32_t>(row_begin);
   const uint32_t below = static_cast<uint32_t>(mask.rows - row_end);
+  const uint32_t h = static_cast<uint32_t>(mask.rows);
   for (int x = 0; x < mask.cols; ++x) {
+    if (columns && !(*columns)[x]) {  // a whole background column
+      if (current) {
+        rle.counts.push_back(run);
+        run = h;
+        current = false;
+      } else {
+        run += h;
+      }
+      continue;
+    }
     // Rows above row_begin: background.
     if (above) {
       if (current) {

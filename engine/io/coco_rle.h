@@ -30,7 +30,10 @@ struct CocoRle {
 // Encodes pixels where mask == value (CV_8U). When `value` < 0 every non-zero
 // pixel counts. Rows outside [row_begin, row_end) (row_end < 0: the image height)
 // are known to be background and are not scanned (speed only).
-CocoRle EncodeRle(const cv::Mat& mask, int value = -1, int row_begin = 0, int row_end = -1);
+// `columns` (optional, one flag per column): columns flagged 0 are known to be
+// background and are not scanned either.
+CocoRle EncodeRle(const cv::Mat& mask, int value = -1, int row_begin = 0, int row_end = -1,
+                  const std::vector<uint8_t>* columns = nullptr);
 // Decodes into a CV_8U mask of 0/1.
 cv::Mat DecodeRle(const CocoRle& rle);
 

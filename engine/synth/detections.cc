@@ -224,16 +224,31 @@ SimulatedDetections SimulateDetections(const NoiseModel& noise,
       cv::resize(grid, field, strip.size(), 0, 0, cv::INTER_CUBIC);
       strip += 0.5f * field;
     }
+    // Threshold into the scratch image, noting occupied columns and rows.
+    std::vector<uint8_t> columns(w, 0);
+    int pixels = 0, y_first = -1, y_last = -1;
     for (int y = 0; y < sh; ++y) {
       const float* srow = strip.ptr<float>(y);
       uint8_t* drow = scratch->ptr<uint8_t>(r0 + y);
-      for (int x = 0; x < sw; ++x)
-        if (srow[x] > 0.5f) drow[((c0 + x) % w + w) % w] = 1;
+      bool any = false;
+      for (int x = 0; x < sw; ++x) {
+        if (srow[x] > 0.5f) {
+          const int col = ((c0 + x) % w + w) % w;
+          drow[col] = 1;
+          columns[col] = 1;
+          any = true;
+          ++pixels;
+        }
+      }
+      if (any) {
+        if (y_first < 0) y_first = r0 + y;
+        y_last = r0 + y;
+      }
     }
-    int pixels = 0;
-    WrappedMaskBox(*scratch, 1, &seg.x0, &seg.y0, &seg.x1, &seg.y1, &pixels, r0, r1);
-    if (pixels > 0) {
-      seg.rle = EncodeRle(*scratch, 1, r0, r1 + 1);
+    if (pixels > 0 && WrappedColumnsBox(columns, &seg.x0, &seg.x1)) {
+      seg.y0 = y_first;
+      seg.y1 = y_last;
+      seg.rle = EncodeRle(*scratch, 1, y_first, y_last + 1, &columns);
       Rng rng(HashKeys({seed, 6, static_cast<uint64_t>(root)}));
       seg.score = noise.boundary_px == 0 ? 1.0 : rng.Uniform(0.6, 0.99);
       out.segments.push_back(std::move(seg));

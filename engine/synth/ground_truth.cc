@@ -4,44 +4,18 @@
 
 namespace panopose::synth {
 
-bool WrappedMaskBox(const cv::Mat& ids, int value, int* x0, int* y0, int* x1, int* y1,
-                    int* pixels, int row0, int row1) {
-  const int w = ids.cols;
-  if (row1 < 0) row1 = ids.rows - 1;
-  std::vector<uint8_t> cols(w, 0);
-  int count = 0, ymin = ids.rows, ymax = -1;
-  for (int y = row0; y <= row1; ++y) {
-    const uint8_t* r = ids.ptr<uint8_t>(y);
-    bool any = false;
-    for (int x = 0; x < w; ++x)
-      if (r[x] == value) {
-        cols[x] = 1;
-        ++count;
-        any = true;
-      }
-    if (any) {
-      ymin = std::min(ymin, y);
-      ymax = std::max(ymax, y);
-    }
-  }
-  *pixels = count;
-  if (count == 0) {
-    *x0 = 0;
-    *x1 = -1;
-    *y0 = 0;
-    *y1 = -1;
-    return false;
-  }
-  // Largest circular run of empty columns; the box is its complement.
-  int best_len = 0, best_start = 0;
+bool WrappedColumnsBox(const std::vector<uint8_t>& cols, int* x0, int* x1) {
+  const int w = static_cast<int>(cols.size());
   int first_occ = -1;
   for (int x = 0; x < w; ++x)
     if (cols[x]) {
       first_occ = x;
       break;
     }
-  // Walk once round the circle starting at an occupied column.
-  int run = 0, run_start = 0;
+  if (first_occ < 0) return false;
+  // Largest circular run of empty columns; the box is its complement. Walk once
+  // round the circle starting after an occupied column.
+  int best_len = 0, best_start = 0, run = 0, run_start = 0;
   for (int k = 1; k <= w; ++k) {
     const int x = (first_occ + k) % w;
     if (!cols[x]) {
@@ -61,6 +35,43 @@ bool WrappedMaskBox(const cv::Mat& ids, int value, int* x0, int* y0, int* x1, in
   } else {
     *x0 = (best_start + best_len) % w;
     *x1 = (best_start + w - 1) % w;
+  }
+  return true;
+}
+
+bool WrappedMaskBox(const cv::Mat& ids, int value, int* x0, int* y0, int* x1, int* y1,
+                    int* pixels, int row0, int row1, int col0, int col1) {
+  const int w = ids.cols;
+  if (row1 < 0) row1 = ids.rows - 1;
+  if (col1 < col0 || col1 - col0 + 1 >= w) {
+    col0 = 0;
+    col1 = w - 1;
+  }
+  std::vector<uint8_t> cols(w, 0);
+  int count = 0, ymin = ids.rows, ymax = -1;
+  for (int y = row0; y <= row1; ++y) {
+    const uint8_t* r = ids.ptr<uint8_t>(y);
+    bool any = false;
+    for (int cu = col0; cu <= col1; ++cu) {
+      const int x = ((cu % w) + w) % w;
+      if (r[x] == value) {
+        cols[x] = 1;
+        ++count;
+        any = true;
+      }
+    }
+    if (any) {
+      ymin = std::min(ymin, y);
+      ymax = std::max(ymax, y);
+    }
+  }
+  *pixels = count;
+  if (count == 0 || !WrappedColumnsBox(cols, x0, x1)) {
+    *x0 = 0;
+    *x1 = -1;
+    *y0 = 0;
+    *y1 = -1;
+    return false;
   }
   *y0 = ymin;
   *y1 = ymax;
@@ -97,7 +108,8 @@ std::vector<GtPersonView> ComputeGroundTruthViews(const RigCamera& camera, const
     }
     const PixelWindow win = PersonWindow(people[pi], rays, false);
     if (!win.empty())
-      WrappedMaskBox(frame.ids, own, &v.x0, &v.y0, &v.x1, &v.y1, &v.pixels, win.row0, win.row1);
+      WrappedMaskBox(frame.ids, own, &v.x0, &v.y0, &v.x1, &v.y1, &v.pixels, win.row0, win.row1,
+                     win.col0, win.col1);
   }
   return out;
 }

@@ -48,9 +48,13 @@ std::vector<GtPersonView> ComputeGroundTruthViews(const RigCamera& camera, const
                                                   const std::vector<double>& heights_m);
 
 // Wrapped bounding box of the pixels where ids == value, scanning rows
-// [row0, row1] (all when row1 < 0). Returns false when there are none.
+// [row0, row1] (all when row1 < 0) and the unwrapped columns [col0, col1] (taken
+// modulo the width; all when col1 < col0). Returns false when there are none.
 bool WrappedMaskBox(const cv::Mat& ids, int value, int* x0, int* y0, int* x1, int* y1,
-                    int* pixels, int row0 = 0, int row1 = -1);
+                    int* pixels, int row0 = 0, int row1 = -1, int col0 = 0, int col1 = -1);
+// The smallest circular interval [x0, x1] holding every occupied column
+// (x0 > x1: it wraps). False when no column is occupied.
+bool WrappedColumnsBox(const std::vector<uint8_t>& occupied, int* x0, int* x1);
 
 // Pixel index of a sub-pixel position: round to the nearest centre, wrap columns.
 inline void PixelIndex(double x, double y, int width, int height, int* col, int* row) {

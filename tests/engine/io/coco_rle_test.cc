@@ -41,7 +41,15 @@ TEST(CocoRle, RandomRoundTripThroughStringAndJson) {
       }
     }
     const CocoRle full = EncodeRle(m);
-    if (r1 >= 0) EXPECT_EQ(EncodeRle(m, 3, r0, r1 + 1).counts, full.counts);
+    if (r1 >= 0) {
+      EXPECT_EQ(EncodeRle(m, 3, r0, r1 + 1).counts, full.counts);
+    }
+    // ... and so does skipping the empty columns.
+    std::vector<uint8_t> cols(w, 0);
+    for (int x = 0; x < w; ++x) cols[x] = cv::countNonZero(m.col(x)) > 0;
+    if (r1 >= 0) {
+      EXPECT_EQ(EncodeRle(m, 3, r0, r1 + 1, &cols).counts, full.counts);
+    }
     const CocoRle parsed = RleFromString(RleToString(full), h, w);
     ASSERT_EQ(parsed.counts, full.counts);
     const Json j = RleToJson(full);
