@@ -1,4 +1,5 @@
 // panopose: with no subcommand, the GUI; with one, the headless CLI.
+#include <filesystem>
 #include <iostream>
 
 #include "app/cli.h"
@@ -39,6 +40,14 @@ int main(int argc, char** argv) {
   try {
     for (auto& [sub, action] : reg.commands)
       if (sub->parsed()) return action();
+    // A word that is neither a subcommand nor an existing file is a typo, not a
+    // project to open: say so instead of opening a GUI that shows an error.
+    if (!project.empty() && !std::filesystem::exists(project)) {
+      std::cerr << "panopose: '" << project
+                << "' is neither a subcommand nor an existing project file.\n"
+                << "Run 'panopose --help' for the subcommands.\n";
+      return 2;
+    }
 #ifdef PANOPOSE_WITH_GUI
     panopose::ui::GuiOptions opt;
     opt.project = project;

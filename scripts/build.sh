@@ -5,14 +5,16 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 headless=()
+gui=ON
 cmake_args=()
 for a in "$@"; do
   case "$a" in
-    --headless) headless=(--headless); cmake_args+=(-DPANOPOSE_BUILD_GUI=OFF) ;;
+    --headless) headless=(--headless); gui=OFF ;;
     *) cmake_args+=("$a") ;;
   esac
 done
 scripts/setup.sh "${headless[@]}"
 build_dir=${PANOPOSE_BUILD_DIR:-build}
-cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "${cmake_args[@]}" >/dev/null
+cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DPANOPOSE_BUILD_GUI="$gui" "${cmake_args[@]}" >/dev/null
 cmake --build "$build_dir" -j"$(nproc)"

@@ -26,12 +26,12 @@ fi
 jobs=$(nproc)
 echo "== ctest: full suite (build/) =="
 xvfb-run -a -s "-screen 0 1920x1080x24" \
-  ctest --test-dir build --output-on-failure -j"$jobs" "${ctest_args[@]}"
+  ctest --test-dir build --output-on-failure --timeout 900 -j"$jobs" "${ctest_args[@]}"
 if [ "$asan" -eq 1 ]; then
   echo "== ctest: unit tests under ASan+UBSan (build-asan/) =="
   cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DPANOPOSE_SANITIZE=ON \
     -DPANOPOSE_BUILD_GUI=OFF -DPANOPOSE_BUILD_BENCH=OFF >/dev/null
   cmake --build build-asan -j"$jobs" --target engine_tests panopose
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-    ctest --test-dir build-asan -L unit --output-on-failure -j"$jobs"
+    ctest --test-dir build-asan -L unit --output-on-failure --timeout 900 -j"$jobs"
 fi

@@ -14,7 +14,8 @@ target_compile_definitions(panopose_test_util PUBLIC
   PANOPOSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   PANOPOSE_BINARY="$<TARGET_FILE:panopose>")
 
-function(panopose_test_group name dir label)
+# Every test gets a timeout so one hang can never eat a CI run.
+function(panopose_test_group name dir label timeout)
   file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cc)
   if(NOT srcs)
     return()
@@ -24,18 +25,18 @@ function(panopose_test_group name dir label)
   add_dependencies(${name} panopose)
   gtest_discover_tests(${name}
     TEST_PREFIX "${dir}/"
-    PROPERTIES LABELS ${label}
+    PROPERTIES LABELS ${label} TIMEOUT ${timeout}
     DISCOVERY_TIMEOUT 60)
 endfunction()
 
-panopose_test_group(engine_tests engine unit)
-panopose_test_group(integration_tests integration integration)
-panopose_test_group(realdata_tests realdata realdata)
-panopose_test_group(slow_tests slow slow)
+panopose_test_group(engine_tests engine unit 300)
+panopose_test_group(integration_tests integration integration 600)
+panopose_test_group(realdata_tests realdata realdata 600)
+panopose_test_group(slow_tests slow slow 900)
 if(PANOPOSE_BUILD_GUI)
-  panopose_test_group(ui_tests ui gui panopose_ui)
+  panopose_test_group(ui_tests ui gui 300 panopose_ui)
 endif()
 
 add_test(NAME tools/engine_is_headless
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_engine_headers.sh ${PROJECT_SOURCE_DIR}/engine)
-set_tests_properties(tools/engine_is_headless PROPERTIES LABELS unit)
+set_tests_properties(tools/engine_is_headless PROPERTIES LABELS unit TIMEOUT 60)

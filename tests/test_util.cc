@@ -36,7 +36,10 @@ TempDir::~TempDir() {
 }
 
 int RunPanopose(const std::string& args, std::string* output) {
-  const std::string cmd = std::string("'") + PANOPOSE_BINARY + "' " + args + " 2>&1";
+  // coreutils timeout: a command that would block (e.g. open a window) fails the
+  // test after 5 minutes instead of hanging the suite.
+  const std::string cmd =
+      std::string("timeout -k 10 300 '") + PANOPOSE_BINARY + "' " + args + " 2>&1";
   FILE* pipe = ::popen(cmd.c_str(), "r");
   if (!pipe) return -1;
   std::array<char, 4096> buf;

@@ -50,7 +50,9 @@ TEST(Cli, InfoErrorsNameTheFile) {
   std::string out;
   EXPECT_EQ(test::RunPanopose("info /nonexistent/p.panopose.json", &out), 1);
   EXPECT_THAT(out, HasSubstr("/nonexistent/p.panopose.json: cannot open"));
-  EXPECT_NE(test::RunPanopose("no-such-command-xyz", &out), 0);
+  // A typo must not open the GUI (that hung CI once): it is a clear error.
+  EXPECT_EQ(test::RunPanopose("no-such-command-xyz", &out), 2);
+  EXPECT_THAT(out, HasSubstr("'no-such-command-xyz' is neither a subcommand nor an existing"));
 }
 
 }  // namespace
