@@ -104,20 +104,11 @@ int Run(const BenchArgs& a) {
   return 0;
 }
 
-// The `bench` parent command, shared with other benchmarks: found or created.
-CLI::App* BenchParent(CLI::App& app) {
-  for (CLI::App* sub : app.get_subcommands([](CLI::App* s) { return s->get_name() == "bench"; }))
-    return sub;
-  CLI::App* bench = app.add_subcommand("bench", "Benchmarks: print a table of measured numbers");
-  bench->require_subcommand(1);
-  return bench;
-}
-
 }  // namespace
 
 void RegisterBenchSynth(CLI::App& app, Registry& reg) {
   auto a = std::make_shared<BenchArgs>();
-  CLI::App* sub = BenchParent(app)->add_subcommand("synth", "Synthetic scene render timings");
+  CLI::App* sub = BenchCommand(app)->add_subcommand("synth", "Synthetic scene render timings");
   sub->add_option("--frames", a->frames, "Frames per table cell")->check(CLI::PositiveNumber);
   sub->add_flag("--skip-full", a->skip_full, "Skip the full 300-frame run");
   sub->add_option("--out", a->out, "Keep the full run's output here");

@@ -30,6 +30,23 @@ double PoseSize(const Pose2D& p, double wrap_width) {
   return first ? 0.0 : std::max(x1 - x0, y1 - y0);
 }
 
+// The landmark model on `*crop`, then up to `passes` re-crops around the body it
+// found (MediaPipe's tracking crop); a re-crop is kept only while its pose score
+// stays >= min_score. `run(crop)` renders and runs the model; `refine(result, crop)`
+// builds the next crop.
+template <class Crop, class Run, class Refine>
+BlazePoseResult LandmarkWithRefinement(Crop* crop, int passes, double min_score, Run run, Refine refine) {
+  BlazePoseResult r = run(*crop);
+  for (int pass = 0; pass < passes && r.pose_score >= min_score; ++pass) {
+    Crop refined = refine(r, *crop);
+    BlazePoseResult r2 = run(refined);
+    if (r2.pose_score < min_score) break;
+    r = std::move(r2);
+    *crop = std::move(refined);
+  }
+  return r;
+}
+
 }  // namespace
 
 GnomonicCrop CropForAngularBox(const EquirectCamera& camera, const AngularBox& box, double scale,
@@ -83,15 +100,19 @@ std::optional<DetectedPerson> PersonDetector::Finish(const BlazePoseResult& r, c
   return d;
 }
 
-std::optional<DetectedPerson> PersonDetector::DetectInCrop(const cv::Mat& image, const CropView& crop,
-                                                           DetectTimings* timings) {
+BlazePoseResult PersonDetector::RunLandmarks(const cv::Mat& image, const CropView& crop, DetectTimings* timings) {
   const auto t0 = Clock::now();
   const cv::Mat c = crop.Render(image);
   const auto t1 = Clock::now();
-  const BlazePoseResult r = landmarker_.Run(c);
+  BlazePoseResult r = landmarker_.Run(c);
   const auto t2 = Clock::now();
   if (timings) timings->crop_ms += Ms(t0, t1), timings->landmark_ms += Ms(t1, t2), ++timings->crops;
-  return Finish(r, crop, timings);
+  return r;
+}
+
+std::optional<DetectedPerson> PersonDetector::DetectInCrop(const cv::Mat& image, const CropView& crop,
+                                                           DetectTimings* timings) {
+  return Finish(RunLandmarks(image, crop, timings), crop, timings);
 }
 
 std::vector<DetectedPerson> PersonDetector::DetectEquirect(const cv::Mat& image,
@@ -102,31 +123,19 @@ std::vector<DetectedPerson> PersonDetector::DetectEquirect(const cv::Mat& image,
   std::vector<DetectedPerson> people;
   for (const AngularBox& box : proposals) {
     GnomonicCrop crop = CropForAngularBox(cam, box, options_.crop_scale, max_fov, kBlazePoseInput);
-    auto t0 = Clock::now();
-    cv::Mat c = crop.Render(image);
-    auto t1 = Clock::now();
-    BlazePoseResult r = landmarker_.Run(c);
-    auto t2 = Clock::now();
-    if (timings) timings->crop_ms += Ms(t0, t1), timings->landmark_ms += Ms(t1, t2), ++timings->crops;
-    for (int pass = 0; pass < options_.refine_passes && r.pose_score >= options_.min_pose_score; ++pass) {
-      // MediaPipe's tracking crop: centred on the body centre, side 2 x scale distance.
-      const Eigen::Vector3d centre = crop.CropToBearing(r.body_centre);
-      const double half_px = options_.crop_scale * (r.body_scale_point - r.body_centre).norm();
-      // Angular half-size: measured at the new centre from the crop's focal length.
-      const double half_fov = std::min(std::atan(half_px / crop.focal_px()), max_fov);
-      const double az = std::atan2(-centre.y(), centre.x());
-      const double el = std::atan2(centre.z(), std::hypot(centre.x(), centre.y()));
-      GnomonicCrop refined(cam, az, el, std::max(half_fov, 2 * kDeg), kBlazePoseInput);
-      t0 = Clock::now();
-      c = refined.Render(image);
-      t1 = Clock::now();
-      BlazePoseResult r2 = landmarker_.Run(c);
-      t2 = Clock::now();
-      if (timings) timings->crop_ms += Ms(t0, t1), timings->landmark_ms += Ms(t1, t2), ++timings->crops;
-      if (r2.pose_score < options_.min_pose_score) break;
-      r = std::move(r2);
-      crop = std::move(refined);
-    }
+    const BlazePoseResult r = LandmarkWithRefinement(
+        &crop, options_.refine_passes, options_.min_pose_score,
+        [&](const GnomonicCrop& cr) { return RunLandmarks(image, cr, timings); },
+        [&](const BlazePoseResult& res, const GnomonicCrop& cr) {
+          // MediaPipe's tracking crop: centred on the body centre, side 2 x scale distance.
+          const Eigen::Vector3d centre = cr.CropToBearing(res.body_centre);
+          const double half_px = options_.crop_scale * (res.body_scale_point - res.body_centre).norm();
+          // Angular half-size: measured at the new centre from the crop's focal length.
+          const double half_fov = std::min(std::atan(half_px / cr.focal_px()), max_fov);
+          const double az = std::atan2(-centre.y(), centre.x());
+          const double el = std::atan2(centre.z(), std::hypot(centre.x(), centre.y()));
+          return GnomonicCrop(cam, az, el, std::max(half_fov, 2 * kDeg), kBlazePoseInput);
+        });
     auto d = Finish(r, crop, timings);
     if (!d) continue;
     d->source = box.source;
@@ -142,27 +151,15 @@ std::vector<DetectedPerson> PersonDetector::DetectPerspective(const cv::Mat& ima
   for (const PixelBox& box : proposals) {
     AffineCrop crop(box.Centre(), options_.crop_scale * std::max(box.w, box.h), kBlazePoseInput, image.cols,
                     image.rows);
-    auto t0 = Clock::now();
-    cv::Mat c = crop.Render(image);
-    auto t1 = Clock::now();
-    BlazePoseResult r = landmarker_.Run(c);
-    auto t2 = Clock::now();
-    if (timings) timings->crop_ms += Ms(t0, t1), timings->landmark_ms += Ms(t1, t2), ++timings->crops;
-    for (int pass = 0; pass < options_.refine_passes && r.pose_score >= options_.min_pose_score; ++pass) {
-      const Eigen::Vector2d centre = *crop.ToSource(r.body_centre);
-      const double scale = kBlazePoseInput / (options_.crop_scale * std::max(box.w, box.h));
-      const double side = 2 * options_.crop_scale * (r.body_scale_point - r.body_centre).norm() / scale;
-      AffineCrop refined(centre, std::max(side, 8.0), kBlazePoseInput, image.cols, image.rows);
-      t0 = Clock::now();
-      c = refined.Render(image);
-      t1 = Clock::now();
-      BlazePoseResult r2 = landmarker_.Run(c);
-      t2 = Clock::now();
-      if (timings) timings->crop_ms += Ms(t0, t1), timings->landmark_ms += Ms(t1, t2), ++timings->crops;
-      if (r2.pose_score < options_.min_pose_score) break;
-      r = std::move(r2);
-      crop = refined;
-    }
+    const BlazePoseResult r = LandmarkWithRefinement(
+        &crop, options_.refine_passes, options_.min_pose_score,
+        [&](const AffineCrop& cr) { return RunLandmarks(image, cr, timings); },
+        [&](const BlazePoseResult& res, const AffineCrop& cr) {
+          const Eigen::Vector2d centre = *cr.ToSource(res.body_centre);
+          const double scale = kBlazePoseInput / (options_.crop_scale * std::max(box.w, box.h));
+          const double side = 2 * options_.crop_scale * (res.body_scale_point - res.body_centre).norm() / scale;
+          return AffineCrop(centre, std::max(side, 8.0), kBlazePoseInput, image.cols, image.rows);
+        });
     auto d = Finish(r, crop, timings);
     if (!d) continue;
     d->source = "box";

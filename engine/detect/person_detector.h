@@ -55,6 +55,8 @@ class PersonDetector {
   std::optional<DetectedPerson> DetectInCrop(const cv::Mat& image, const CropView& crop, DetectTimings* timings);
 
  private:
+  // Renders `crop`, runs the landmark model, adds the times to `timings`.
+  BlazePoseResult RunLandmarks(const cv::Mat& image, const CropView& crop, DetectTimings* timings);
   std::optional<DetectedPerson> Finish(const BlazePoseResult& r, const CropView& crop, DetectTimings* timings);
   std::vector<DetectedPerson> RemoveDuplicates(std::vector<DetectedPerson> people, double wrap_width) const;
   BlazePoseLandmarker landmarker_;

@@ -15,6 +15,11 @@ double PredictHeight(double iota1, double iota2, int gap1, int gap12, bool liter
   return std::max(1.0, pred);
 }
 
+double PredictRow(double row1, double row2, int gap1, int gap12) {
+  if (gap12 <= 0) return row1;
+  return row1 + (row1 - row2) / gap12 * std::min(gap1, 30);
+}
+
 double PredictAzimuth(double theta1, double theta2, int gap1, int gap12, bool literal) {
   // eq. 6 (A), with eq. 4 for the velocity
   if (gap12 <= 0) return theta1;
@@ -40,7 +45,19 @@ TemporalCost TemporalAssociationCost(const SegmentFeatures& s, const BandModel& 
     c.app_first =
         st.phi_o * ColRegCost(a.band_hue, a.band_sat, a.band_valid, first.hue, first.sat, first.valid);
   const double iota_pred = std::max(1.0, pred.iota);
-  c.d = std::fabs(s.stats.iota - iota_pred) / iota_pred;
+  if (interp.occlusion_aware_height && pred.has_top && !interp.literal_height_prediction) {
+    // eq. 6 (D), occlusion-aware variant: tables and people in front hide the
+    // bottom of a body, not its head, so a segment that ends short of the predicted
+    // feet is cheap evidence against the match.
+    const double full = std::max(1.0, pred.full_iota);
+    const double bottom_pred = pred.top + full - 1.0;
+    const double dtop = std::fabs(s.stats.top_y - pred.top);
+    const double dbot = s.stats.bottom_y - bottom_pred;
+    const double bot_cost = dbot >= 0 ? dbot : interp.short_bottom_weight * -dbot;
+    c.d = (dtop + bot_cost) / full;
+  } else {
+    c.d = std::fabs(s.stats.iota - iota_pred) / iota_pred;
+  }
   const double dtheta = interp.literal_azimuth_prediction
                             ? std::fabs(s.stats.theta - pred.theta)  // no wrap, as written
                             : CircularDistRad(s.stats.theta, pred.theta);

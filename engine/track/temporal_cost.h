@@ -14,6 +14,13 @@ struct TrackInterpretation {
   bool literal_height_prediction = false;  // D predicts iota_{n-2} (reversed difference)
   bool literal_azimuth_prediction = false;  // A adds the UNSIGNED sigma(theta_{n-2}, theta_{n-1})
   bool literal_reject = false;  // reject F < threshold, or D == 0, or A == 0
+  // Tried, not the default (variant `occlusion-aware-height`; it lost 5-12 points on
+  // seminar-room and outdoor-6, docs/tracking.md): D compares the segment's top row
+  // and its bottom row with their predictions instead of the total height, and a
+  // bottom that ends ABOVE the predicted full body (legs hidden by a table or another
+  // person) costs only `short_bottom_weight` per pixel.
+  bool occlusion_aware_height = false;
+  double short_bottom_weight = 0.25;
 };
 
 // A band model kept per track and camera (col_reg needs only the bands).
@@ -43,10 +50,20 @@ struct TemporalPrediction {
   double theta = 0;     // radians
   double iota = 0;      // pixels
   double widen = 1.0;   // position terms are divided by this (uncertainty after misses)
+  // Occlusion-aware D: predicted top row and unoccluded ("full") height, pixels.
+  bool has_top = false;
+  double top = 0;
+  double full_iota = 0;
 };
 
+// Constant-velocity prediction of a row (no clamp), scaled to the frame gaps.
+double PredictRow(double row1, double row2, int gap1, int gap12);
+
 // eq. 6: F = Phi_P col_reg(s_n, s_{n-1}) + Phi_O col_reg(s_n, s_0) + Phi_D D + Phi_A A with
-//   D = |iota_n - iota_pred| / iota_pred,
+//   D = |iota_n - iota_pred| / iota_pred (the paper's, the default), or, occlusion-aware
+//       (variant, when the prediction has a top row): (|top - top_pred| + b) / full_pred with
+//       b = bottom - bottom_pred below the predicted full body and
+//       short_bottom_weight * (bottom_pred - bottom) above it,
 //   A = sigma(theta_n, theta_pred) (eq. 4) in pixels / iota_pred.
 // Rejected (ours): exp(-F) < reject_threshold, i.e. F > -ln(reject_threshold).
 TemporalCost TemporalAssociationCost(const SegmentFeatures& s, const BandModel& prev,

@@ -9,7 +9,8 @@ std::vector<std::string> TrackerVariantNames() {
           "no-col-loc",    "no-scale",                  "no-app-prev",       "no-app-first",
           "no-height",     "no-azimuth",                "no-agreement",      "no-triangulation-check",
           "no-world-prediction", "no-recovery",         "literal-col-loc",   "literal-scale",
-          "literal-height-prediction", "literal-azimuth-prediction", "literal-reject"};
+          "literal-height-prediction", "literal-azimuth-prediction", "literal-reject",
+          "occlusion-aware-height"};
 }
 
 void ApplyTrackerVariant(const std::string& v, TrackerOptions* o) {
@@ -32,6 +33,7 @@ void ApplyTrackerVariant(const std::string& v, TrackerOptions* o) {
   else if (v == "literal-height-prediction") o->track_interp.literal_height_prediction = true;
   else if (v == "literal-azimuth-prediction") o->track_interp.literal_azimuth_prediction = true;
   else if (v == "literal-reject") o->track_interp.literal_reject = true;
+  else if (v == "occlusion-aware-height") o->track_interp.occlusion_aware_height = true;
   else {
     std::string known;
     for (const auto& n : TrackerVariantNames()) known += (known.empty() ? "" : ", ") + n;

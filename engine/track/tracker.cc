@@ -222,6 +222,11 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
                                     options_.track_interp.literal_azimuth_prediction);
         pred.iota = PredictHeight(cs.iota1, cs.iota2, gap1, gap12,
                                   options_.track_interp.literal_height_prediction);
+        if (cs.full1 > 0) {
+          pred.has_top = true;
+          pred.top = PredictRow(cs.top1, cs.top2, gap1, gap12);
+          pred.full_iota = std::max(1.0, PredictRow(cs.full1, cs.full2 > 0 ? cs.full2 : cs.full1, gap1, gap12));
+        }
         if (options_.nearest_centroid_baseline) {
           pred.theta = cs.theta1;
           pred.iota = cs.iota1;
@@ -470,6 +475,23 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
       cs.frame2 = cs.frame1;
       cs.theta2 = cs.theta1;
       cs.iota2 = cs.iota1;
+      // Full height: the observed one unless the bottom ended clearly short of the
+      // predicted full body while the top matched (legs hidden): then carry the
+      // prediction.
+      // (tracks born this frame have no prediction)
+      const TemporalPrediction pr =
+          t < static_cast<int>(preds[c].size()) ? preds[c][t] : TemporalPrediction{};
+      double full = sf.stats.iota;
+      if (pr.has_top) {
+        const double bottom_pred = pr.top + pr.full_iota - 1.0;
+        const bool cut = sf.stats.bottom_y < bottom_pred - 0.1 * pr.full_iota &&
+                         std::fabs(sf.stats.top_y - pr.top) < 0.1 * pr.full_iota;
+        if (cut) full = std::max(sf.stats.iota, pr.full_iota);
+      }
+      cs.top2 = cs.frame1 >= 0 ? cs.top1 : sf.stats.top_y;
+      cs.full2 = cs.frame1 >= 0 ? cs.full1 : full;
+      cs.top1 = sf.stats.top_y;
+      cs.full1 = full;
       cs.frame1 = n;
       cs.theta1 = sf.stats.theta;
       cs.iota1 = sf.stats.iota;

@@ -59,6 +59,9 @@ struct CameraTrackState {
   int frame1 = -1, frame2 = -1;  // last and previous observation frames
   double theta1 = 0, theta2 = 0, iota1 = 0, iota2 = 0;
   double dist1 = 0;  // floor distance from this camera at frame1 (0 = unknown)
+  // Occlusion-aware height: top rows and the unoccluded body height (pixels); the
+  // full height is carried over frames where the bottom was cut short.
+  double top1 = 0, top2 = 0, full1 = 0, full2 = 0;
   BandModel last, first;
 };
 

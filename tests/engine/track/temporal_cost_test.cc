@@ -70,5 +70,36 @@ TEST(TemporalCost, LiteralRejectRejectsPerfectMatches) {
   EXPECT_FALSE(TemporalAssociationCost(s, {}, {}, pred, 1000, st).rejected);
 }
 
+TEST(TemporalCost, OcclusionAwareHeightVariantHandComputed) {
+  TrackSettings st;
+  TrackInterpretation oa;
+  oa.occlusion_aware_height = true;  // short_bottom_weight 0.25
+  TemporalPrediction pred;
+  pred.iota = 100;
+  pred.theta = 0.3;
+  pred.has_top = true;
+  pred.top = 200;        // predicted body: rows 200..299
+  pred.full_iota = 100;
+  SegmentFeatures s;
+  s.stats.valid = true;
+  s.stats.theta = 0.3;
+  // Legs hidden: rows 202..261 (top 2 px off, bottom 38 px short).
+  s.stats.top_y = 202;
+  s.stats.bottom_y = 261;
+  s.stats.iota = 60;
+  const TemporalCost c = TemporalAssociationCost(s, {}, {}, pred, 1000, st, oa);
+  EXPECT_NEAR(c.d, (2 + 0.25 * 38) / 100.0, 1e-12);
+  // The paper's D on the same segment: |60 - 100| / 100.
+  EXPECT_NEAR(TemporalAssociationCost(s, {}, {}, pred, 1000, st).d, 0.4, 1e-12);
+  // A bottom beyond the predicted feet costs in full: rows 200..319.
+  s.stats.top_y = 200;
+  s.stats.bottom_y = 319;
+  s.stats.iota = 120;
+  EXPECT_NEAR(TemporalAssociationCost(s, {}, {}, pred, 1000, st, oa).d, 0.2, 1e-12);
+  // Without a top-row prediction the variant falls back to the paper's D.
+  pred.has_top = false;
+  EXPECT_NEAR(TemporalAssociationCost(s, {}, {}, pred, 1000, st, oa).d, 0.2, 1e-12);
+}
+
 }  // namespace
 }  // namespace panopose
