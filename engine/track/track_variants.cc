@@ -1,5 +1,8 @@
 #include "engine/track/track_variants.h"
 
+#include <stdexcept>
+#include <string>
+
 #include "engine/core/error.h"
 
 namespace panopose {
@@ -15,6 +18,19 @@ std::vector<std::string> TrackerVariantNames() {
 
 void ApplyTrackerVariant(const std::string& v, TrackerOptions* o) {
   if (v == "ours") return;
+  // Weight sweeps for the ablation tables: phi_d=<x> sets eq. 6's Phi_D.
+  if (v.rfind("phi_d=", 0) == 0) {
+    try {
+      size_t used = 0;
+      const double x = std::stod(v.substr(6), &used);
+      if (used == v.size() - 6 && x >= 0) {
+        o->track.phi_d = x;
+        return;
+      }
+    } catch (const std::exception&) {
+    }
+    throw Error("tracker variant '" + v + "': expected phi_d=<non-negative number>");
+  }
   if (v == "baseline-nearest-centroid") o->nearest_centroid_baseline = true;
   else if (v == "no-col-glo") o->appearance.phi_glo = 0;
   else if (v == "no-col-reg") o->appearance.phi_reg = 0;
@@ -37,7 +53,7 @@ void ApplyTrackerVariant(const std::string& v, TrackerOptions* o) {
   else {
     std::string known;
     for (const auto& n : TrackerVariantNames()) known += (known.empty() ? "" : ", ") + n;
-    throw Error("unknown tracker variant '" + v + "' (known: " + known + ")");
+    throw Error("unknown tracker variant '" + v + "' (known: " + known + ", phi_d=<x>)");
   }
 }
 
