@@ -1,10 +1,12 @@
 #include "engine/detect/detect_job.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 
 #include <opencv2/imgproc.hpp>
 
+#include "engine/core/angles.h"
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
 #include "engine/core/paths.h"
@@ -34,34 +36,67 @@ std::string MaskFileName(const std::string& camera, int frame) {
 
 EquirectFrameDetector::EquirectFrameDetector(const FrameDetectorOptions& options,
                                              const std::vector<cv::Mat>& background_samples)
-    : options_(options), person_(ModelPath(options), options.person) {
+    : options_(options) {
+  switch (options.pose_model) {
+    case PoseModelKind::kBlazePose: person_.emplace(ModelPath(options), options.person); break;
+    case PoseModelKind::kOpenPose: model_ = std::make_unique<OpenPoseNet>(options.openpose); break;
+    case PoseModelKind::kOnnxHeatmaps: model_ = std::make_unique<HeatmapPoseNet>(options.heatmap_pose); break;
+  }
   if (options.use_background && background_samples.size() >= 3)
     background_.emplace(background_samples, options.background);
   if (options.darknet) darknet_.emplace(*options.darknet);
-  if (!background_ && !darknet_)
+  if (options.onnx_detector) onnx_detector_.emplace(*options.onnx_detector);
+  const bool needs_proposals = !(options.pose_model == PoseModelKind::kOpenPose && options.openpose_on_views);
+  if (needs_proposals && !background_ && !darknet_ && !onnx_detector_)
     throw Error("the built-in detector needs person proposals: enable the background model (needs a video) "
-                "or give a Darknet person detector");
+                "or give a person detector (Darknet or ONNX)");
 }
 
 std::vector<DetectedPerson> EquirectFrameDetector::Detect(const cv::Mat& frame, StageTimings* t,
                                                           std::vector<AngularBox>* proposals_out) {
   std::vector<AngularBox> proposals;
+  const bool on_views = options_.pose_model == PoseModelKind::kOpenPose && options_.openpose_on_views;
   auto t0 = Clock::now();
-  if (background_) {
+  if (background_ && !on_views) {
     auto b = background_->Process(frame);
     proposals.insert(proposals.end(), b.begin(), b.end());
   }
   auto t1 = Clock::now();
-  if (darknet_) {
-    auto d = DetectInEquirectViews(*darknet_, frame, options_.views);
-    // Darknet boxes are tighter: prefer them where both found the same person.
+  for (BoxDetector* det : {static_cast<BoxDetector*>(darknet_ ? &*darknet_ : nullptr),
+                           static_cast<BoxDetector*>(onnx_detector_ ? &*onnx_detector_ : nullptr)}) {
+    if (!det || on_views) continue;
+    auto d = DetectInEquirectViews(*det, frame, options_.views);
+    // Detector boxes are tighter: prefer them where both found the same person.
     for (auto& b : d) b.score += 1.0;
     proposals.insert(proposals.end(), d.begin(), d.end());
   }
   auto t2 = Clock::now();
   proposals = SuppressOverlaps(std::move(proposals), options_.proposal_merge_iou);
   DetectTimings dt;
-  std::vector<DetectedPerson> people = person_.DetectEquirect(frame, proposals, &dt);
+  std::vector<DetectedPerson> people;
+  if (person_) {
+    people = person_->DetectEquirect(frame, proposals, &dt);
+  } else {
+    const EquirectCamera cam(frame.cols, frame.rows);
+    std::vector<GnomonicCrop> crops;
+    std::vector<std::string> sources;
+    if (on_views) {
+      for (int v = 0; v < options_.views.views; ++v) {
+        crops.emplace_back(cam, WrapSymmetric(2 * kPi * v / options_.views.views, 2 * kPi),
+                           DegToRad(options_.views.elevation_deg), DegToRad(options_.views.half_fov_deg),
+                           model_->input_size());
+        sources.push_back("view");
+      }
+    } else {
+      for (const AngularBox& box : proposals) {
+        crops.push_back(CropForAngularBox(cam, box, options_.person.crop_scale,
+                                          DegToRad(options_.person.max_half_fov_deg), model_->input_size()));
+        sources.push_back(box.source);
+      }
+    }
+    const double min_score = model_->bottom_up() ? 0.0 : options_.person.min_pose_score;
+    people = DetectWithCropModel(*model_, frame, crops, sources, min_score, options_.person.duplicate_distance, &dt);
+  }
   if (t) {
     t->background_ms += Ms(t0, t1);
     t->darknet_ms += Ms(t1, t2);
@@ -76,6 +111,104 @@ std::vector<DetectedPerson> EquirectFrameDetector::Detect(const cv::Mat& frame, 
   return people;
 }
 
+FrameDetectorOptions DetectorOptionsFromSettings(
+    const DetectSettings& s, const std::function<std::filesystem::path(const std::filesystem::path&)>& resolve,
+    const std::string& where) {
+  FrameDetectorOptions o;
+  auto file = [&](const std::string& value, const char* key, const std::string& why, const std::string& how) {
+    if (value.empty())
+      throw Error(where + ": settings.detect." + key + " is not set (" + why + "). " + how);
+    return resolve(value);
+  };
+  auto has = [&](const char* name) {
+    return std::find(s.proposers.begin(), s.proposers.end(), name) != s.proposers.end();
+  };
+  o.use_background = has("background");
+  o.background_samples = s.background_samples;
+  o.background.threshold = s.background_threshold;
+  if (has("darknet")) {
+    const std::string how = "Set it to a Darknet .cfg/.weights pair relative to the project file, e.g. Yolo-Fastest 1.1 body.";
+    DarknetOptions d;
+    d.cfg = file(s.darknet_cfg, "darknet_cfg", "proposers lists darknet", how).string();
+    d.weights = file(s.darknet_weights, "darknet_weights", "proposers lists darknet", how).string();
+    d.min_score = s.darknet_min_score;
+    d.input_size = s.darknet_input_size;
+    o.darknet = d;
+  }
+  if (has("onnx")) {
+    OnnxBoxDetectorOptions d;
+    d.onnx = file(s.onnx_detector, "onnx_detector", "proposers lists onnx",
+                  "Set it to an ONNX person detector (output contract in docs/detection.md).");
+    d.input.size = s.onnx_detector_input_size;
+    d.min_score = s.onnx_detector_min_score;
+    o.onnx_detector = d;
+  }
+  o.views.views = s.views;
+  o.views.half_fov_deg = s.view_half_fov_deg;
+  o.views.elevation_deg = s.view_elevation_deg;
+  o.person.crop_scale = s.crop_scale;
+  o.person.min_pose_score = s.min_pose_score;
+  o.person.refine_passes = s.refine_passes;
+  o.person.mask_threshold = s.mask_threshold;
+  o.variant = BlazePoseVariantFromString(s.blazepose_variant);
+  if (!s.blazepose_model.empty()) o.landmark_model = resolve(s.blazepose_model);
+  OpenPoseDecodeOptions decode;
+  decode.peak_threshold = s.openpose_peak_threshold;
+  decode.paf_threshold = s.openpose_paf_threshold;
+  decode.min_joints = s.openpose_min_joints;
+  decode.min_mean_score = s.openpose_min_mean_score;
+  if (s.pose_model == "blazepose") {
+    o.pose_model = PoseModelKind::kBlazePose;
+  } else if (s.pose_model == "openpose-caffe") {
+    o.pose_model = PoseModelKind::kOpenPose;
+    o.openpose.prototxt = file(s.openpose_prototxt, "openpose_prototxt", "pose_model is openpose-caffe", OpenPoseModelHint());
+    o.openpose.caffemodel =
+        file(s.openpose_caffemodel, "openpose_caffemodel", "pose_model is openpose-caffe", OpenPoseModelHint());
+    o.openpose.input.size = s.openpose_input_size;
+    o.openpose.decode = decode;
+    o.openpose_on_views = s.openpose_placement == "views";
+  } else if (s.pose_model == "onnx") {
+    const std::filesystem::path model =
+        file(s.onnx_pose_model, "onnx_pose_model", "pose_model is onnx",
+             "Set it to an ONNX keypoint model (output contract in docs/detection.md).");
+    const DnnInput input{s.onnx_pose_input_size, s.onnx_pose_scale, s.onnx_pose_mean, true};
+    if (s.onnx_pose_layout == "openpose") {
+      o.pose_model = PoseModelKind::kOpenPose;
+      o.openpose.onnx = model;
+      o.openpose.input = input;
+      o.openpose.input.swap_rb = false;  // OpenPose-trained models take BGR
+      o.openpose.decode = decode;
+      o.openpose_on_views = s.openpose_placement == "views";
+    } else {
+      o.pose_model = PoseModelKind::kOnnxHeatmaps;
+      o.heatmap_pose.onnx = model;
+      o.heatmap_pose.input = input;
+      o.heatmap_pose.min_confidence = s.onnx_pose_min_confidence;
+    }
+  } else {
+    throw Error(where + ": settings.detect.pose_model \"" + s.pose_model + "\" is not a pose model");
+  }
+  return o;
+}
+
+void RequireDetectorModels(const FrameDetectorOptions& o) {
+  switch (o.pose_model) {
+    case PoseModelKind::kBlazePose: RequireModelFile(ModelPath(o), "BlazePose landmark", FetchModelsHint()); break;
+    case PoseModelKind::kOpenPose:
+      if (o.openpose.onnx.empty()) {
+        RequireModelFile(o.openpose.prototxt, "OpenPose COCO prototxt", OpenPoseModelHint());
+        RequireModelFile(o.openpose.caffemodel, "OpenPose COCO caffemodel", OpenPoseModelHint());
+      } else {
+        RequireModelFile(o.openpose.onnx, "OpenPose-layout ONNX", "Check settings.detect.onnx_pose_model.");
+      }
+      break;
+    case PoseModelKind::kOnnxHeatmaps:
+      RequireModelFile(o.heatmap_pose.onnx, "ONNX keypoint", "Check settings.detect.onnx_pose_model.");
+      break;
+  }
+  if (o.onnx_detector) RequireModelFile(o.onnx_detector->onnx, "ONNX person detector", "Check settings.detect.onnx_detector.");
+}
+
 DetectJobSummary RunDetectJob(Project* project, const DetectJobOptions& options,
                               const std::function<void(const DetectProgress&)>& progress) {
   DetectJobSummary summary;
@@ -83,7 +216,7 @@ DetectJobSummary RunDetectJob(Project* project, const DetectJobOptions& options,
       options.output_dir.empty() ? project->Resolve("detections") : project->Resolve(options.output_dir);
   if (project->videos.empty()) throw Error(project->file.string() + ": the project has no videos to detect people in");
   // Fail early, before any decoding, when the model is missing.
-  RequireModelFile(ModelPath(options.detector), "BlazePose landmark", FetchModelsHint());
+  RequireDetectorModels(options.detector);
   for (const VideoSource& video : project->videos) {
     if (!options.cameras.empty() &&
         std::find(options.cameras.begin(), options.cameras.end(), video.camera) == options.cameras.end())

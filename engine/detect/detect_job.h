@@ -13,25 +13,38 @@
 
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "engine/detect/background_proposer.h"
+#include "engine/detect/dnn_models.h"
 #include "engine/detect/model_files.h"
 #include "engine/detect/person_detector.h"
 #include "engine/detect/proposals.h"
 #include "engine/session/project.h"
+#include "engine/session/settings.h"
 
 namespace panopose {
 
+enum class PoseModelKind { kBlazePose, kOpenPose, kOnnxHeatmaps };
+
 struct FrameDetectorOptions {
+  PoseModelKind pose_model = PoseModelKind::kBlazePose;
   BlazePoseVariant variant = BlazePoseVariant::kFull;
   std::filesystem::path landmark_model;  // empty: the converted model in the cache
   bool use_background = true;
   int background_samples = 25;
   BackgroundProposerOptions background;
   std::optional<DarknetOptions> darknet;  // a user-supplied person detector
+  std::optional<OnnxBoxDetectorOptions> onnx_detector;  // another one (ONNX boxes)
+  // kOpenPose: the OpenPose COCO model (Caffe or ONNX); on `views` (tiles around the
+  // horizon, no proposals needed) or on one gnomonic crop per proposal.
+  OpenPoseNetOptions openpose;
+  bool openpose_on_views = true;
+  // kOnnxHeatmaps: a top-down ONNX keypoint model, one crop per proposal.
+  HeatmapPoseOptions heatmap_pose;
   EquirectViewsOptions views;
   PersonDetectorOptions person;
   double proposal_merge_iou = 0.3;
@@ -53,10 +66,22 @@ class EquirectFrameDetector {
 
  private:
   FrameDetectorOptions options_;
-  PersonDetector person_;
+  std::optional<PersonDetector> person_;  // BlazePose
+  std::unique_ptr<CropPoseModel> model_;  // the other pose models
   std::optional<BackgroundProposer> background_;
   std::optional<DarknetPersonDetector> darknet_;
+  std::optional<OnnxBoxDetector> onnx_detector_;
 };
+
+// The detector configured by a project's settings.detect. `resolve` turns a stored
+// model path into a file (relative paths: against the project's directory); `where`
+// names the settings in messages (the project file). Throws Error when a chosen
+// model has no file set, saying what to set and where to get it.
+FrameDetectorOptions DetectorOptionsFromSettings(
+    const DetectSettings& settings, const std::function<std::filesystem::path(const std::filesystem::path&)>& resolve,
+    const std::string& where);
+// Throws Error (naming the file and how to get it) when a model file is missing.
+void RequireDetectorModels(const FrameDetectorOptions& options);
 
 struct DetectJobOptions {
   FrameDetectorOptions detector;

@@ -173,8 +173,16 @@ std::vector<DetectedPerson> PersonDetector::DetectPerspective(const cv::Mat& ima
 
 std::vector<DetectedPerson> PersonDetector::RemoveDuplicates(std::vector<DetectedPerson> people,
                                                              double wrap_width) const {
-  std::stable_sort(people.begin(), people.end(),
-                   [](const DetectedPerson& a, const DetectedPerson& b) { return a.score > b.score; });
+  return RemoveDuplicatePeople(std::move(people), options_.duplicate_distance, wrap_width);
+}
+
+std::vector<DetectedPerson> RemoveDuplicatePeople(std::vector<DetectedPerson> people, double duplicate_distance,
+                                                  double wrap_width, bool prefer_more_joints) {
+  std::stable_sort(people.begin(), people.end(), [&](const DetectedPerson& a, const DetectedPerson& b) {
+    if (prefer_more_joints && a.pose.NumPresent() != b.pose.NumPresent())
+      return a.pose.NumPresent() > b.pose.NumPresent();
+    return a.score > b.score;
+  });
   std::vector<DetectedPerson> kept;
   for (auto& p : people) {
     bool dup = false;
@@ -189,11 +197,45 @@ std::vector<DetectedPerson> PersonDetector::RemoveDuplicates(std::vector<Detecte
         ++n;
       }
       const double size = std::max(PoseSize(k.pose, wrap_width), 1.0);
-      if (n >= 4 && sum / n < options_.duplicate_distance * size) dup = true;
+      if (n >= 4 && sum / n < duplicate_distance * size) dup = true;
     }
     if (!dup) kept.push_back(std::move(p));
   }
   return kept;
+}
+
+std::vector<DetectedPerson> DetectWithCropModel(CropPoseModel& model, const cv::Mat& image,
+                                                const std::vector<GnomonicCrop>& crops,
+                                                const std::vector<std::string>& sources, double min_score,
+                                                double duplicate_distance, DetectTimings* timings) {
+  std::vector<DetectedPerson> people;
+  for (size_t i = 0; i < crops.size(); ++i) {
+    const GnomonicCrop& crop = crops[i];
+    const auto t0 = Clock::now();
+    const cv::Mat c = crop.Render(image);
+    const auto t1 = Clock::now();
+    const std::vector<Pose2D> found = model.Run(c);
+    const auto t2 = Clock::now();
+    for (const Pose2D& in_crop : found) {
+      if (in_crop.score < min_score) continue;
+      DetectedPerson d;
+      d.score = in_crop.score;
+      d.pose.score = in_crop.score;
+      d.source = i < sources.size() ? sources[i] : "crop";
+      for (int j = 0; j < kNumJoints; ++j) {
+        const Keypoint2D& k = in_crop.joints[j];
+        if (!k.present()) continue;
+        const auto s = crop.ToSource(k.px);
+        if (!s) continue;
+        d.pose.joints[j].px = *s;
+        d.pose.joints[j].confidence = k.confidence;
+      }
+      if (d.pose.NumPresent() > 0) people.push_back(std::move(d));
+    }
+    if (timings) timings->crop_ms += Ms(t0, t1), timings->landmark_ms += Ms(t1, t2), ++timings->crops;
+    if (timings) timings->map_back_ms += Ms(t2, Clock::now());
+  }
+  return RemoveDuplicatePeople(std::move(people), duplicate_distance, image.cols, model.bottom_up());
 }
 
 FrameDetections ToFrameDetections(const std::vector<DetectedPerson>& people) {

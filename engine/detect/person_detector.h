@@ -16,6 +16,7 @@
 #include "engine/data/detections.h"
 #include "engine/detect/blazepose.h"
 #include "engine/detect/crop_view.h"
+#include "engine/detect/dnn_models.h"
 #include "engine/detect/proposals.h"
 
 namespace panopose {
@@ -60,6 +61,22 @@ class PersonDetector {
   BlazePoseLandmarker landmarker_;
   PersonDetectorOptions options_;
 };
+
+// Duplicates (mean distance of the shared joints, at least 4, below
+// `duplicate_distance` x the kept person's size) removed; the best person is kept:
+// the highest score, or with `prefer_more_joints` the most joints, then the score.
+// `wrap_width` > 0: x wraps (equirect).
+std::vector<DetectedPerson> RemoveDuplicatePeople(std::vector<DetectedPerson> people, double duplicate_distance,
+                                                  double wrap_width, bool prefer_more_joints = false);
+
+// Any crop pose model (OpenPose, ONNX heatmaps) on gnomonic crops of an equirect
+// image: people mapped back to equirect pixels (source = `sources[i]` of their
+// crop), those with a score below `min_score` dropped, duplicates removed (people
+// seen in two overlapping crops).
+std::vector<DetectedPerson> DetectWithCropModel(CropPoseModel& model, const cv::Mat& image,
+                                                const std::vector<GnomonicCrop>& crops,
+                                                const std::vector<std::string>& sources, double min_score,
+                                                double duplicate_distance, DetectTimings* timings = nullptr);
 
 // The gnomonic crop that frames an angular box (centre bearing; half-FOV so that
 // the box's larger side times `scale` fills the crop).

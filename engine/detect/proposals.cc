@@ -119,7 +119,7 @@ std::vector<PixelBox> DarknetPersonDetector::Detect(const cv::Mat& image) {
   return SuppressOverlaps(std::move(boxes), options_.nms_iou);
 }
 
-std::vector<AngularBox> DetectInEquirectViews(DarknetPersonDetector& detector, const cv::Mat& equirect,
+std::vector<AngularBox> DetectInEquirectViews(BoxDetector& detector, const cv::Mat& equirect,
                                               const EquirectViewsOptions& options) {
   const EquirectCamera cam(equirect.cols, equirect.rows);
   std::vector<AngularBox> all;
@@ -156,7 +156,7 @@ std::vector<AngularBox> DetectInEquirectViews(DarknetPersonDetector& detector, c
       a.elevation_top = top;
       a.elevation_bottom = bottom;
       a.score = b.score;
-      a.source = "darknet";
+      a.source = detector.name();
       all.push_back(a);
     }
   }

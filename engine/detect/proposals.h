@@ -44,6 +44,15 @@ std::vector<PixelBox> SuppressOverlaps(std::vector<PixelBox> boxes, double max_i
 double PixelIou(const PixelBox& a, const PixelBox& b);
 
 // ---------------------------------------------------------------------------
+// A person detector for perspective images (run on gnomonic views of equirect ones).
+class BoxDetector {
+ public:
+  virtual ~BoxDetector() = default;
+  // Person boxes in pixels of a perspective image (BGR).
+  virtual std::vector<PixelBox> Detect(const cv::Mat& image) = 0;
+  virtual const char* name() const = 0;  // the proposals' source
+};
+
 // A Darknet (YOLO) person detector through cv::dnn, e.g. Yolo-Fastest 1.1 body.
 struct DarknetOptions {
   std::string cfg, weights;  // files
@@ -53,12 +62,12 @@ struct DarknetOptions {
   double nms_iou = 0.45;
 };
 
-class DarknetPersonDetector {
+class DarknetPersonDetector final : public BoxDetector {
  public:
   // Throws Error naming the missing file, or the file OpenCV cannot read.
   explicit DarknetPersonDetector(const DarknetOptions& options);
-  // Person boxes in pixels of a perspective image (BGR).
-  std::vector<PixelBox> Detect(const cv::Mat& image);
+  std::vector<PixelBox> Detect(const cv::Mat& image) override;
+  const char* name() const override { return "darknet"; }
 
  private:
   DarknetOptions options_;
@@ -75,7 +84,7 @@ struct EquirectViewsOptions {
   int view_size = 416;           // pixels
   double merge_iou = 0.4;
 };
-std::vector<AngularBox> DetectInEquirectViews(DarknetPersonDetector& detector, const cv::Mat& equirect,
+std::vector<AngularBox> DetectInEquirectViews(BoxDetector& detector, const cv::Mat& equirect,
                                               const EquirectViewsOptions& options);
 
 }  // namespace panopose

@@ -3,6 +3,9 @@
 // of the paper's similarity-style terms was turned into a cost.
 #pragma once
 
+#include <string>
+#include <vector>
+
 #include "engine/core/json_file.h"
 
 namespace panopose {
@@ -52,12 +55,54 @@ struct FitSettings {  // eq. 7
   int max_iterations = 50;
 };
 
+// (ours, docs/detection.md) The built-in detector of `panopose detect`. Model paths
+// are relative to the project file's directory; "" = the default (BlazePose: the
+// converted model in the cache; the others have none and must be given).
+struct DetectSettings {
+  std::vector<std::string> proposers = {"background"};  // any of background, darknet, onnx
+  std::string pose_model = "blazepose";                // blazepose, openpose-caffe, onnx
+  // Top-down crops (BlazePose, ONNX heatmap models; OpenPose with placement "proposals").
+  double crop_scale = 1.25;
+  double min_pose_score = 0.5;
+  int refine_passes = 1;  // BlazePose only
+  double mask_threshold = 0.5;
+  // Proposers.
+  int background_samples = 25;
+  double background_threshold = 30.0;
+  std::string darknet_cfg, darknet_weights;
+  double darknet_min_score = 0.35;
+  int darknet_input_size = 320;
+  std::string onnx_detector;  // boxes model, output contract in docs/detection.md
+  int onnx_detector_input_size = 320;
+  double onnx_detector_min_score = 0.5;
+  int views = 6;  // gnomonic views around the horizon for box detectors and OpenPose tiles
+  double view_half_fov_deg = 50.0;
+  double view_elevation_deg = -10.0;
+  // Pose models.
+  std::string blazepose_variant = "full";  // lite, full, heavy
+  std::string blazepose_model;
+  std::string openpose_prototxt, openpose_caffemodel;
+  std::string openpose_placement = "views";  // views (tiles around the horizon) or proposals
+  int openpose_input_size = 368;
+  double openpose_peak_threshold = 0.1;
+  double openpose_paf_threshold = 0.05;
+  int openpose_min_joints = 4;
+  double openpose_min_mean_score = 0.4;
+  std::string onnx_pose_model;
+  std::string onnx_pose_layout = "heatmaps";  // heatmaps (K = 17 or 18) or openpose (57 channels)
+  int onnx_pose_input_size = 256;
+  double onnx_pose_scale = 1.0 / 255.0;  // blob = (pixel - mean) * scale, RGB order
+  double onnx_pose_mean = 0.0;
+  double onnx_pose_min_confidence = 0.1;
+};
+
 struct Settings {
   AppearanceSettings appearance;
   MatchSettings match;
   TrackSettings track;
   SkeletonSettings skeleton;
   FitSettings fit;
+  DetectSettings detect;
 };
 
 Json SettingsToJson(const Settings& s);

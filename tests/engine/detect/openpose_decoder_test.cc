@@ -1,0 +1,151 @@
+// The OpenPose PAF decoder on maps rendered from known people: exact recovery.
+#include <gtest/gtest.h>
+
+#include "engine/core/error.h"
+#include "engine/detect/openpose_decoder.h"
+
+namespace panopose {
+namespace {
+
+// A standing person in map pixels: joint offsets from the hip centre, times `scale`.
+Pose2D Standing(Eigen::Vector2d origin, double scale) {
+  static const double kOffsets[kNumJoints][2] = {
+      {0, -20}, {0, -14}, {-6, -14}, {-8, -7}, {-9, 0},  {6, -14}, {8, -7},    {9, 0},     {-4, 0},
+      {-4, 9},  {-4, 18}, {4, 0},    {4, 9},   {4, 18},  {-2, -22}, {2, -22}, {-4, -21}, {4, -21}};
+  Pose2D p;
+  for (int j = 0; j < kNumJoints; ++j) {
+    p.joints[j].px = origin + scale * Eigen::Vector2d(kOffsets[j][0], kOffsets[j][1]);
+    p.joints[j].confidence = 1.0;
+  }
+  return p;
+}
+
+void Drop(Pose2D* p, std::initializer_list<int> joints) {
+  for (int j : joints) p->joints[j] = Keypoint2D{};
+}
+
+std::vector<Pose2D> Decode(const std::vector<Pose2D>& truth, cv::Size size, OpenPoseDecodeOptions o = {}) {
+  std::vector<cv::Mat1f> h, p;
+  RenderOpenPoseMaps(truth, size, 1.5, 1.0, &h, &p);
+  return DecodeOpenPose(h, p, o);
+}
+
+// Every truth person is decoded once with exactly its present joints at their
+// positions (within `tol`), and nobody else is.
+void ExpectRecovered(const std::vector<Pose2D>& truth, const std::vector<Pose2D>& got, double tol,
+                     const std::vector<Pose2D>& expected_override = {}, double min_confidence = 0.99) {
+  const std::vector<Pose2D>& want = expected_override.empty() ? truth : expected_override;
+  ASSERT_EQ(got.size(), want.size());
+  std::vector<bool> used(got.size(), false);
+  for (size_t t = 0; t < want.size(); ++t) {
+    int best = -1;
+    double best_d = 1e18;
+    for (size_t g = 0; g < got.size(); ++g) {
+      if (used[g]) continue;
+      double d = 0;
+      for (int j = 0; j < kNumJoints; ++j)
+        if (want[t].joints[j].present() && got[g].joints[j].present())
+          d += (want[t].joints[j].px - got[g].joints[j].px).norm();
+      if (d < best_d) best_d = d, best = static_cast<int>(g);
+    }
+    ASSERT_GE(best, 0);
+    used[best] = true;
+    for (int j = 0; j < kNumJoints; ++j) {
+      SCOPED_TRACE("person " + std::to_string(t) + " joint " + std::to_string(j));
+      ASSERT_EQ(got[best].joints[j].present(), want[t].joints[j].present());
+      if (!want[t].joints[j].present()) continue;
+      EXPECT_NEAR(got[best].joints[j].px.x(), want[t].joints[j].px.x(), tol);
+      EXPECT_NEAR(got[best].joints[j].px.y(), want[t].joints[j].px.y(), tol);
+      EXPECT_GT(got[best].joints[j].confidence, min_confidence);
+    }
+  }
+}
+
+TEST(OpenPoseDecoder, LimbTableIsTheCocoTree) {
+  // 17 tree limbs + 2 redundant; every PAF channel used exactly once.
+  std::vector<int> used(kOpenPosePafs, 0);
+  for (const auto& l : kOpenPoseCocoLimbs) ++used[l.paf_x], ++used[l.paf_y];
+  for (int c = 0; c < kOpenPosePafs; ++c) EXPECT_EQ(used[c], 1) << c;
+  EXPECT_EQ(kOpenPoseCocoLimbs[6].a, kNeck);
+  EXPECT_EQ(kOpenPoseCocoLimbs[6].b, kRHip);
+  EXPECT_EQ(kOpenPoseCocoLimbs[6].paf_x, 0);  // net_output channel 19
+}
+
+TEST(OpenPoseDecoder, PeaksAreExactAtIntegerAndSubPixelCentres) {
+  cv::Mat1f h(40, 60, 0.0f);
+  for (int y = 0; y < h.rows; ++y)
+    for (int x = 0; x < h.cols; ++x) {
+      const double a = std::exp(-((x - 10.0) * (x - 10.0) + (y - 12.0) * (y - 12.0)) / (2 * 2.0));
+      const double b = 0.7 * std::exp(-((x - 40.3) * (x - 40.3) + (y - 25.8) * (y - 25.8)) / (2 * 2.0));
+      h(y, x) = static_cast<float>(std::max(a, b));
+    }
+  const auto peaks = FindHeatmapPeaks(h, 0.1);
+  ASSERT_EQ(peaks.size(), 2u);
+  EXPECT_NEAR(peaks[0].px.x(), 10.0, 1e-9);
+  EXPECT_NEAR(peaks[0].px.y(), 12.0, 1e-9);
+  EXPECT_NEAR(peaks[1].px.x(), 40.3, 1e-4);
+  EXPECT_NEAR(peaks[1].px.y(), 25.8, 1e-4);
+  EXPECT_LT(peaks[1].score, peaks[0].score);
+  // A plateau gives one peak, not four.
+  cv::Mat1f flat(10, 10, 0.0f);
+  flat(cv::Rect(4, 4, 2, 2)) = 0.5f;
+  EXPECT_EQ(FindHeatmapPeaks(flat, 0.1).size(), 1u);
+  EXPECT_TRUE(FindHeatmapPeaks(flat, 0.6).empty());
+}
+
+TEST(OpenPoseDecoder, TwoPeopleExactly) {
+  const std::vector<Pose2D> truth = {Standing({30, 50}, 2), Standing({90, 52}, 2)};
+  ExpectRecovered(truth, Decode(truth, {130, 100}), 1e-9);
+}
+
+TEST(OpenPoseDecoder, ThreeOverlappingPeopleExactly) {
+  // P0's left wrist lies on P1's torso, P1's right wrist on P0's; P2 (larger, nearer)
+  // overlaps P1's left arm.
+  const std::vector<Pose2D> truth = {Standing({40, 50}, 2), Standing({62, 55}, 2), Standing({100, 70}, 3)};
+  const auto got = Decode(truth, {140, 130});
+  ExpectRecovered(truth, got, 1e-9);
+}
+
+TEST(OpenPoseDecoder, SubPixelPeopleWithinATenthOfAPixel) {
+  const std::vector<Pose2D> truth = {Standing({30.4, 50.7}, 2.1), Standing({80.25, 49.5}, 1.9)};
+  // Peaks between pixels: the sampled maximum is below 1.
+  ExpectRecovered(truth, Decode(truth, {120, 100}), 0.1, {}, 0.85);
+}
+
+TEST(OpenPoseDecoder, MissingJointsStayMissingAndOrphansAreNotAttached) {
+  Pose2D a = Standing({40, 50}, 2);
+  Drop(&a, {kLWrist, kLKnee, kLAnkle, kREye});
+  Pose2D b = Standing({100, 50}, 2);
+  Drop(&b, {kRKnee});  // its right ankle is then an orphan: no limb reaches it
+  Pose2D b_expected = b;
+  Drop(&b_expected, {kRAnkle});
+  const auto got = Decode({a, b}, {140, 100});
+  ExpectRecovered({a, b}, got, 1e-9, {a, b_expected});
+}
+
+TEST(OpenPoseDecoder, ThresholdsDropWeakPeople) {
+  const std::vector<Pose2D> truth = {Standing({40, 50}, 2)};
+  std::vector<cv::Mat1f> h, p;
+  RenderOpenPoseMaps(truth, {80, 100}, 1.5, 1.0, &h, &p);
+  for (auto& m : h) m *= 0.3;  // peaks 0.3: found, but the mean score falls below a raised bar
+  EXPECT_EQ(DecodeOpenPose(h, p).size(), 1u);
+  OpenPoseDecodeOptions strict;
+  strict.min_mean_score = 1.5;
+  EXPECT_TRUE(DecodeOpenPose(h, p, strict).empty());
+  OpenPoseDecodeOptions high_peaks;
+  high_peaks.peak_threshold = 0.5;
+  EXPECT_TRUE(DecodeOpenPose(h, p, high_peaks).empty());
+  // PAFs pointing the wrong way connect nothing.
+  for (auto& m : p) m *= -1.0;
+  EXPECT_TRUE(DecodeOpenPose(h, p).empty());
+}
+
+TEST(OpenPoseDecoder, RejectsWrongChannelCounts) {
+  std::vector<cv::Mat1f> h(19, cv::Mat1f(10, 10, 0.0f)), p(37, cv::Mat1f(10, 10, 0.0f));
+  EXPECT_THROW(DecodeOpenPose(h, p), Error);
+  p.emplace_back(10, 12, 0.0f);
+  EXPECT_THROW(DecodeOpenPose(h, p), Error);
+}
+
+}  // namespace
+}  // namespace panopose
