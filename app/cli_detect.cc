@@ -1,6 +1,7 @@
 // `panopose detect <project>`: the built-in detector over a project's videos, and
 // `panopose bench detect`: per-stage timing, people counts and an overlay contact
 // sheet on frames of a real 360 video.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -17,38 +18,63 @@
 namespace panopose::cli {
 namespace {
 
+// Command-line flags override the project's settings.detect (only the flags given).
 struct DetectorFlags {
-  std::string variant = "full", model, darknet_cfg, darknet_weights;
+  std::string variant = "full", model, darknet_cfg, darknet_weights, pose_model, openpose_prototxt,
+              openpose_caffemodel, onnx_pose_model, onnx_detector;
   bool no_background = false;
   int refine = 1;
   double min_score = 0.5;
+  CLI::App* sub = nullptr;
 
-  void Add(CLI::App* sub) {
+  void Add(CLI::App* s) {
+    sub = s;
+    sub->add_option("--pose-model", pose_model, "Pose model: blazepose, openpose-caffe or onnx (default: the project's)")
+        ->check(CLI::IsMember({"blazepose", "openpose-caffe", "onnx"}));
     sub->add_option("--variant", variant, "BlazePose landmark model: lite, full or heavy")
         ->check(CLI::IsMember({"lite", "full", "heavy"}));
     sub->add_option("--landmark-model", model, "A converted landmark .onnx (default: the one in the cache)");
+    sub->add_option("--openpose-prototxt", openpose_prototxt, "OpenPose COCO pose_deploy_linevec.prototxt");
+    sub->add_option("--openpose-caffemodel", openpose_caffemodel, "OpenPose COCO pose_iter_440000.caffemodel");
+    sub->add_option("--onnx-pose-model", onnx_pose_model, "ONNX keypoint model (see docs/detection.md)");
+    sub->add_option("--onnx-detector", onnx_detector, "ONNX person detector (boxes; adds the onnx proposer)");
     sub->add_option("--darknet-cfg", darknet_cfg, "Darknet person detector .cfg (e.g. Yolo-Fastest 1.1 body)");
     sub->add_option("--darknet-weights", darknet_weights, "Darknet person detector .weights");
     sub->add_flag("--no-background", no_background, "Do not use the static-camera background model");
     sub->add_option("--refine", refine, "Extra landmark passes on the landmark-derived crop")->check(CLI::Range(0, 3));
     sub->add_option("--min-score", min_score, "Minimum BlazePose person score")->check(CLI::Range(0.0, 1.0));
   }
-  FrameDetectorOptions Options() const {
-    FrameDetectorOptions o;
-    o.variant = BlazePoseVariantFromString(variant);
-    o.landmark_model = model;
-    o.use_background = !no_background;
-    o.person.refine_passes = refine;
-    o.person.min_pose_score = min_score;
-    if (!darknet_cfg.empty() || !darknet_weights.empty()) {
-      if (darknet_cfg.empty() || darknet_weights.empty())
-        throw Error("--darknet-cfg and --darknet-weights go together");
-      DarknetOptions d;
-      d.cfg = darknet_cfg;
-      d.weights = darknet_weights;
-      o.darknet = d;
+  bool Given(const char* flag) const { return sub->count(flag) > 0; }
+  // Paths from the command line are relative to the working directory.
+  static std::string Abs(const std::string& p) { return std::filesystem::absolute(p).string(); }
+  void Apply(DetectSettings* s) const {
+    auto add_proposer = [&](const char* name) {
+      if (std::find(s->proposers.begin(), s->proposers.end(), name) == s->proposers.end()) s->proposers.push_back(name);
+    };
+    if (Given("--pose-model")) s->pose_model = pose_model;
+    if (Given("--variant")) s->blazepose_variant = variant;
+    if (Given("--landmark-model")) s->blazepose_model = Abs(model);
+    if (Given("--openpose-prototxt")) s->openpose_prototxt = Abs(openpose_prototxt);
+    if (Given("--openpose-caffemodel")) s->openpose_caffemodel = Abs(openpose_caffemodel);
+    if (Given("--onnx-pose-model")) s->onnx_pose_model = Abs(onnx_pose_model);
+    if (Given("--onnx-detector")) s->onnx_detector = Abs(onnx_detector), add_proposer("onnx");
+    if (Given("--darknet-cfg") || Given("--darknet-weights")) {
+      if (darknet_cfg.empty() || darknet_weights.empty()) throw Error("--darknet-cfg and --darknet-weights go together");
+      s->darknet_cfg = Abs(darknet_cfg);
+      s->darknet_weights = Abs(darknet_weights);
+      add_proposer("darknet");
     }
-    return o;
+    if (no_background) s->proposers.erase(std::remove(s->proposers.begin(), s->proposers.end(), "background"),
+                                          s->proposers.end());
+    if (Given("--refine")) s->refine_passes = refine;
+    if (Given("--min-score")) s->min_pose_score = min_score;
+  }
+  FrameDetectorOptions Options(DetectSettings s, const Project* project) const {
+    Apply(&s);
+    if (project)
+      return DetectorOptionsFromSettings(s, [&](const std::filesystem::path& p) { return project->Resolve(p); },
+                                         project->file.string());
+    return DetectorOptionsFromSettings(s, [](const std::filesystem::path& p) { return p; }, "command line");
   }
 };
 
@@ -80,7 +106,7 @@ void RegisterDetectCommand(CLI::App& app, Registry& reg) {
   reg.Add(sub, [a]() {
     Project project = LoadProject(a->project);
     DetectJobOptions o;
-    o.detector = a->det.Options();
+    o.detector = a->det.Options(project.settings.detect, &project);
     o.output_dir = a->out;
     o.first_frame = a->first;
     o.end_frame = a->end;
@@ -138,7 +164,7 @@ void RegisterBenchDetect(CLI::App& app, Registry& reg) {
       return r;
     };
     std::vector<cv::Mat> samples;
-    FrameDetectorOptions opt = a->det.Options();
+    FrameDetectorOptions opt = a->det.Options(DetectSettings{}, nullptr);
     if (opt.use_background)
       for (int i = 0; i < a->samples; ++i) samples.push_back(read(static_cast<int>((count - 1LL) * i / (a->samples - 1))));
     EquirectFrameDetector det(opt, samples);
