@@ -42,11 +42,12 @@ EquirectFrameDetector::EquirectFrameDetector(const FrameDetectorOptions& options
     case PoseModelKind::kOpenPose: model_ = std::make_unique<OpenPoseNet>(options.openpose); break;
     case PoseModelKind::kOnnxHeatmaps: model_ = std::make_unique<HeatmapPoseNet>(options.heatmap_pose); break;
   }
-  if (options.use_background && background_samples.size() >= 3)
-    background_.emplace(background_samples, options.background);
-  if (options.darknet) darknet_.emplace(*options.darknet);
-  if (options.onnx_detector) onnx_detector_.emplace(*options.onnx_detector);
+  // OpenPose on the views needs no proposals: the proposers are not built.
   const bool needs_proposals = !(options.pose_model == PoseModelKind::kOpenPose && options.openpose_on_views);
+  if (needs_proposals && options.use_background && background_samples.size() >= 3)
+    background_.emplace(background_samples, options.background);
+  if (needs_proposals && options.darknet) darknet_.emplace(*options.darknet);
+  if (needs_proposals && options.onnx_detector) onnx_detector_.emplace(*options.onnx_detector);
   if (needs_proposals && !background_ && !darknet_ && !onnx_detector_)
     throw Error("the built-in detector needs person proposals: enable the background model (needs a video) "
                 "or give a person detector (Darknet or ONNX)");
@@ -242,7 +243,9 @@ DetectJobSummary RunDetectJob(Project* project, const DetectJobOptions& options,
     }
     if (!pending.empty()) {
       std::vector<cv::Mat> samples;
-      if (options.detector.use_background) {
+      const bool on_views =
+          options.detector.pose_model == PoseModelKind::kOpenPose && options.detector.openpose_on_views;
+      if (options.detector.use_background && !on_views) {
         const int n = std::max(3, options.detector.background_samples);
         for (int i = 0; i < n; ++i) {
           cv::Mat m;

@@ -20,70 +20,12 @@
 namespace panopose {
 namespace {
 
-constexpr int kInput = 96, kStride = 4, kMap = kInput / kStride, kKernel = 17, kPad = 8;
-// Map-pixel offsets of the painted person's joints from its spot (COCO-18 order).
-const int kTemplate[kNumJoints][2] = {{0, -6}, {0, -4}, {-2, -4}, {-3, -2}, {-3, 0}, {2, -4}, {3, -2}, {3, 0}, {-1, 0},
-                                      {-1, 3}, {-1, 6}, {1, 0},   {1, 3},   {1, 6},  {-1, -7}, {1, -7}, {-2, -6}, {2, -6}};
-// A white spot on grey 128 is (255 - 128) / 256 after OpenPose's input scaling.
-constexpr float kGain = 256.0f / 127.0f;
+using namespace tiny;  // the painter model and its constants
 
 std::filesystem::path TempDir(const std::string& name) {
   const auto d = std::filesystem::temp_directory_path() / ("panopose_dnn_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::create_directories(d);
   return d;
-}
-
-// Conv weights [out][3][K][K] (only input channel 0 used) painting `channels` maps:
-// heatmaps for joints (Gaussian, sigma 1 map pixel) and, when `pafs`, the 38 PAFs.
-std::vector<float> PainterWeights(int out_channels, const std::vector<int>& heat_joint, bool pafs) {
-  std::vector<float> w(static_cast<size_t>(out_channels) * 3 * kKernel * kKernel, 0.0f);
-  auto at = [&](int oc, int ky, int kx) -> float& {
-    return w[((static_cast<size_t>(oc) * 3 + 0) * kKernel + ky) * kKernel + kx];
-  };
-  // out(p) = sum_k w(k) in(p + k - pad): a tap at k = pad - d puts the spot at p = spot + d.
-  for (size_t c = 0; c < heat_joint.size(); ++c) {
-    const int j = heat_joint[c];
-    if (j < 0) continue;
-    for (int u = -2; u <= 2; ++u)
-      for (int v = -2; v <= 2; ++v)
-        at(static_cast<int>(c), kPad - kTemplate[j][1] + u, kPad - kTemplate[j][0] + v) =
-            kGain * std::exp(-0.5f * (u * u + v * v));
-  }
-  if (pafs)
-    for (const OpenPoseLimb& l : kOpenPoseCocoLimbs) {
-      const Eigen::Vector2d a(kTemplate[l.a][0], kTemplate[l.a][1]), b(kTemplate[l.b][0], kTemplate[l.b][1]);
-      const Eigen::Vector2d u = (b - a).normalized();
-      for (double t = 0; t <= 1.0; t += 0.05) {
-        const Eigen::Vector2d p = a + t * (b - a);
-        const int kx = kPad - static_cast<int>(std::lround(p.x())), ky = kPad - static_cast<int>(std::lround(p.y()));
-        at(kOpenPoseHeatmaps + l.paf_x, ky, kx) = kGain * static_cast<float>(u.x());
-        at(kOpenPoseHeatmaps + l.paf_y, ky, kx) = kGain * static_cast<float>(u.y());
-      }
-    }
-  return w;
-}
-
-std::vector<int> OpenPoseHeatJoints() {
-  std::vector<int> h(kOpenPoseHeatmaps, -1);
-  for (int j = 0; j < kNumJoints; ++j) h[j] = j;
-  return h;
-}
-
-void WriteOpenPoseCaffe(const std::filesystem::path& dir) {
-  tiny::WriteFile((dir / "pose_deploy_linevec.prototxt").string(), R"(name: "tiny_openpose"
-input: "image"
-input_dim: 1
-input_dim: 3
-input_dim: 96
-input_dim: 96
-layer { name: "pool" type: "Pooling" bottom: "image" top: "pool"
-        pooling_param { pool: AVE kernel_size: 4 stride: 4 } }
-layer { name: "paint" type: "Convolution" bottom: "pool" top: "net_output"
-        convolution_param { num_output: 57 kernel_size: 17 pad: 8 } }
-)");
-  tiny::CaffeBlob weights{{kOpenPoseChannels, 3, kKernel, kKernel}, PainterWeights(kOpenPoseChannels, OpenPoseHeatJoints(), true)};
-  tiny::CaffeBlob bias{{kOpenPoseChannels}, std::vector<float>(kOpenPoseChannels, 0.0f)};
-  tiny::WriteFile((dir / "pose_iter_440000.caffemodel").string(), tiny::CaffeModel({{"paint", {weights, bias}}}));
 }
 
 // Pool + painter conv as ONNX with `out_channels` outputs.
@@ -108,9 +50,7 @@ cv::Mat3b SpotCrop(const std::vector<cv::Point>& cells) {
   return img;
 }
 
-Eigen::Vector2d ExpectedCropPx(cv::Point cell, int joint) {
-  return {(cell.x + kTemplate[joint][0] + 0.5) * kStride - 0.5, (cell.y + kTemplate[joint][1] + 0.5) * kStride - 0.5};
-}
+Eigen::Vector2d ExpectedCropPx(cv::Point cell, int joint) { return PaintedJointCropPx(cell.x, cell.y, joint); }
 
 void ExpectPeople(const std::vector<Pose2D>& got, const std::vector<cv::Point>& cells, double tol) {
   ASSERT_EQ(got.size(), cells.size());
@@ -310,13 +250,7 @@ TEST(EquirectFrameDetector, OpenPoseOnViewsFindsAPersonOnTheSeam) {
                           DegToRad(o.views.half_fov_deg), kInput);
   const cv::Point cell(11, 11);
   cv::Mat3b frame(h, w, cv::Vec3b(128, 128, 128));
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      const auto c = view.FromSource({x, y});
-      if (!c) continue;
-      const double cx = (c->x() + 0.5) / kStride, cy = (c->y() + 0.5) / kStride;
-      if (cx >= cell.x && cx < cell.x + 1 && cy >= cell.y && cy < cell.y + 1) frame(y, x) = cv::Vec3b(255, 255, 255);
-    }
+  PaintSpotThroughView(view, cell.x, cell.y, &frame);
   EquirectFrameDetector det(o, {});
   StageTimings t;
   const auto people = det.Detect(frame, &t);
@@ -397,13 +331,7 @@ TEST(DetectWithCropModel, HeatmapModelOnAProposalCropMapsBackToEquirect) {
   const GnomonicCrop crop = CropForAngularBox(cam, box, 1.25, DegToRad(70), kInput);
   const cv::Point cell(12, 13);
   cv::Mat3b frame(512, 1024, cv::Vec3b(128, 128, 128));
-  for (int y = 0; y < 512; ++y)
-    for (int x = 0; x < 1024; ++x) {
-      const auto c = crop.FromSource({x, y});
-      if (!c) continue;
-      const double cx = (c->x() + 0.5) / kStride, cy = (c->y() + 0.5) / kStride;
-      if (cx >= cell.x && cx < cell.x + 1 && cy >= cell.y && cy < cell.y + 1) frame(y, x) = cv::Vec3b(255, 255, 255);
-    }
+  PaintSpotThroughView(crop, cell.x, cell.y, &frame);
   const auto people = DetectWithCropModel(net, frame, {crop}, {box.source}, 0.5, 0.15);
   ASSERT_EQ(people.size(), 1u);
   EXPECT_EQ(people[0].source, "background");

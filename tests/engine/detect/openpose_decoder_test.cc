@@ -71,6 +71,24 @@ TEST(OpenPoseDecoder, LimbTableIsTheCocoTree) {
   EXPECT_EQ(kOpenPoseCocoLimbs[6].paf_x, 0);  // net_output channel 19
 }
 
+TEST(OpenPoseDecoder, LimbTableMatchesOpenPosesNetOutputChannels) {
+  // OpenPose's COCO body-part pairs and their PAF channels in net_output (heatmaps
+  // first, so PAF channel = 19 + OpenPose's POSE_MAP_INDEX), as in OpenCV's openpose sample.
+  const int pairs[19][2] = {{1, 2},  {1, 5},   {2, 3},   {3, 4},  {5, 6},   {6, 7},   {1, 8},
+                            {8, 9},  {9, 10},  {1, 11},  {11, 12}, {12, 13}, {1, 0},  {0, 14},
+                            {14, 16}, {0, 15}, {15, 17}, {2, 16}, {5, 17}};
+  const int channels[19][2] = {{31, 32}, {39, 40}, {33, 34}, {35, 36}, {41, 42}, {43, 44}, {19, 20},
+                               {21, 22}, {23, 24}, {25, 26}, {27, 28}, {29, 30}, {47, 48}, {49, 50},
+                               {53, 54}, {51, 52}, {55, 56}, {37, 38}, {45, 46}};
+  for (int k = 0; k < kOpenPoseLimbs; ++k) {
+    SCOPED_TRACE(k);
+    EXPECT_EQ(kOpenPoseCocoLimbs[k].a, pairs[k][0]);
+    EXPECT_EQ(kOpenPoseCocoLimbs[k].b, pairs[k][1]);
+    EXPECT_EQ(kOpenPoseHeatmaps + kOpenPoseCocoLimbs[k].paf_x, channels[k][0]);
+    EXPECT_EQ(kOpenPoseHeatmaps + kOpenPoseCocoLimbs[k].paf_y, channels[k][1]);
+  }
+}
+
 TEST(OpenPoseDecoder, PeaksAreExactAtIntegerAndSubPixelCentres) {
   cv::Mat1f h(40, 60, 0.0f);
   for (int y = 0; y < h.rows; ++y)

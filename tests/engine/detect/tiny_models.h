@@ -3,11 +3,19 @@
 // NetParameter (.caffemodel) with the weights; ONNX: a ModelProto (opset 11).
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
+
+#include "engine/data/pose2d.h"
+#include "engine/detect/crop_view.h"
+#include "engine/detect/openpose_decoder.h"
 
 namespace panopose::tiny {
 
@@ -157,6 +165,87 @@ inline std::string OnnxModel(const std::vector<OnnxNode>& nodes, const std::vect
   model.Message(8, opset);
   model.Message(7, graph);
   return model.str();
+}
+
+// ---- The painter: an average pool (stride 4) and a convolution whose kernel paints
+// a whole skeleton (Gaussian heatmaps, PAF unit vectors along the limbs) around every
+// bright spot, so a white 4x4 block on grey 128 becomes a person with known joints.
+inline constexpr int kInput = 96, kStride = 4, kMap = kInput / kStride, kKernel = 17, kPad = 8;
+// Map-pixel offsets of the painted person's joints from its spot (COCO-18 order).
+inline const int kTemplate[kNumJoints][2] = {{0, -6}, {0, -4}, {-2, -4}, {-3, -2}, {-3, 0}, {2, -4}, {3, -2}, {3, 0}, {-1, 0},
+                                      {-1, 3}, {-1, 6}, {1, 0},   {1, 3},   {1, 6},  {-1, -7}, {1, -7}, {-2, -6}, {2, -6}};
+// A white spot on grey 128 is (255 - 128) / 256 after OpenPose's input scaling.
+inline constexpr float kGain = 256.0f / 127.0f;
+
+// Conv weights [out][3][K][K] (only input channel 0 used) painting `channels` maps:
+// heatmaps for joints (Gaussian, sigma 1 map pixel) and, when `pafs`, the 38 PAFs.
+inline std::vector<float> PainterWeights(int out_channels, const std::vector<int>& heat_joint, bool pafs) {
+  std::vector<float> w(static_cast<size_t>(out_channels) * 3 * kKernel * kKernel, 0.0f);
+  auto at = [&](int oc, int ky, int kx) -> float& {
+    return w[((static_cast<size_t>(oc) * 3 + 0) * kKernel + ky) * kKernel + kx];
+  };
+  // out(p) = sum_k w(k) in(p + k - pad): a tap at k = pad - d puts the spot at p = spot + d.
+  for (size_t c = 0; c < heat_joint.size(); ++c) {
+    const int j = heat_joint[c];
+    if (j < 0) continue;
+    for (int u = -2; u <= 2; ++u)
+      for (int v = -2; v <= 2; ++v)
+        at(static_cast<int>(c), kPad - kTemplate[j][1] + u, kPad - kTemplate[j][0] + v) =
+            kGain * std::exp(-0.5f * (u * u + v * v));
+  }
+  if (pafs)
+    for (const OpenPoseLimb& l : kOpenPoseCocoLimbs) {
+      const Eigen::Vector2d a(kTemplate[l.a][0], kTemplate[l.a][1]), b(kTemplate[l.b][0], kTemplate[l.b][1]);
+      const Eigen::Vector2d u = (b - a).normalized();
+      for (double t = 0; t <= 1.0; t += 0.05) {
+        const Eigen::Vector2d p = a + t * (b - a);
+        const int kx = kPad - static_cast<int>(std::lround(p.x())), ky = kPad - static_cast<int>(std::lround(p.y()));
+        at(kOpenPoseHeatmaps + l.paf_x, ky, kx) = kGain * static_cast<float>(u.x());
+        at(kOpenPoseHeatmaps + l.paf_y, ky, kx) = kGain * static_cast<float>(u.y());
+      }
+    }
+  return w;
+}
+
+inline std::vector<int> OpenPoseHeatJoints() {
+  std::vector<int> h(kOpenPoseHeatmaps, -1);
+  for (int j = 0; j < kNumJoints; ++j) h[j] = j;
+  return h;
+}
+
+inline void WriteOpenPoseCaffe(const std::filesystem::path& dir) {
+  tiny::WriteFile((dir / "pose_deploy_linevec.prototxt").string(), R"(name: "tiny_openpose"
+input: "image"
+input_dim: 1
+input_dim: 3
+input_dim: 96
+input_dim: 96
+layer { name: "pool" type: "Pooling" bottom: "image" top: "pool"
+        pooling_param { pool: AVE kernel_size: 4 stride: 4 } }
+layer { name: "paint" type: "Convolution" bottom: "pool" top: "net_output"
+        convolution_param { num_output: 57 kernel_size: 17 pad: 8 } }
+)");
+  tiny::CaffeBlob weights{{kOpenPoseChannels, 3, kKernel, kKernel}, PainterWeights(kOpenPoseChannels, OpenPoseHeatJoints(), true)};
+  tiny::CaffeBlob bias{{kOpenPoseChannels}, std::vector<float>(kOpenPoseChannels, 0.0f)};
+  tiny::WriteFile((dir / "pose_iter_440000.caffemodel").string(), tiny::CaffeModel({{"paint", {weights, bias}}}));
+}
+
+// Where the painter puts `joint` of the person whose spot fills map cell (cx, cy), in
+// crop pixels.
+inline Eigen::Vector2d PaintedJointCropPx(int cx, int cy, int joint) {
+  return {(cx + kTemplate[joint][0] + 0.5) * kStride - 0.5, (cy + kTemplate[joint][1] + 0.5) * kStride - 0.5};
+}
+
+// Paints white (on `frame`, BGR) every source pixel that `view` shows inside map cell
+// (cx, cy) of a kInput crop.
+inline void PaintSpotThroughView(const CropView& view, int cx, int cy, cv::Mat3b* frame) {
+  for (int y = 0; y < frame->rows; ++y)
+    for (int x = 0; x < frame->cols; ++x) {
+      const auto c = view.FromSource({x, y});
+      if (!c) continue;
+      const double mx = (c->x() + 0.5) / kStride, my = (c->y() + 0.5) / kStride;
+      if (mx >= cx && mx < cx + 1 && my >= cy && my < cy + 1) (*frame)(y, x) = cv::Vec3b(255, 255, 255);
+    }
 }
 
 }  // namespace panopose::tiny

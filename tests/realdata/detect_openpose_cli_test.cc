@@ -1,0 +1,88 @@
+// `panopose detect` with the OpenPose COCO path configured in the project's
+// settings.detect, end to end through the CLI: a synthetic project whose camera video
+// holds a "person" the tiny painter model (tests/engine/detect/tiny_models.h) turns
+// into known joints on the seam; command-line flags override the settings. Needs no
+// shared data (it lives here beside the other detect CLI checks).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "engine/core/angles.h"
+#include "engine/core/json_file.h"
+#include "engine/io/video_writer.h"
+#include "tests/engine/detect/tiny_models.h"
+#include "tests/test_util.h"
+
+namespace panopose {
+namespace {
+
+using ::testing::HasSubstr;
+
+TEST(DetectCli, OpenPoseFromProjectSettingsAndFlagOverrides) {
+  test::TempDir tmp;
+  std::string out;
+  ASSERT_EQ(test::RunPanopose("synth --preset occluded-crate --out " + tmp.path().string() +
+                                  " --width 512 --frames 2 --no-detections --quiet",
+                              &out),
+            0)
+      << out;
+  const auto project_file = tmp / "scene.panopose.json";
+  // cam_a's video: grey frames with one spot filling map cell (11, 11) of the view
+  // that looks at the seam (azimuth 180 degrees, 10 degrees below the horizon).
+  const int w = 512, h = 256;
+  const EquirectCamera cam(w, h);
+  const GnomonicCrop view(cam, WrapSymmetric(kPi, 2 * kPi), DegToRad(-10.0), DegToRad(50.0), tiny::kInput);
+  cv::Mat3b frame(h, w, cv::Vec3b(128, 128, 128));
+  tiny::PaintSpotThroughView(view, 11, 11, &frame);
+  {
+    VideoFileWriter video(tmp / "videos" / "cam_a.mp4", cv::Size(w, h), 30);
+    video.Write(frame);
+    video.Write(frame);
+  }
+  std::filesystem::create_directories(tmp / "models");
+  tiny::WriteOpenPoseCaffe(tmp / "models");
+  Json project = ReadJsonFile(project_file);
+  project["settings"]["detect"] = {{"pose_model", "openpose-caffe"},
+                                   {"proposers", Json::array()},
+                                   {"openpose_prototxt", "models/pose_deploy_linevec.prototxt"},
+                                   {"openpose_caffemodel", "models/pose_iter_440000.caffemodel"},
+                                   {"openpose_input_size", tiny::kInput}};
+  test::WriteText(project_file, project.dump(1));
+
+  ASSERT_EQ(test::RunPanopose("detect " + project_file.string() + " --camera cam_a --quiet", &out), 0) << out;
+  const Json keypoints = ReadJsonFile(tmp / "detections" / "cam_a" / "openpose" / "cam_a_000000000000_keypoints.json");
+  ASSERT_EQ(keypoints["people"].size(), 1u) << keypoints.dump();
+  const auto& k = keypoints["people"][0]["pose_keypoints_2d"];
+  ASSERT_EQ(k.size(), 54u);
+  for (int j = 0; j < kNumJoints; ++j) {
+    SCOPED_TRACE(j);
+    const Eigen::Vector2d want = *view.ToSource(tiny::PaintedJointCropPx(11, 11, j));
+    EXPECT_GT(k[3 * j + 2].get<double>(), 0.3);
+    EXPECT_NEAR(WrapSymmetric(k[3 * j].get<double>() - want.x(), w), 0.0, 4.0);
+    EXPECT_NEAR(k[3 * j + 1].get<double>() - want.y(), 0.0, 4.0);
+  }
+  // The project now lists the written detections, and kept its detector settings.
+  const Json saved = ReadJsonFile(project_file);
+  EXPECT_EQ(saved["settings"]["detect"]["pose_model"], "openpose-caffe");
+  EXPECT_THAT(saved["detections"].dump(), HasSubstr("detections/cam_a/openpose"));
+
+  // Flags override the settings: another pose model, with a file that is not there.
+  EXPECT_NE(test::RunPanopose("detect " + project_file.string() + " --camera cam_a --restart --quiet "
+                              "--pose-model blazepose --landmark-model " + (tmp / "absent.onnx").string(),
+                              &out),
+            0);
+  EXPECT_THAT(out, HasSubstr("absent.onnx is missing"));
+  EXPECT_NE(test::RunPanopose("detect " + project_file.string() + " --camera cam_a --restart --quiet "
+                              "--openpose-caffemodel " + (tmp / "nothere.caffemodel").string(),
+                              &out),
+            0);
+  EXPECT_THAT(out, HasSubstr("nothere.caffemodel is missing"));
+  EXPECT_THAT(out, HasSubstr("models/getModels.sh"));
+  // A bad setting names the file and the pointer.
+  project["settings"]["detect"]["openpose_placement"] = "tiles";
+  test::WriteText(project_file, project.dump(1));
+  EXPECT_NE(test::RunPanopose("detect " + project_file.string() + " --quiet", &out), 0);
+  EXPECT_THAT(out, HasSubstr("/settings/detect/openpose_placement: unknown value \"tiles\""));
+}
+
+}  // namespace
+}  // namespace panopose
