@@ -130,6 +130,7 @@ void RegisterDetectCommand(CLI::App& app, Registry& reg) {
                   t.decode_ms / t.frames, t.background_ms / t.frames, t.darknet_ms / t.frames, t.crop_ms / t.frames,
                   t.landmark_ms / t.frames, t.map_back_ms / t.frames, t.write_ms / t.frames,
                   static_cast<double>(t.people) / t.frames);
+    for (const auto& c : s.skipped_cameras) std::cout << c << " skipped: not an equirect camera\n";
     for (const auto& src : s.sources)
       std::cout << src.camera << " " << ToString(src.format) << " " << src.path.string() << "\n";
     return 0;

@@ -222,6 +222,17 @@ DetectJobSummary RunDetectJob(Project* project, const DetectJobOptions& options,
     if (!options.cameras.empty() &&
         std::find(options.cameras.begin(), options.cameras.end(), video.camera) == options.cameras.end())
       continue;
+    // The built-in detector reads equirect frames; a pinhole (evaluation) camera is
+    // skipped, or refused when asked for by name.
+    const int cam_index = project->rig.Find(video.camera);
+    if (cam_index >= 0 && project->rig.cameras[cam_index].model &&
+        project->rig.cameras[cam_index].model->kind() != CameraModelKind::kEquirect) {
+      if (!options.cameras.empty())
+        throw Error(project->file.string() + ": camera " + video.camera +
+                    " is not an equirect camera; the built-in detector runs on equirect cameras only");
+      summary.skipped_cameras.push_back(video.camera);
+      continue;
+    }
     VideoReader reader(project->Resolve(video.path));
     const int count = reader.info().frame_count - video.time_offset_frames;
     const int end = options.end_frame < 0 ? count : std::min(options.end_frame, count);

@@ -103,6 +103,7 @@ struct DetectJobSummary {
   int frames_written = 0, frames_skipped = 0;
   StageTimings timings;
   std::vector<DetectionSource> sources;
+  std::vector<std::string> skipped_cameras;  // not equirect (e.g. the evaluation camera)
 };
 
 // Throws Error with a message naming what is missing (video, model files).

@@ -65,6 +65,20 @@ TEST(DetectCli, OpenPoseFromProjectSettingsAndFlagOverrides) {
   EXPECT_EQ(saved["settings"]["detect"]["pose_model"], "openpose-caffe");
   EXPECT_THAT(saved["detections"].dump(), HasSubstr("detections/cam_a/openpose"));
 
+  // Without --camera: a pinhole evaluation camera is skipped, not run as equirect.
+  for (auto& c : project["rig"]["cameras"])
+    if (c["name"] == "cam_eval") {
+      c["model"] = "pinhole";
+      c["K"] = {{"fx", 300.0}, {"fy", 300.0}, {"cx", 255.5}, {"cy", 127.5}};
+      c["distortion"] = {0, 0, 0, 0, 0};
+    }
+  test::WriteText(project_file, project.dump(1));
+  ASSERT_EQ(test::RunPanopose("detect " + project_file.string() + " --quiet", &out), 0) << out;
+  EXPECT_THAT(out, HasSubstr("cam_eval skipped: not an equirect camera"));
+  EXPECT_FALSE(std::filesystem::exists(tmp / "detections" / "cam_eval"));
+  EXPECT_NE(test::RunPanopose("detect " + project_file.string() + " --camera cam_eval --quiet", &out), 0);
+  EXPECT_THAT(out, HasSubstr("camera cam_eval is not an equirect camera"));
+
   // Flags override the settings: another pose model, with a file that is not there.
   EXPECT_NE(test::RunPanopose("detect " + project_file.string() + " --camera cam_a --restart --quiet "
                               "--pose-model blazepose --landmark-model " + (tmp / "absent.onnx").string(),
