@@ -158,6 +158,74 @@ TEST(OpenPoseDecoder, ThresholdsDropWeakPeople) {
   EXPECT_TRUE(DecodeOpenPose(h, p).empty());
 }
 
+// Hand-made maps for the matching rules: Gaussian peaks and a PAF band along row y.
+struct Maps {
+  std::vector<cv::Mat1f> h, p;
+  Maps(int w, int hgt) {
+    for (int i = 0; i < kOpenPoseHeatmaps; ++i) h.emplace_back(hgt, w, 0.0f);
+    for (int i = 0; i < kOpenPosePafs; ++i) p.emplace_back(hgt, w, 0.0f);
+  }
+  void Peak(int joint, double x, double y, double value) {
+    cv::Mat1f& m = h[joint];
+    for (int r = 0; r < m.rows; ++r)
+      for (int c = 0; c < m.cols; ++c)
+        m(r, c) = std::max(m(r, c), static_cast<float>(value * std::exp(-((c - x) * (c - x) + (r - y) * (r - y)) / 4.5)));
+  }
+  void Paf(int limb, int y, int x0, int x1, double ux, double uy) {
+    for (int r = y - 1; r <= y + 1; ++r)
+      for (int c = x0; c <= x1; ++c) p[kOpenPoseCocoLimbs[limb].paf_x](r, c) = ux, p[kOpenPoseCocoLimbs[limb].paf_y](r, c) = uy;
+  }
+};
+
+OpenPoseDecodeOptions Loose() {
+  OpenPoseDecodeOptions o;
+  o.min_joints = 2;
+  o.min_mean_score = 0.0;
+  return o;
+}
+
+TEST(OpenPoseDecoder, EachCandidateJoinsAtMostOneLimbOfAType) {
+  // Two necks in line with one right shoulder, the PAF of limb 0 (neck -> right
+  // shoulder) along the whole row: both pairs score alike, the shoulder is used once.
+  Maps m(60, 40);
+  m.Peak(kNeck, 10, 20, 0.9);
+  m.Peak(kNeck, 30, 20, 0.8);
+  m.Peak(kRShoulder, 45, 20, 0.9);
+  m.Paf(0, 20, 0, 59, 1, 0);
+  const auto people = DecodeOpenPose(m.h, m.p, Loose());
+  ASSERT_EQ(people.size(), 1u);
+  EXPECT_TRUE(people[0].joints[kRShoulder].present());
+  EXPECT_NEAR(people[0].joints[kNeck].px.x(), 30, 1e-6);  // the nearer neck (distance prior)
+}
+
+TEST(OpenPoseDecoder, DistancePriorPrefersTheNearerPartner) {
+  // A neck and two right shoulders on a PAF row; the far one has the stronger peak and
+  // comes first, but |B - A| > H / 2 costs it the match.
+  Maps m(100, 60);
+  m.Peak(kNeck, 10, 30, 0.9);
+  m.Peak(kRShoulder, 40, 30, 0.8);
+  m.Peak(kRShoulder, 90, 30, 0.95);
+  m.Paf(0, 30, 0, 99, 1, 0);
+  const auto people = DecodeOpenPose(m.h, m.p, Loose());
+  ASSERT_EQ(people.size(), 1u);
+  EXPECT_NEAR(people[0].joints[kRShoulder].px.x(), 40, 1e-6);
+}
+
+TEST(OpenPoseDecoder, ShoulderEarLimbsNeverStartAPerson) {
+  Pose2D p;
+  p.joints[kRShoulder] = {Eigen::Vector2d(20, 30), 1.0};
+  p.joints[kREar] = {Eigen::Vector2d(24, 12), 1.0};
+  std::vector<cv::Mat1f> h, f;
+  RenderOpenPoseMaps({p}, {50, 50}, 1.5, 1.0, &h, &f);
+  EXPECT_TRUE(DecodeOpenPose(h, f, Loose()).empty());
+  // The same two joints joined by a tree limb (neck -> right shoulder) make a person.
+  Pose2D q;
+  q.joints[kNeck] = {Eigen::Vector2d(20, 30), 1.0};
+  q.joints[kRShoulder] = {Eigen::Vector2d(8, 30), 1.0};
+  RenderOpenPoseMaps({q}, {50, 50}, 1.5, 1.0, &h, &f);
+  EXPECT_EQ(DecodeOpenPose(h, f, Loose()).size(), 1u);
+}
+
 TEST(OpenPoseDecoder, RejectsWrongChannelCounts) {
   std::vector<cv::Mat1f> h(19, cv::Mat1f(10, 10, 0.0f)), p(37, cv::Mat1f(10, 10, 0.0f));
   EXPECT_THROW(DecodeOpenPose(h, p), Error);
