@@ -226,6 +226,47 @@ TEST(OpenPoseDecoder, ShoulderEarLimbsNeverStartAPerson) {
   EXPECT_EQ(DecodeOpenPose(h, f, Loose()).size(), 1u);
 }
 
+TEST(OpenPoseDecoder, PeopleSharingAJointTypeAreNeverMerged) {
+  // X = {neck, right shoulder}; Y = {neck, nose, right eye, right ear}. A PAF for the
+  // redundant limb right shoulder -> right ear joins X's shoulder to Y's ear: the two
+  // both have a neck, so they must stay two people.
+  Pose2D x, y;
+  x.joints[kNeck] = {Eigen::Vector2d(20, 40), 1.0};
+  x.joints[kRShoulder] = {Eigen::Vector2d(10, 40), 1.0};
+  y.joints[kNeck] = {Eigen::Vector2d(60, 40), 1.0};
+  y.joints[kNose] = {Eigen::Vector2d(60, 30), 1.0};
+  y.joints[kREye] = {Eigen::Vector2d(57, 26), 1.0};
+  y.joints[kREar] = {Eigen::Vector2d(52, 27), 1.0};
+  Maps m(80, 60);
+  RenderOpenPoseMaps({x, y}, {80, 60}, 1.5, 1.0, &m.h, &m.p);
+  const Eigen::Vector2d a = x.joints[kRShoulder].px, b = y.joints[kREar].px, u = (b - a).normalized();
+  for (int r = 0; r < 60; ++r)
+    for (int c = 0; c < 80; ++c) {
+      const Eigen::Vector2d v = Eigen::Vector2d(c, r) - a;
+      if (v.dot(u) < 0 || v.dot(u) > (b - a).norm() || std::abs(v.x() * u.y() - v.y() * u.x()) > 1.0) continue;
+      m.p[kOpenPoseCocoLimbs[17].paf_x](r, c) = static_cast<float>(u.x());
+      m.p[kOpenPoseCocoLimbs[17].paf_y](r, c) = static_cast<float>(u.y());
+    }
+  const auto people = DecodeOpenPose(m.h, m.p, Loose());
+  ASSERT_EQ(people.size(), 2u);
+  for (const Pose2D& p : people) ASSERT_TRUE(p.joints[kNeck].present());
+  EXPECT_NE(people[0].joints[kNeck].px.x(), people[1].joints[kNeck].px.x());
+  // Two fragments without a shared joint type are merged by the same limb.
+  Pose2D z = y;
+  z.joints[kNeck] = Keypoint2D{};
+  RenderOpenPoseMaps({x, z}, {80, 60}, 1.5, 1.0, &m.h, &m.p);
+  for (int r = 0; r < 60; ++r)
+    for (int c = 0; c < 80; ++c) {
+      const Eigen::Vector2d v = Eigen::Vector2d(c, r) - a;
+      if (v.dot(u) < 0 || v.dot(u) > (b - a).norm() || std::abs(v.x() * u.y() - v.y() * u.x()) > 1.0) continue;
+      m.p[kOpenPoseCocoLimbs[17].paf_x](r, c) = static_cast<float>(u.x());
+      m.p[kOpenPoseCocoLimbs[17].paf_y](r, c) = static_cast<float>(u.y());
+    }
+  const auto merged = DecodeOpenPose(m.h, m.p, Loose());
+  ASSERT_EQ(merged.size(), 1u);
+  EXPECT_EQ(merged[0].NumPresent(), 5);
+}
+
 TEST(OpenPoseDecoder, RejectsWrongChannelCounts) {
   std::vector<cv::Mat1f> h(19, cv::Mat1f(10, 10, 0.0f)), p(37, cv::Mat1f(10, 10, 0.0f));
   EXPECT_THROW(DecodeOpenPose(h, p), Error);
