@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
   app.add_option("project", project, "Project file to open in the GUI");
   app.add_option("--screenshot", screenshot, "Render one frame to this PNG and exit");
   app.add_option("--frame", frame, "Frame to show first")->check(CLI::NonNegativeNumber);
-  app.add_option("--view", view, "View for --screenshot")->check(CLI::IsMember({"main", "3d"}));
+  app.add_option("--view", view, "View for --screenshot")->check(CLI::IsMember({"main", "player", "project", "3d"}));
 
   panopose::cli::Registry reg;
   panopose::cli::RegisterInfo(app, reg);

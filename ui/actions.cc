@@ -3,7 +3,10 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
+#include <cmath>
+
 #include "ui/app_commands.h"
+#include "ui/tracking.h"
 
 namespace panopose::ui {
 
@@ -18,10 +21,25 @@ const std::vector<Shortcut>& Shortcuts() {
       {Action::kUndo, GLFW_KEY_Z, true, false, "Ctrl+Z", "Undo the last edit", "Edit"},
       {Action::kRedo, GLFW_KEY_Z, true, true, "Ctrl+Shift+Z", "Redo", "Edit"},
       {Action::kRedo, GLFW_KEY_Y, true, false, "Ctrl+Y", "Redo", "Edit"},
+      {Action::kSeedSelection, GLFW_KEY_S, false, false, "S", "Player: seed the selected segment as person P",
+       "Edit"},
+      {Action::kReassignSelection, GLFW_KEY_R, false, false, "R",
+       "Player: reassign the selected segment to P from this frame on", "Edit"},
+      {Action::kSwapSelection, GLFW_KEY_W, false, false, "W",
+       "Player: swap the selected person with the other id from this frame on", "Edit"},
+      {Action::kOccludeSelection, GLFW_KEY_O, false, false, "O",
+       "Player: mark the selected person occluded for the next N frames", "Edit"},
       {Action::kToggleHistory, GLFW_KEY_H, true, false, "Ctrl+H", "Show the edit history",
        "Edit"},
       {Action::kShowProjectTab, GLFW_KEY_1, true, false, "Ctrl+1", "Project summary", "View"},
       {Action::kShow3DTab, GLFW_KEY_2, true, false, "Ctrl+2", "3D view", "View"},
+      {Action::kShowPlayerTab, GLFW_KEY_3, true, false, "Ctrl+3", "Player (both camera views)", "View"},
+      {Action::kToggleLayout, GLFW_KEY_L, false, false, "L", "Player: stacked / side by side", "View"},
+      {Action::kRollLeft, GLFW_KEY_LEFT_BRACKET, false, false, "[", "Player: roll both views left by 1/16 turn",
+       "View"},
+      {Action::kRollRight, GLFW_KEY_RIGHT_BRACKET, false, false, "]", "Player: roll both views right by 1/16 turn",
+       "View"},
+      {Action::kPlayPause, GLFW_KEY_SPACE, false, false, "Space", "Play / pause", "Navigate"},
       {Action::kPrevFrame, GLFW_KEY_LEFT, false, false, "Left", "Previous frame", "Navigate"},
       {Action::kNextFrame, GLFW_KEY_RIGHT, false, false, "Right", "Next frame", "Navigate"},
       {Action::kFirstFrame, GLFW_KEY_HOME, false, false, "Home", "First frame", "Navigate"},
@@ -43,6 +61,10 @@ const std::vector<MouseGesture>& MouseGestures() {
       {"Right or middle drag", "3D view: pan"},
       {"Wheel", "3D view: zoom towards the target"},
       {"Double click", "3D view: reset the camera; file browser: open"},
+      {"Click", "Player: select the segment (person) under the mouse; timeline lane: jump there"},
+      {"Shift + left drag", "Player: roll the view horizontally (the seam moves, overlays follow)"},
+      {"Right or middle drag", "Player: pan a zoomed view"},
+      {"Wheel", "Player: zoom about the mouse"},
   };
   return k;
 }
@@ -55,7 +77,10 @@ std::optional<Action> PressedShortcut() {
     for (const auto& s : Shortcuts()) {
       if ((pass == 0) != s.shift) continue;
       if (s.ctrl != io.KeyCtrl || s.shift != io.KeyShift || io.KeyAlt) continue;
-      if (ImGui::IsKeyPressed(s.key, /*repeat=*/!s.ctrl)) return s.action;
+      // Navigation repeats while held; commands (edits, toggles) fire once per press.
+      const bool repeat = s.action == Action::kPrevFrame || s.action == Action::kNextFrame ||
+                          s.action == Action::kRollLeft || s.action == Action::kRollRight;
+      if (ImGui::IsKeyPressed(s.key, repeat)) return s.action;
     }
   return std::nullopt;
 }
@@ -73,7 +98,10 @@ bool Enabled(Action action, const AppState& s) {
     case Action::kNextFrame:
     case Action::kFirstFrame:
     case Action::kLastFrame:
+    case Action::kPlayPause:
       return s.FrameCount() > 0;
+    case Action::kShowPlayerTab:
+      return s.HasProject();
     default:
       return true;
   }
@@ -113,6 +141,36 @@ void Trigger(Action action, PanelContext& ctx) {
       ctx.view.tab = CentralTab::k3D;
       ctx.view.tab_changed = true;
       break;
+    case Action::kShowPlayerTab:
+      ctx.view.tab = CentralTab::kPlayer;
+      ctx.view.tab_changed = true;
+      break;
+    case Action::kPlayPause:
+      if (!ctx.view.player.playing && s.frame + 1 >= s.FrameCount()) ctx.commands.Emplace<SetFrameCommand>(0);
+      ctx.view.player.playing = !ctx.view.player.playing;
+      break;
+    case Action::kToggleLayout:
+      ctx.view.player.stacked = !ctx.view.player.stacked;
+      break;
+    case Action::kRollLeft:
+    case Action::kRollRight:
+      for (PlayerViewState& v : ctx.view.player.views) {
+        v.roll += action == Action::kRollLeft ? -1.f / 16 : 1.f / 16;
+        v.roll -= std::floor(v.roll);
+      }
+      break;
+    case Action::kSeedSelection:
+    case Action::kReassignSelection:
+    case Action::kSwapSelection:
+    case Action::kOccludeSelection: {
+      const EditKind kind = action == Action::kSeedSelection       ? EditKind::kSeed
+                            : action == Action::kReassignSelection ? EditKind::kReassign
+                            : action == Action::kSwapSelection     ? EditKind::kSwap
+                                                                   : EditKind::kOccluded;
+      if (auto e = EditFromSelection(kind, s, ctx.view.player)) ctx.commands.Emplace<AddEditCommand>(*e);
+      else ctx.commands.Emplace<SetStatusCommand>("Select a person in a view first", false);
+      break;
+    }
     case Action::kToggleHistory:
       ctx.view.show_history = !ctx.view.show_history;
       break;

@@ -36,6 +36,8 @@ void NewProjectCommand::Do(AppState& s) {
   Project p;
   p.rig = MakeStereo360Rig({});
   s.project = std::move(p);
+  ++s.project_generation;
+  s.tracking = {};
   s.history.Clear();
   s.history.MarkDirty();  // never saved
   s.frame = 0;
@@ -49,6 +51,8 @@ void OpenProjectCommand::Do(AppState& s) {
     return;
   Project p = LoadProject(file_);  // throws Error; the state is untouched then
   s.project = std::move(p);
+  ++s.project_generation;
+  s.tracking = {};
   s.history.Clear();
   s.frame = 0;
   s.confirm.reset();

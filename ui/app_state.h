@@ -16,7 +16,25 @@
 #include "engine/session/project.h"
 #include "ui/command.h"
 
+namespace panopose {
+struct ProjectSegments;
+struct TrackResult;
+}  // namespace panopose
+
 namespace panopose::ui {
+
+class TrackingEngine;  // ui/tracking.h
+
+// Tracking derived from the project (segments + tracker result under its edits).
+// Set only by commands that background tasks return (ui/tracking.h).
+struct TrackingData {
+  std::shared_ptr<const ProjectSegments> segments;  // null: not loaded (yet)
+  std::shared_ptr<const TrackResult> result;        // null: not tracked (yet)
+  std::shared_ptr<TrackingEngine> engine;           // the tracker, used by re-track tasks
+  long result_edits_version = -1;  // AppState::edits_version the result honours
+  std::string error;               // why there is no tracking (no segments, ...)
+  bool Current(long edits_version) const { return result && result_edits_version == edits_version; }
+};
 
 struct StatusMessage {
   std::string text;
@@ -39,6 +57,12 @@ struct AppState {
   std::filesystem::path config_dir;           // empty: nothing persisted
   std::optional<PendingConfirm> confirm;
   bool quit = false;  // set by QuitCommand; the event loop ends after this frame
+  // Bumped by every command that opens or creates a project: derived data (tracking,
+  // decoded videos) of an older generation is stale.
+  long project_generation = 0;
+  // Bumped by every change of project->edits (edit commands, their undo/redo).
+  long edits_version = 0;
+  TrackingData tracking;
 
   bool HasProject() const { return project.has_value(); }
   // Unsaved changes: the document differs from its file (or was never saved).
@@ -49,7 +73,7 @@ struct AppState {
 };
 
 // Presentation state; see the file comment.
-enum class CentralTab { kProject, k3D };
+enum class CentralTab { kPlayer, kProject, k3D };
 
 struct OrbitView {  // turntable camera of the 3D view (ui/orbit_camera.h)
   double yaw_deg = -60.0, pitch_deg = 28.0, distance_m = 12.0;
@@ -57,6 +81,39 @@ struct OrbitView {  // turntable camera of the 3D view (ui/orbit_camera.h)
 };
 
 enum class FileBrowserMode { kClosed, kOpen, kSaveAs };
+
+// One equirect view of the player: roll moves the seam, zoom/pan a window onto it.
+struct PlayerViewState {
+  float roll = 0.f;    // fraction of the width, [0, 1): the image shifts left by it
+  float zoom = 1.f;    // >= 1
+  float pan_x = 0.f;   // view centre offset, fraction of the width (wraps)
+  float pan_y = 0.f;   // view centre offset, fraction of the height
+};
+
+struct OverlayToggles {
+  bool outlines = true, fills = true, labels = true, joints = true, skeleton = true, trail = true;
+};
+
+// What the user picked in the player (presentation; edits refer to it explicitly).
+struct PlayerSelection {
+  int camera = -1;   // 0/1: input camera index of the tracker; -1 none
+  int segment = -1;  // segment index in that camera at `frame`
+  int frame = -1;
+  int person = -1;   // track id (of the segment, or picked in the timeline); -1 none
+};
+
+struct PlayerSettings {
+  bool stacked = true;  // views one above the other (else side by side)
+  PlayerViewState views[2];
+  OverlayToggles overlays;
+  PlayerSelection selection;
+  bool playing = false;
+  double play_clock = 0.0;  // seconds accumulated towards the next frame
+  int target_person = 0;    // the id field of the edit bar
+  int other_person = 1;
+  int occluded_frames = 30;  // length of an "occluded" range from the current frame
+  int trail_frames = 60;
+};
 
 struct ViewSettings {
   bool show_help = false;
@@ -68,6 +125,7 @@ struct ViewSettings {
   bool tab_changed = false;  // set with `tab` to select it programmatically
   FileBrowserMode file_browser = FileBrowserMode::kClosed;
   OrbitView orbit;
+  PlayerSettings player;
   bool deterministic = false;  // screenshot/test mode: no clocks or fps on screen
 };
 

@@ -179,6 +179,12 @@ void CentralPanel::Draw(PanelContext& ctx) {
     auto tab_flags = [&](CentralTab t) {
       return (ctx.view.tab_changed && ctx.view.tab == t) ? ImGuiTabItemFlags_SetSelected : 0;
     };
+    if (ctx.state.HasProject() &&
+        ImGui::BeginTabItem("Player", nullptr, tab_flags(CentralTab::kPlayer))) {
+      if (!ctx.view.tab_changed) ctx.view.tab = CentralTab::kPlayer;
+      player_.Draw(ctx);
+      ImGui::EndTabItem();
+    }
     if (ImGui::BeginTabItem("Project", nullptr, tab_flags(CentralTab::kProject))) {
       if (!ctx.view.tab_changed) ctx.view.tab = CentralTab::kProject;
       ImGui::BeginChild("project_page", ImVec2(0, 0), false);

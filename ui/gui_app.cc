@@ -44,7 +44,9 @@ GuiApp::GuiApp(const GuiOptions& options) : options_(options) {
 
   tasks_.SetWakeCallback([] { glfwPostEmptyEvent(); });
   panels_.push_back(std::make_unique<MainMenuPanel>());
-  panels_.push_back(std::make_unique<CentralPanel>());
+  auto central = std::make_unique<CentralPanel>();
+  central_ = central.get();
+  panels_.push_back(std::move(central));
   panels_.push_back(std::make_unique<StatusBarPanel>());
   panels_.push_back(std::make_unique<HistoryPanel>());
   panels_.push_back(std::make_unique<FileBrowserPanel>());
@@ -75,8 +77,10 @@ GuiApp::GuiApp(const GuiOptions& options) : options_(options) {
     queue_.Emplace<SetFrameCommand>(options_.frame);
     ApplyCommands(queue_, state_);
   }
-  if (options_.view == "3d") {
-    view_.tab = CentralTab::k3D;
+  SyncDerived();
+  if (options_.view == "3d" || options_.view == "project" || options_.view == "player") {
+    view_.tab = options_.view == "3d" ? CentralTab::k3D
+                : options_.view == "player" ? CentralTab::kPlayer : CentralTab::kProject;
     view_.tab_changed = true;
   }
   if (options_.deterministic) state_.status = {};
@@ -100,6 +104,31 @@ Layout GuiApp::ComputeLayout() const {
   return l;
 }
 
+void GuiApp::SyncDerived() {
+  tracking_.Sync(state_, tasks_);
+  if (options_.deterministic && tracking_.Pending()) {
+    tracking_.WaitForJobs(tasks_);
+    tasks_.Drain(queue_);
+    ApplyCommands(queue_, state_);
+    tracking_.Sync(state_, tasks_);  // e.g. edits made meanwhile
+    tracking_.WaitForJobs(tasks_);
+    tasks_.Drain(queue_);
+    ApplyCommands(queue_, state_);
+  }
+  // A project with videos on disk opens on the Player tab.
+  if (state_.project && state_.project_generation != tab_generation_) {
+    tab_generation_ = state_.project_generation;
+    bool videos = false;
+    for (const auto& v : state_.project->videos) {
+      std::error_code ec;
+      videos |= std::filesystem::exists(state_.project->Resolve(v.path), ec);
+    }
+    view_.tab = videos ? CentralTab::kPlayer : CentralTab::kProject;
+    view_.tab_changed = true;
+    view_.player = {};
+  }
+}
+
 void GuiApp::DrawPanels(const Layout& layout) {
   PanelContext ctx{state_, view_, queue_, tasks_, layout};
   if (auto action = PressedShortcut()) Trigger(*action, ctx);
@@ -107,9 +136,10 @@ void GuiApp::DrawPanels(const Layout& layout) {
 }
 
 bool GuiApp::Frame() {
-  // 1. Background results.
+  // 1. Background results; start the jobs that keep tracking current.
   tasks_.Drain(queue_);
   ApplyCommands(queue_, state_);
+  SyncDerived();
 
   // 2. The frame.
   ImGui_ImplOpenGL3_NewFrame();

@@ -19,6 +19,7 @@
 #include "ui/panels.h"
 #include "ui/render_target.h"
 #include "ui/task_runner.h"
+#include "ui/tracking.h"
 
 struct ImGuiIO;
 
@@ -49,9 +50,14 @@ class GuiApp {
   CommandQueue& commands() { return queue_; }
   TaskRunner& tasks() { return tasks_; }
   GlWindow& window() { return *window_; }
+  TrackingController& tracking() { return tracking_; }
+  // The central panel (its Player), for tests.
+  const CentralPanel& central() const { return *central_; }
 
  private:
   void DrawPanels(const Layout& layout);
+  // Background tracking and the default tab of a newly opened project.
+  void SyncDerived();
   Layout ComputeLayout() const;
 
   GuiOptions options_;
@@ -63,6 +69,9 @@ class GuiApp {
   TaskRunner tasks_{2};
   std::vector<std::unique_ptr<Panel>> panels_;
   std::function<void(ImGuiIO&)> input_hook_;
+  TrackingController tracking_;
+  CentralPanel* central_ = nullptr;
+  long tab_generation_ = 0;  // project generation whose default tab was chosen
 };
 
 }  // namespace panopose::ui

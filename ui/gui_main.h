@@ -10,7 +10,9 @@ struct GuiOptions {
   std::filesystem::path project;     // empty: open the built-in demo scene
   std::filesystem::path screenshot;  // non-empty: render one frame, write a PNG, exit 0
   int frame = 0;                     // frame shown first (and captured by --screenshot)
-  std::string view = "main";         // screenshot view: "main" or "3d"
+  // Tab shown first: "main" (Player when the project has videos, else Project),
+  // "player", "project" or "3d".
+  std::string view = "main";
   int width = 1600, height = 900;    // window size
   // Reproducible frames (implied by --screenshot, used by tests): hidden window drawn
   // offscreen at exactly width x height, fixed 1/60 s frame time, no imgui.ini, no

@@ -48,6 +48,9 @@ void EditMenu(PanelContext& ctx) {
 
 void ViewMenu(PanelContext& ctx) {
   if (!ImGui::BeginMenu("View")) return;
+  if (ImGui::MenuItem("Player", ShortcutKeys(Action::kShowPlayerTab), ctx.view.tab == CentralTab::kPlayer,
+                      Enabled(Action::kShowPlayerTab, ctx.state)))
+    Trigger(Action::kShowPlayerTab, ctx);
   if (ImGui::MenuItem("Project", ShortcutKeys(Action::kShowProjectTab),
                       ctx.view.tab == CentralTab::kProject))
     Trigger(Action::kShowProjectTab, ctx);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "ui/panel.h"
+#include "ui/player_panel.h"
 
 namespace panopose::ui {
 
@@ -41,7 +42,8 @@ class View3DPanel : public Panel {
   std::unique_ptr<RenderTarget> target_;
 };
 
-// The central area: tabs "Project" (summary or the empty-state page) and "3D view"
+// The central area: tabs "Player" (ui/player_panel.h), "Project" (summary or the
+// empty-state page) and "3D view"
 // (central_view.cc, project_page.cc).
 class CentralPanel : public Panel {
  public:
@@ -52,6 +54,12 @@ class CentralPanel : public Panel {
   void DrawProjectPage(PanelContext& ctx);
   void DrawEmptyPage(PanelContext& ctx);
   View3DPanel view3d_;
+  PlayerPanel player_;
+
+ public:
+  const PlayerPanel& player() const { return player_; }
+
+ private:
   std::string name_edit_;  // the project-name field's text
   bool editing_name_ = false;
 };

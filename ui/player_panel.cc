@@ -1,0 +1,561 @@
+#include "ui/player_panel.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <set>
+#include <system_error>
+
+#include <imgui.h>
+#include <opencv2/imgproc.hpp>
+
+#include "engine/io/segments_project.h"
+#include "engine/skeleton/skeleton_def.h"
+#include "engine/track/tracker.h"
+#include "ui/app_commands.h"
+#include "ui/tracking.h"
+#include "ui/video_texture.h"
+
+namespace panopose::ui {
+namespace fs = std::filesystem;
+namespace {
+
+const ImVec4 kDim(0.62f, 0.64f, 0.68f, 1.f);
+const ImVec4 kWarnColor(1.f, 0.62f, 0.30f, 1.f);
+
+// The cameras the player shows: the tracker's two when tracking is loaded, else the
+// first two input cameras with a video, else any two videos.
+std::vector<std::string> PlayerCameras(const AppState& s) {
+  std::vector<std::string> out;
+  if (s.tracking.segments) {
+    for (const auto& c : s.tracking.segments->cameras) out.push_back(c);
+    return out;
+  }
+  const Project& p = *s.project;
+  for (int ci : p.rig.InputCameras())
+    if (p.VideoFor(p.rig.cameras[ci].name) && out.size() < 2) out.push_back(p.rig.cameras[ci].name);
+  for (const auto& v : p.videos)
+    if (out.size() < 2 && std::find(out.begin(), out.end(), v.camera) == out.end()) out.push_back(v.camera);
+  return out;
+}
+
+const FrameDetections* Detections(const AppState& s, int tc, int frame) {
+  if (tc < 0 || !s.tracking.segments) return nullptr;
+  const auto& frames = s.tracking.segments->detections[tc].frames;
+  if (frame < 0 || frame >= static_cast<int>(frames.size())) return nullptr;
+  return &frames[frame];
+}
+
+// Track id of segment `seg` of tracker camera `tc` at `frame`; -1 when untracked.
+int PersonOf(const AppState& s, int tc, int frame, int seg) {
+  if (tc < 0 || !s.tracking.result) return -1;
+  const auto& frames = s.tracking.result->frames;
+  if (frame < 0 || frame >= static_cast<int>(frames.size())) return -1;
+  const auto& sp = frames[frame].segment_person[tc];
+  return seg >= 0 && seg < static_cast<int>(sp.size()) ? sp[seg] : -1;
+}
+
+void Polyline(ImDrawList* dl, const ViewMapping& m, const std::vector<ImVec2>& pts, int shift, ImU32 col,
+              float thickness, bool closed) {
+  std::vector<ImVec2> s;
+  s.reserve(pts.size());
+  for (const ImVec2& p : pts) s.emplace_back(m.ScreenX(p.x, shift), m.ScreenY(p.y));
+  dl->AddPolyline(s.data(), static_cast<int>(s.size()), col, closed ? ImDrawFlags_Closed : 0, thickness);
+}
+
+}  // namespace
+
+ImU32 PersonColor(int id, float alpha) {
+  if (id < 0) return ImGui::ColorConvertFloat4ToU32(ImVec4(0.7f, 0.7f, 0.7f, alpha));
+  const float hue = std::fmod(0.08f + 0.618034f * float(id), 1.f);
+  float r, g, b;
+  ImGui::ColorConvertHSVtoRGB(hue, 0.70f, 1.0f, r, g, b);
+  return ImGui::ColorConvertFloat4ToU32(ImVec4(r, g, b, alpha));
+}
+
+PlayerPanel::PlayerPanel() = default;
+PlayerPanel::~PlayerPanel() = default;
+
+bool PlayerPanel::FrameReady(int frame) const {
+  for (size_t v = 0; v < cameras_.size() && v < 2; ++v)
+    if (video_stream_.size() > v && video_stream_[v] >= 0 && shown_frame_[v] != frame) return false;
+  return true;
+}
+
+int PlayerPanel::TrackerCamera(const PanelContext& ctx, int view) const {
+  if (!ctx.state.tracking.segments || view >= static_cast<int>(cameras_.size())) return -1;
+  const auto& c = ctx.state.tracking.segments->cameras;
+  for (int i = 0; i < 2; ++i)
+    if (c[i] == cameras_[view]) return i;
+  return -1;
+}
+
+void PlayerPanel::SyncVideos(const PanelContext& ctx) {
+  const AppState& s = ctx.state;
+  cameras_ = PlayerCameras(s);
+  std::string key;
+  Project shown;  // a copy with only the shown cameras' videos
+  shown.file = s.project->file;
+  for (const auto& cam : cameras_)
+    if (const VideoSource* v = s.project->VideoFor(cam)) {
+      shown.videos.push_back(*v);
+      key += cam + "|" + s.project->Resolve(v->path).string() + "|" + std::to_string(v->time_offset_frames) + ";";
+    }
+  if (s.project_generation == video_generation_ && key == video_key_) return;
+  video_generation_ = s.project_generation;
+  video_key_ = key;
+  videos_.reset();
+  video_error_.clear();
+  video_stream_.assign(cameras_.size(), -1);
+  shown_frame_ = {-1, -1};
+  shown_image_ = {};
+  focus_frame_ = -1;
+  bool all_exist = !shown.videos.empty();
+  for (const auto& v : shown.videos) {
+    std::error_code ec;
+    if (!fs::exists(s.project->Resolve(v.path), ec)) all_exist = false;
+  }
+  if (!all_exist) {
+    if (!shown.videos.empty()) video_error_ = "video file missing";
+    return;
+  }
+  try {
+    // Resolve relative paths now: the copy has the project's file, so Resolve matches.
+    SyncedVideosOptions o;
+    o.cache_bytes = size_t(256) << 20;
+    videos_ = std::make_unique<SyncedVideos>(shown, o);
+    for (size_t v = 0; v < cameras_.size(); ++v)
+      for (int st = 0; st < videos_->num_streams(); ++st)
+        if (videos_->camera(st) == cameras_[v]) video_stream_[v] = st;
+  } catch (const std::exception& e) {
+    video_error_ = e.what();
+    videos_.reset();
+  }
+}
+
+void PlayerPanel::UpdateTextures(const PanelContext& ctx) {
+  if (!videos_) return;
+  const int frame = ctx.state.frame;
+  if (frame != focus_frame_) {
+    videos_->SetFocus(frame, frame >= focus_frame_ ? +1 : -1);
+    focus_frame_ = frame;
+  }
+  for (size_t v = 0; v < cameras_.size() && v < 2; ++v) {
+    const int st = video_stream_[v];
+    if (st < 0 || shown_frame_[v] == frame) continue;
+    // Never block the interactive draw on a seek; scripted (deterministic) runs wait so
+    // that every captured frame is the requested one.
+    FramePtr img = ctx.view.deterministic ? videos_->Get(st, frame) : videos_->TryGet(st, frame);
+    if (!img || img->empty()) continue;
+    if (!textures_[v]) textures_[v] = std::make_unique<VideoTexture>();
+    textures_[v]->Upload(*img);
+    shown_frame_[v] = frame;
+    shown_image_[v] = img;
+  }
+}
+
+void PlayerPanel::AdvancePlayback(PanelContext& ctx) {
+  PlayerSettings& p = ctx.view.player;
+  const int n = ctx.state.FrameCount();
+  if (!p.playing || n <= 0) {
+    p.play_clock = 0;
+    return;
+  }
+  const double period = 1.0 / std::max(1.0, ctx.state.project->fps);
+  p.play_clock += ImGui::GetIO().DeltaTime;
+  if (!FrameReady(ctx.state.frame)) {  // frame-accurate: wait for the decoder
+    p.play_clock = std::min(p.play_clock, period);
+    return;
+  }
+  if (p.play_clock < period) return;
+  p.play_clock = std::min(p.play_clock - period, period);
+  if (ctx.state.frame + 1 >= n) {
+    p.playing = false;
+    return;
+  }
+  ctx.commands.Emplace<SetFrameCommand>(ctx.state.frame + 1);
+}
+
+void PlayerPanel::DrawToolbar(PanelContext& ctx) {
+  PlayerSettings& p = ctx.view.player;
+  OverlayToggles& o = p.overlays;
+  ImGui::Checkbox("Stacked", &p.stacked);
+  ImGui::SameLine(0, 18);
+  ImGui::TextColored(kDim, "Overlays");
+  ImGui::SameLine();
+  ImGui::Checkbox("Outlines", &o.outlines);
+  ImGui::SameLine();
+  ImGui::Checkbox("Fills", &o.fills);
+  ImGui::SameLine();
+  ImGui::Checkbox("Labels", &o.labels);
+  ImGui::SameLine();
+  ImGui::Checkbox("Joints", &o.joints);
+  ImGui::SameLine();
+  ImGui::Checkbox("Trail", &o.trail);
+  ImGui::SameLine(0, 18);
+  const TrackingData& t = ctx.state.tracking;
+  if (!t.error.empty()) ImGui::TextColored(kWarnColor, "Tracking unavailable: %s", t.error.c_str());
+  else if (!t.result) ImGui::TextColored(kDim, ctx.state.project->detections.empty() ? "No detections" : "Tracking\xE2\x80\xA6");
+  else {
+    std::set<int> ids;
+    for (const auto& f : t.result->frames)
+      for (const auto& q : f.people) ids.insert(q.id);
+    ImGui::TextColored(kDim, "%zu identities%s", ids.size(),
+                       t.Current(ctx.state.edits_version) ? "" : "  (re-tracking\xE2\x80\xA6)");
+  }
+}
+
+void PlayerPanel::DrawOverlays(const PanelContext& ctx, int view, const ViewMapping& m, ImDrawList* dl) {
+  const AppState& s = ctx.state;
+  const OverlayToggles& o = ctx.view.player.overlays;
+  const PlayerSelection& sel = ctx.view.player.selection;
+  const int tc = TrackerCamera(ctx, view);
+  const int frame = s.frame;
+  const FrameDetections* det = Detections(s, tc, frame);
+  if (!det) return;
+  const int W = m.image_w();
+
+  // Outlines of this frame's segments (cached per frame).
+  if (outline_frame_[view] != frame || outline_source_ != s.tracking.segments.get()) {
+    outlines_[view].assign(det->segments.size(), {});
+    for (size_t i = 0; i < det->segments.size(); ++i) {
+      const WrappedMask& mk = det->segments[i].mask;
+      if (mk.empty()) continue;
+      cv::Mat1b crop = mk.crop.clone();
+      cv::Mat1b padded;
+      cv::copyMakeBorder(crop, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, 0);
+      std::vector<std::vector<cv::Point>> contours;
+      cv::findContours(padded, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+      for (const auto& c : contours) {
+        if (c.size() < 3) continue;
+        std::vector<ImVec2> poly;
+        for (const cv::Point& q : c) poly.emplace_back(float(mk.x0 + q.x - 1 + 0.5f), float(mk.y0 + q.y - 1 + 0.5f));
+        outlines_[view][i].polygons.push_back(std::move(poly));
+      }
+    }
+    outline_frame_[view] = frame;
+    outline_source_ = s.tracking.segments.get();
+  }
+
+  const float scale = m.scale();
+  for (size_t i = 0; i < det->segments.size(); ++i) {
+    const Segment& seg = det->segments[i];
+    const WrappedMask& mk = seg.mask;
+    if (mk.empty()) continue;
+    const int person = PersonOf(s, tc, frame, static_cast<int>(i));
+    const bool selected = sel.camera == tc && sel.segment == static_cast<int>(i) && sel.frame == frame;
+    const bool person_selected = person >= 0 && person == sel.person;
+    const std::vector<int> shifts = m.Shifts(mk.x0, mk.x0 + mk.crop.cols);
+    for (int k : shifts) {
+      if (o.fills) {
+        const ImU32 fill = PersonColor(person, person_selected ? 0.42f : 0.26f);
+        const int step = std::max(1, int(std::floor(1.0f / std::max(scale, 1e-3f))));
+        for (int r = 0; r < mk.crop.rows; r += step) {
+          const uchar* row = mk.crop.ptr<uchar>(r);
+          int c = 0;
+          while (c < mk.crop.cols) {
+            while (c < mk.crop.cols && !row[c]) ++c;
+            const int a = c;
+            while (c < mk.crop.cols && row[c]) ++c;
+            if (c > a)
+              dl->AddRectFilled(ImVec2(m.ScreenX(mk.x0 + a, k), m.ScreenY(mk.y0 + r)),
+                                ImVec2(m.ScreenX(mk.x0 + c, k), m.ScreenY(mk.y0 + std::min(r + step, mk.crop.rows))),
+                                fill);
+          }
+        }
+      }
+      if (o.outlines || selected) {
+        for (const auto& poly : outlines_[view][i].polygons) {
+          if (selected) Polyline(dl, m, poly, k, IM_COL32(255, 255, 255, 255), 3.5f, true);
+          Polyline(dl, m, poly, k, PersonColor(person), selected ? 1.5f : 1.5f, true);
+        }
+      }
+      if (o.joints) {
+        auto draw_pose = [&](const Pose2D& pose, ImU32 col) {
+          for (const Bone& b : kBones) {
+            const Keypoint2D& pa = pose.joints[b.parent];
+            const Keypoint2D& pb = pose.joints[b.child];
+            if (!pa.present() || !pb.present()) continue;
+            const double xa = UnwrapNear(pa.px.x(), mk.x0 + 0.5 * mk.crop.cols, W);
+            const double xb = UnwrapNear(pb.px.x(), xa, W);
+            dl->AddLine(ImVec2(m.ScreenX(xa, k), m.ScreenY(pa.px.y())), ImVec2(m.ScreenX(xb, k), m.ScreenY(pb.px.y())),
+                        col, 2.f);
+          }
+          for (const Keypoint2D& j : pose.joints) {
+            if (!j.present()) continue;
+            const double x = UnwrapNear(j.px.x(), mk.x0 + 0.5 * mk.crop.cols, W);
+            dl->AddCircleFilled(ImVec2(m.ScreenX(x, k), m.ScreenY(j.px.y())), 3.f, IM_COL32(255, 255, 255, 230));
+            dl->AddCircle(ImVec2(m.ScreenX(x, k), m.ScreenY(j.px.y())), 3.f, col, 0, 1.5f);
+          }
+        };
+        if (seg.pose) draw_pose(*seg.pose, PersonColor(person));
+      }
+      if (o.labels) {
+        char label[32];
+        if (person >= 0) std::snprintf(label, sizeof label, "P%d", person);
+        else std::snprintf(label, sizeof label, "?");
+        const ImVec2 ts = ImGui::CalcTextSize(label);
+        const float cx = m.ScreenX(mk.x0 + 0.5 * mk.crop.cols, k);
+        const float top = m.ScreenY(mk.y0) - ts.y - 6.f;
+        const ImVec2 a(cx - 0.5f * ts.x - 4.f, top), b(cx + 0.5f * ts.x + 4.f, top + ts.y + 2.f);
+        dl->AddRectFilled(a, b, IM_COL32(20, 22, 26, 200), 3.f);
+        dl->AddRect(a, b, PersonColor(person), 3.f);
+        dl->AddText(ImVec2(a.x + 4.f, a.y + 1.f), PersonColor(person), label);
+      }
+    }
+  }
+
+  // Unassigned 2D skeletons (grey).
+  if (o.joints) {
+    for (const Pose2D& pose : det->poses) {
+      for (int k : m.Shifts(0, W)) {
+        for (const Bone& b : kBones) {
+          const Keypoint2D& pa = pose.joints[b.parent];
+          const Keypoint2D& pb = pose.joints[b.child];
+          if (!pa.present() || !pb.present()) continue;
+          const double xb = UnwrapNear(pb.px.x(), pa.px.x(), W);
+          dl->AddLine(ImVec2(m.ScreenX(pa.px.x(), k), m.ScreenY(pa.px.y())),
+                      ImVec2(m.ScreenX(xb, k), m.ScreenY(pb.px.y())), IM_COL32(190, 190, 190, 160), 1.5f);
+        }
+      }
+    }
+  }
+
+  // The selected person's trail: foot point (bottom centre of the segment box) over the
+  // last trail_frames frames, unwrapped frame to frame.
+  if (o.trail && sel.person >= 0 && s.tracking.result) {
+    std::vector<ImVec2> pts;
+    double prev_x = 0;
+    const int first = std::max(0, frame - ctx.view.player.trail_frames);
+    for (int f = first; f <= frame; ++f) {
+      const FrameDetections* d = Detections(s, tc, f);
+      if (!d || f >= static_cast<int>(s.tracking.result->frames.size())) continue;
+      const auto& sp = s.tracking.result->frames[f].segment_person[tc];
+      for (size_t i = 0; i < sp.size() && i < d->segments.size(); ++i) {
+        if (sp[i] != sel.person || d->segments[i].mask.empty()) continue;
+        const WrappedMask& mk = d->segments[i].mask;
+        double x = mk.x0 + 0.5 * mk.crop.cols;
+        if (!pts.empty()) x = UnwrapNear(x, prev_x, W);
+        prev_x = x;
+        pts.emplace_back(float(x), float(mk.y0 + mk.crop.rows));
+        break;
+      }
+    }
+    if (pts.size() >= 2) {
+      float lo = pts[0].x, hi = pts[0].x;
+      for (const auto& q : pts) lo = std::min(lo, q.x), hi = std::max(hi, q.x);
+      for (int k : m.Shifts(lo, hi)) {
+        Polyline(dl, m, pts, k, IM_COL32(20, 20, 20, 200), 4.f, false);
+        Polyline(dl, m, pts, k, PersonColor(sel.person), 2.f, false);
+      }
+    }
+  }
+}
+
+void PlayerPanel::HandleViewInput(PanelContext& ctx, int view, const ViewMapping& m) {
+  ImGuiIO& io = ImGui::GetIO();
+  PlayerViewState& v = ctx.view.player.views[view];
+  const ScreenRect& r = m.rect();
+  const float span = m.u1() - m.u0();
+  const bool hovered = ImGui::IsItemHovered();
+  const bool active = ImGui::IsItemActive();
+  if (hovered && io.MouseWheel != 0.f) {
+    const float t = (io.MousePos.x - r.x) / r.w, tv = (io.MousePos.y - r.y) / r.h;
+    const float u_mouse = m.u0() + t * span, v_mouse = m.v0() + tv * (m.v1() - m.v0());
+    v.zoom = std::clamp(v.zoom * std::pow(1.25f, io.MouseWheel), 1.f, 16.f);
+    const float ns = 1.f / v.zoom;
+    v.pan_x = u_mouse - t * ns + 0.5f * ns - 0.5f - v.roll;
+    v.pan_y = std::clamp(v_mouse - tv * ns + 0.5f * ns - 0.5f, -0.5f, 0.5f);
+    if (v.zoom == 1.f) v.pan_x = v.pan_y = 0.f;
+  }
+  if (active && ImGui::IsMouseDragging(ImGuiMouseButton_Left, 1.f) && io.KeyShift) {
+    v.roll -= io.MouseDelta.x / r.w * span;
+    v.roll -= std::floor(v.roll);
+  }
+  for (int b : {ImGuiMouseButton_Right, ImGuiMouseButton_Middle})
+    if (active && ImGui::IsMouseDragging(b, 1.f)) {
+      v.pan_x -= io.MouseDelta.x / r.w * span;
+      v.pan_y = std::clamp(v.pan_y - io.MouseDelta.y / r.h * (m.v1() - m.v0()), -0.5f, 0.5f);
+    }
+  // A click (no drag) selects the segment under the mouse.
+  if (hovered && ImGui::IsMouseReleased(ImGuiMouseButton_Left) && !io.KeyShift &&
+      io.MouseDragMaxDistanceSqr[0] < 9.f) {
+    PlayerSelection& sel = ctx.view.player.selection;
+    const int tc = TrackerCamera(ctx, view);
+    const FrameDetections* det = Detections(ctx.state, tc, ctx.state.frame);
+    const double x = m.ImageX(io.MousePos.x), y = m.ImageY(io.MousePos.y);
+    int best = -1, best_area = 0;
+    if (det)
+      for (size_t i = 0; i < det->segments.size(); ++i) {
+        const WrappedMask& mk = det->segments[i].mask;
+        if (mk.empty() || !mk.Contains(x, y)) continue;
+        const int area = mk.Area();
+        if (best < 0 || area < best_area) best = static_cast<int>(i), best_area = area;
+      }
+    if (best >= 0) {
+      sel = {tc, best, ctx.state.frame, PersonOf(ctx.state, tc, ctx.state.frame, best)};
+      if (sel.person >= 0) ctx.view.player.target_person = sel.person;
+    } else {
+      sel = {};
+    }
+  }
+}
+
+void PlayerPanel::DrawView(PanelContext& ctx, int view, ScreenRect avail) {
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  const std::string& cam = cameras_[view];
+  int w = 0, h = 0;
+  if (const int ci = ctx.state.project->rig.Find(cam); ci >= 0 && ctx.state.project->rig.cameras[ci].model) {
+    w = ctx.state.project->rig.cameras[ci].model->width();
+    h = ctx.state.project->rig.cameras[ci].model->height();
+  }
+  if (textures_[view] && textures_[view]->width() > 0) {
+    w = textures_[view]->width();
+    h = textures_[view]->height();
+  }
+  if (w <= 0 || h <= 0) w = 2, h = 1;
+  // Header line: camera name, roll, zoom, reset.
+  const float header_h = ImGui::GetFrameHeight();
+  PlayerViewState& v = ctx.view.player.views[view];
+  ImGui::SetCursorScreenPos(ImVec2(avail.x, avail.y));
+  ImGui::PushID(view);
+  ImGui::AlignTextToFramePadding();
+  ImGui::TextUnformatted(cam.c_str());
+  ImGui::SameLine();
+  ImGui::TextColored(kDim, "roll %3.0f\xC2\xB0  zoom %.1f\xC3\x97", v.roll * 360.f, v.zoom);
+  ImGui::SameLine();
+  if (ImGui::SmallButton("Reset view")) v = {};
+  if (shown_frame_[view] >= 0 && shown_frame_[view] != ctx.state.frame) {
+    ImGui::SameLine();
+    ImGui::TextColored(kDim, "decoding\xE2\x80\xA6");
+  }
+  const ScreenRect rect = FitRect(w, h, {avail.x, avail.y + header_h + 2.f, avail.w, avail.h - header_h - 2.f});
+  rects_[view] = rect;
+  const ViewMapping m(w, h, rect, v);
+  ImGui::SetCursorScreenPos(ImVec2(rect.x, rect.y));
+  dl->AddRectFilled(ImVec2(rect.x, rect.y), ImVec2(rect.x + rect.w, rect.y + rect.h), IM_COL32(12, 13, 15, 255));
+  if (textures_[view] && shown_frame_[view] >= 0) {
+    const ImTextureID tex = reinterpret_cast<ImTextureID>(static_cast<intptr_t>(textures_[view]->texture()));
+    dl->AddImage(tex, ImVec2(rect.x, rect.y), ImVec2(rect.x + rect.w, rect.y + rect.h), ImVec2(m.u0(), m.v0()),
+                 ImVec2(m.u1(), m.v1()));
+  } else {
+    const char* msg = video_error_.empty() ? (videos_ ? "decoding\xE2\x80\xA6" : "no video") : video_error_.c_str();
+    const ImVec2 ts = ImGui::CalcTextSize(msg);
+    dl->AddText(ImVec2(rect.x + 0.5f * (rect.w - ts.x), rect.y + 0.5f * (rect.h - ts.y)),
+                ImGui::GetColorU32(ImGuiCol_TextDisabled), msg);
+  }
+  dl->PushClipRect(ImVec2(rect.x, rect.y), ImVec2(rect.x + rect.w, rect.y + rect.h), true);
+  DrawOverlays(ctx, view, m, dl);
+  dl->PopClipRect();
+  ImGui::InvisibleButton("##view", ImVec2(std::max(1.f, rect.w), std::max(1.f, rect.h)),
+                         ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
+                             ImGuiButtonFlags_MouseButtonMiddle);
+  HandleViewInput(ctx, view, m);
+  ImGui::PopID();
+}
+
+void PlayerPanel::DrawEditBar(PanelContext& ctx) {
+  PlayerSettings& p = ctx.view.player;
+  PlayerSelection& sel = p.selection;
+  const AppState& s = ctx.state;
+  const bool has_seg = sel.camera >= 0 && sel.segment >= 0 && sel.frame == s.frame && s.tracking.segments;
+  const bool has_person = sel.person >= 0;
+  ImGui::AlignTextToFramePadding();
+  if (has_seg) {
+    ImGui::Text("Selected: %s segment %d at frame %d", s.tracking.segments->cameras[sel.camera].c_str(), sel.segment,
+                sel.frame);
+    ImGui::SameLine();
+    if (has_person) ImGui::TextColored(ImGui::ColorConvertU32ToFloat4(PersonColor(sel.person)), "P%d", sel.person);
+    else ImGui::TextColored(kDim, "(untracked)");
+  } else if (has_person) {
+    ImGui::Text("Selected:");
+    ImGui::SameLine();
+    ImGui::TextColored(ImGui::ColorConvertU32ToFloat4(PersonColor(sel.person)), "P%d", sel.person);
+  } else {
+    ImGui::TextColored(kDim, "Click a person in a view (or a timeline lane) to select them");
+  }
+  ImGui::SameLine(0, 24);
+  ImGui::TextUnformatted("as P");
+  ImGui::SameLine(0, 2);
+  ImGui::SetNextItemWidth(90);
+  ImGui::InputInt("##target", &p.target_person);
+  p.target_person = std::max(0, p.target_person);
+  auto emit = [&](EditKind kind) {
+    if (auto e = EditFromSelection(kind, s, p)) ctx.commands.Emplace<AddEditCommand>(*e);
+  };
+  ImGui::BeginDisabled(!has_seg);
+  ImGui::SameLine();
+  if (ImGui::Button("Seed")) emit(EditKind::kSeed);
+  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+    ImGui::SetTooltip("This segment at this frame is person P (and their first appearance)");
+  ImGui::SameLine();
+  if (ImGui::Button("Reassign from here")) emit(EditKind::kReassign);
+  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+    ImGui::SetTooltip("From this frame on, the track through this segment is person P");
+  ImGui::EndDisabled();
+  ImGui::BeginDisabled(!has_person);
+  ImGui::SameLine(0, 18);
+  char swap_label[48];
+  std::snprintf(swap_label, sizeof swap_label, "Swap with P%d from here##swap", p.other_person);
+  if (ImGui::Button(swap_label)) emit(EditKind::kSwap);
+  ImGui::SameLine(0, 2);
+  ImGui::SetNextItemWidth(90);
+  ImGui::InputInt("##other", &p.other_person);
+  p.other_person = std::max(0, p.other_person);
+  ImGui::SameLine(0, 18);
+  if (ImGui::Button("Occluded")) emit(EditKind::kOccluded);
+  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+    ImGui::SetTooltip("The selected person is absent (both cameras) for the next N frames");
+  ImGui::SameLine(0, 4);
+  ImGui::TextUnformatted("for");
+  ImGui::SameLine(0, 4);
+  ImGui::SetNextItemWidth(90);
+  ImGui::InputInt("##occl", &p.occluded_frames);
+  p.occluded_frames = std::max(1, p.occluded_frames);
+  ImGui::SameLine(0, 4);
+  ImGui::TextUnformatted("frames");
+  ImGui::EndDisabled();
+}
+
+void PlayerPanel::Draw(PanelContext& ctx) {
+  if (!ctx.state.HasProject()) {
+    ImGui::TextDisabled("No project open.");
+    return;
+  }
+  SyncVideos(ctx);
+  UpdateTextures(ctx);
+  AdvancePlayback(ctx);
+  if (cameras_.empty()) {
+    ImGui::TextDisabled("This project has no videos yet.");
+    return;
+  }
+  DrawToolbar(ctx);
+  const int n_lanes = [&] {
+    std::set<int> ids;
+    if (ctx.state.tracking.result)
+      for (const auto& f : ctx.state.tracking.result->frames)
+        for (const auto& q : f.people) ids.insert(q.id);
+    return static_cast<int>(ids.size());
+  }();
+  const float lane_h = 15.f;
+  const float timeline_h = ImGui::GetFrameHeightWithSpacing() + 22.f + std::clamp(n_lanes, 1, 8) * lane_h + 8.f;
+  const float edit_h = ImGui::GetFrameHeightWithSpacing();
+  const ImVec2 origin = ImGui::GetCursorScreenPos();
+  const ImVec2 avail = ImGui::GetContentRegionAvail();
+  const float views_h = std::max(60.f, avail.y - timeline_h - edit_h - 6.f);
+  const int n_views = std::min<int>(2, static_cast<int>(cameras_.size()));
+  const float gap = 6.f;
+  for (int v = 0; v < n_views; ++v) {
+    ScreenRect r;
+    if (ctx.view.player.stacked || n_views == 1)
+      r = {origin.x, origin.y + v * (views_h + gap) / n_views, avail.x, (views_h - gap * (n_views - 1)) / n_views};
+    else
+      r = {origin.x + v * (avail.x + gap) / n_views, origin.y, (avail.x - gap * (n_views - 1)) / n_views, views_h};
+    DrawView(ctx, v, r);
+  }
+  ImGui::SetCursorScreenPos(ImVec2(origin.x, origin.y + views_h + 4.f));
+  DrawEditBar(ctx);
+  DrawTimeline(ctx, timeline_h);
+}
+
+}  // namespace panopose::ui

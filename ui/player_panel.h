@@ -1,0 +1,73 @@
+// The Player tab: both input cameras' equirect frames (stacked or side by side),
+// frame-synchronised through SyncedVideos (decoding on worker threads; the draw never
+// waits for a seek, except in deterministic mode), per-view roll/zoom/pan, wrap-aware
+// overlays (segments, identities, 2D joints, trail), the edit bar and the timeline.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/video/synced_videos.h"
+#include "ui/panel.h"
+#include "ui/player_view.h"
+
+namespace panopose::ui {
+
+class VideoTexture;
+
+// A distinct, stable colour per identity (id < 0: grey).
+ImU32 PersonColor(int id, float alpha = 1.f);
+
+class PlayerPanel : public Panel {
+ public:
+  PlayerPanel();
+  ~PlayerPanel() override;
+  const char* Name() const override { return "Player"; }
+  void Draw(PanelContext& ctx) override;  // draws into the current ImGui window
+
+  // The cameras shown (tracker order when tracking is loaded), for tests.
+  const std::vector<std::string>& cameras() const { return cameras_; }
+  // Project frame each view's texture holds (-1: nothing yet).
+  int shown_frame(int view) const { return shown_frame_[view]; }
+  // The screen rectangle of each view in the last frame, for tests.
+  ScreenRect view_rect(int view) const { return rects_[view]; }
+  // Whether both views show the current frame (playback advances only then).
+  bool FrameReady(int frame) const;
+
+ private:
+  void SyncVideos(const PanelContext& ctx);
+  void UpdateTextures(const PanelContext& ctx);
+  void DrawToolbar(PanelContext& ctx);
+  void DrawView(PanelContext& ctx, int view, ScreenRect avail);
+  void DrawOverlays(const PanelContext& ctx, int view, const ViewMapping& m, ImDrawList* dl);
+  void HandleViewInput(PanelContext& ctx, int view, const ViewMapping& m);
+  void DrawEditBar(PanelContext& ctx);
+  void DrawTimeline(PanelContext& ctx, float height);
+  void AdvancePlayback(PanelContext& ctx);
+  int TrackerCamera(const PanelContext& ctx, int view) const;
+
+  std::vector<std::string> cameras_;  // one per view (at most 2)
+  long video_generation_ = -1;
+  std::string video_key_;
+  std::unique_ptr<SyncedVideos> videos_;
+  std::vector<int> video_stream_;  // per view: stream in videos_, -1 none
+  std::string video_error_;
+  std::array<std::unique_ptr<VideoTexture>, 2> textures_;
+  std::array<int, 2> shown_frame_{-1, -1};
+  std::array<FramePtr, 2> shown_image_;
+  std::array<ScreenRect, 2> rects_{};
+  int focus_frame_ = -1;
+  int last_frame_ = 0;
+
+  // Outlines of the current frame's segments, per view: polygons in unwrapped pixels.
+  struct Outline {
+    std::vector<std::vector<ImVec2>> polygons;
+  };
+  std::array<std::vector<Outline>, 2> outlines_;
+  std::array<int, 2> outline_frame_{-1, -1};
+  const void* outline_source_ = nullptr;
+};
+
+}  // namespace panopose::ui

@@ -1,0 +1,141 @@
+// The Player's timeline (PlayerPanel::DrawTimeline): transport controls, a frame
+// ruler to scrub, and one lane per identity showing where the tracker has them
+// (both cameras / one camera), where the user marked them occluded, and where edits
+// name them. Clicking a lane jumps to that frame and selects the identity.
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include <imgui.h>
+
+#include "engine/track/tracker.h"
+#include "ui/app_commands.h"
+#include "ui/player_panel.h"
+
+namespace panopose::ui {
+namespace {
+
+// Per identity, per frame: 0 absent, 1 one camera, 2 both cameras.
+std::map<int, std::vector<char>> Lanes(const TrackResult& r) {
+  std::map<int, std::vector<char>> lanes;
+  const int n = static_cast<int>(r.frames.size());
+  for (int f = 0; f < n; ++f)
+    for (const TrackedPerson& p : r.frames[f].people) {
+      auto& lane = lanes[p.id];
+      if (lane.empty()) lane.assign(n, 0);
+      lane[f] = static_cast<char>((p.segment[0] >= 0) + (p.segment[1] >= 0));
+    }
+  return lanes;
+}
+
+}  // namespace
+
+void PlayerPanel::DrawTimeline(PanelContext& ctx, float height) {
+  const AppState& s = ctx.state;
+  PlayerSettings& p = ctx.view.player;
+  const int n = s.FrameCount();
+  // Transport.
+  if (ImGui::Button("|<")) ctx.commands.Emplace<SetFrameCommand>(0);
+  ImGui::SameLine();
+  if (ImGui::Button("<")) ctx.commands.Emplace<SetFrameCommand>(s.frame - 1);
+  ImGui::SameLine();
+  if (ImGui::Button(p.playing ? "Pause" : "Play", ImVec2(64, 0))) p.playing = !p.playing;
+  ImGui::SameLine();
+  if (ImGui::Button(">")) ctx.commands.Emplace<SetFrameCommand>(s.frame + 1);
+  ImGui::SameLine();
+  if (ImGui::Button(">|")) ctx.commands.Emplace<SetFrameCommand>(n - 1);
+  ImGui::SameLine();
+  int frame = s.frame;
+  ImGui::SetNextItemWidth(-1);
+  if (ImGui::SliderInt("##frame", &frame, 0, std::max(0, n - 1), "frame %d") && frame != s.frame)
+    ctx.commands.Emplace<SetFrameCommand>(frame);
+
+  // Lanes.
+  std::map<int, std::vector<char>> lanes;
+  if (s.tracking.result) lanes = Lanes(*s.tracking.result);
+  const float label_w = 44.f, lane_h = 15.f, ruler_h = 18.f;
+  ImGui::BeginChild("timeline_lanes", ImVec2(0, std::max(ruler_h + lane_h, height - ImGui::GetFrameHeightWithSpacing())),
+                    false);
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  const ImVec2 o = ImGui::GetCursorScreenPos();
+  const float w = ImGui::GetContentRegionAvail().x - label_w - 4.f;
+  const float x0 = o.x + label_w;
+  auto fx = [&](double f) { return x0 + float(f / std::max(1, n)) * w; };
+  // Ruler: ticks every 10 / 50 frames; drag to scrub.
+  dl->AddRectFilled(ImVec2(x0, o.y), ImVec2(x0 + w, o.y + ruler_h), IM_COL32(36, 39, 45, 255));
+  const int minor = n > 600 ? 50 : 10, major = minor * 5;
+  for (int f = 0; f < n; f += minor) {
+    const bool big = f % major == 0;
+    dl->AddLine(ImVec2(fx(f), o.y + (big ? 2.f : 10.f)), ImVec2(fx(f), o.y + ruler_h), IM_COL32(120, 125, 135, 255));
+    if (big) {
+      char t[16];
+      std::snprintf(t, sizeof t, "%d", f);
+      dl->AddText(ImVec2(fx(f) + 3.f, o.y), IM_COL32(150, 155, 165, 255), t);
+    }
+  }
+  ImGui::SetCursorScreenPos(ImVec2(x0, o.y));
+  ImGui::InvisibleButton("##ruler", ImVec2(std::max(1.f, w), ruler_h));
+  if (ImGui::IsItemActive() && n > 0) {
+    const int f = std::clamp(int((ImGui::GetIO().MousePos.x - x0) / w * n), 0, n - 1);
+    if (f != s.frame) ctx.commands.Emplace<SetFrameCommand>(f);
+  }
+  float y = o.y + ruler_h + 2.f;
+  if (lanes.empty()) {
+    dl->AddText(ImVec2(x0 + 6.f, y), ImGui::GetColorU32(ImGuiCol_TextDisabled),
+                s.tracking.result ? "nobody tracked" : "no tracking yet");
+    y += lane_h;
+  }
+  for (const auto& [id, lane] : lanes) {
+    char label[16];
+    std::snprintf(label, sizeof label, "P%d", id);
+    const bool selected = p.selection.person == id;
+    if (selected) dl->AddRectFilled(ImVec2(o.x, y), ImVec2(x0 + w, y + lane_h), IM_COL32(255, 255, 255, 22));
+    dl->AddText(ImVec2(o.x + 4.f, y - 1.f), PersonColor(id), label);
+    dl->AddRectFilled(ImVec2(x0, y + 2.f), ImVec2(x0 + w, y + lane_h - 2.f), IM_COL32(30, 32, 37, 255));
+    // Runs of equal state.
+    for (int a = 0; a < n && a < static_cast<int>(lane.size());) {
+      int b = a;
+      while (b < static_cast<int>(lane.size()) && lane[b] == lane[a]) ++b;
+      if (lane[a] > 0)
+        dl->AddRectFilled(ImVec2(fx(a), y + 3.f), ImVec2(std::max(fx(b), fx(a) + 1.f), y + lane_h - 3.f),
+                          PersonColor(id, lane[a] == 2 ? 0.95f : 0.45f));
+      a = b;
+    }
+    // Edits naming this identity: occluded ranges hatched, others as ticks.
+    for (const Edit& e : s.project->edits) {
+      if (e.person != id && e.other_person != id) continue;
+      if (e.kind == EditKind::kOccluded) {
+        const float a = fx(e.frame), b = fx(e.frame_end + 1);
+        dl->AddRect(ImVec2(a, y + 2.f), ImVec2(b, y + lane_h - 2.f), IM_COL32(230, 230, 230, 200));
+        dl->PushClipRect(ImVec2(a, y + 2.f), ImVec2(b, y + lane_h - 2.f), true);
+        for (float hx = a - lane_h; hx < b; hx += 6.f)
+          dl->AddLine(ImVec2(hx, y + lane_h - 2.f), ImVec2(hx + lane_h - 4.f, y + 2.f), IM_COL32(230, 230, 230, 150));
+        dl->PopClipRect();
+      } else {
+        const float ex = fx(e.frame + 0.5);
+        dl->AddTriangleFilled(ImVec2(ex - 4.f, y), ImVec2(ex + 4.f, y), ImVec2(ex, y + 6.f), IM_COL32(255, 255, 255, 255));
+      }
+    }
+    ImGui::SetCursorScreenPos(ImVec2(x0, y));
+    ImGui::PushID(id);
+    ImGui::InvisibleButton("##lane", ImVec2(std::max(1.f, w), lane_h));
+    if (ImGui::IsItemClicked(ImGuiMouseButton_Left) && n > 0) {
+      const int f = std::clamp(int((ImGui::GetIO().MousePos.x - x0) / w * n), 0, n - 1);
+      ctx.commands.Emplace<SetFrameCommand>(f);
+      p.selection = {};
+      p.selection.person = id;
+    }
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("P%d: click to jump there and select", id);
+    ImGui::PopID();
+    y += lane_h;
+  }
+  // Playhead.
+  const float px = fx(s.frame + 0.5);
+  dl->AddLine(ImVec2(px, o.y), ImVec2(px, y), IM_COL32(255, 210, 80, 255), 2.f);
+  ImGui::SetCursorScreenPos(ImVec2(o.x, y));
+  ImGui::Dummy(ImVec2(1, 2));
+  ImGui::EndChild();
+}
+
+}  // namespace panopose::ui

@@ -1,0 +1,192 @@
+#include "ui/tracking.h"
+
+#include <chrono>
+#include <set>
+#include <thread>
+
+#include "engine/core/error.h"
+#include "engine/track/track_project.h"
+
+namespace panopose::ui {
+
+std::shared_ptr<TrackingEngine> TrackingEngine::Load(const Project& project, TaskContext* ctx) {
+  auto e = std::make_shared<TrackingEngine>();
+  if (ctx) ctx->SetProgress(0.05f, "loading segments");
+  auto segs = std::make_shared<ProjectSegments>(LoadProjectSegments(project));
+  e->warnings_ = segs->warnings;
+  if (ctx && ctx->Cancelled()) return nullptr;
+  if (ctx) ctx->SetProgress(0.3f, "appearance features");
+  e->features_ = ComputeProjectFeatures(project, *segs, &e->warnings_);
+  if (ctx && ctx->Cancelled()) return nullptr;
+  if (ctx) ctx->SetProgress(0.9f, "tracking");
+  const Rig& rig = project.rig;
+  e->tracker_ = std::make_unique<Tracker>(rig.cameras[rig.Find(segs->cameras[0])],
+                                          rig.cameras[rig.Find(segs->cameras[1])], &e->features_,
+                                          TrackerOptionsFromProject(project));
+  e->segments_ = std::move(segs);
+  return e;
+}
+
+TrackResult TrackingEngine::Update(const std::vector<Edit>& edits) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!ran_) {
+    tracker_->Run(edits);
+    ran_ = true;
+  } else {
+    tracker_->Update(edits);
+  }
+  return tracker_->result();
+}
+
+void SetTrackingCommand::Do(AppState& s) {
+  if (!s.project || s.project_generation != generation_) return;  // stale
+  s.tracking.engine = engine_;
+  if (engine_) s.tracking.segments = engine_->segments();
+  s.tracking.result = result_;
+  s.tracking.result_edits_version = edits_version_;
+  s.tracking.error.clear();
+  if (!status_.empty()) s.status = {status_, false};
+}
+
+void SetTrackingErrorCommand::Do(AppState& s) {
+  if (!s.project || s.project_generation != generation_) return;
+  s.tracking.error = error_;
+  s.status = {"Tracking: " + error_, true};
+}
+
+std::string DescribeEdit(const Edit& e) {
+  const std::string p = "P" + std::to_string(e.person);
+  const std::string q = "P" + std::to_string(e.other_person);
+  const std::string at = " at frame " + std::to_string(e.frame);
+  const std::string seg = e.camera + " segment " + std::to_string(e.segment);
+  switch (e.kind) {
+    case EditKind::kSeed: return "Seed " + seg + at + " as " + p;
+    case EditKind::kReassign: return "Reassign " + seg + " to " + p + " from frame " + std::to_string(e.frame);
+    case EditKind::kSwap: return "Swap " + p + " and " + q + " from frame " + std::to_string(e.frame);
+    case EditKind::kSplit: return "Split " + p + at + " into " + q;
+    case EditKind::kMerge: return "Merge " + q + " into " + p + " from frame " + std::to_string(e.frame);
+    case EditKind::kOccluded:
+      return p + " occluded in frames " + std::to_string(e.frame) + "\xE2\x80\x93" + std::to_string(e.frame_end) +
+             (e.camera.empty() ? "" : " (" + e.camera + ")");
+    case EditKind::kJointFix: return "Move joint " + std::to_string(e.joint) + " of " + p + at;
+  }
+  return "Edit";
+}
+
+std::optional<Edit> EditFromSelection(EditKind kind, const AppState& s, const PlayerSettings& p) {
+  const PlayerSelection& sel = p.selection;
+  if (!s.project) return std::nullopt;
+  Edit e;
+  e.kind = kind;
+  e.frame = s.frame;
+  switch (kind) {
+    case EditKind::kSeed:
+    case EditKind::kReassign:
+      if (!s.tracking.segments || sel.camera < 0 || sel.camera > 1 || sel.segment < 0 || sel.frame != s.frame ||
+          p.target_person < 0)
+        return std::nullopt;
+      e.camera = s.tracking.segments->cameras[sel.camera];
+      e.segment = sel.segment;
+      e.person = p.target_person;
+      return e;
+    case EditKind::kSwap:
+      if (sel.person < 0 || p.other_person < 0 || p.other_person == sel.person) return std::nullopt;
+      e.person = sel.person;
+      e.other_person = p.other_person;
+      return e;
+    case EditKind::kOccluded:
+      if (sel.person < 0 || s.FrameCount() <= 0) return std::nullopt;
+      e.person = sel.person;
+      e.frame_end = std::min(s.FrameCount() - 1, s.frame + std::max(1, p.occluded_frames) - 1);
+      return e;
+    default:
+      return std::nullopt;
+  }
+}
+
+std::string AddEditCommand::Name() const { return DescribeEdit(edit_); }
+
+void AddEditCommand::Do(AppState& s) {
+  if (!s.project) throw Error("no project open");
+  if (s.project->frame_count > 0 && (edit_.frame < 0 || edit_.frame >= s.project->frame_count))
+    throw Error("edit frame " + std::to_string(edit_.frame) + " is outside the project");
+  s.project->edits.push_back(edit_);
+  ++s.edits_version;
+}
+
+void AddEditCommand::Undo(AppState& s) {
+  auto& edits = s.project->edits;
+  for (auto it = edits.rbegin(); it != edits.rend(); ++it)
+    if (*it == edit_) {
+      edits.erase(std::next(it).base());
+      break;
+    }
+  ++s.edits_version;
+}
+
+namespace {
+
+bool Live(const TaskRunner& tasks, int id) {
+  if (id == 0) return false;
+  for (const TaskInfo& t : tasks.Snapshot())
+    if (t.id == id) return true;
+  return false;
+}
+
+}  // namespace
+
+void TrackingController::Sync(const AppState& state, TaskRunner& tasks) {
+  if (!Live(tasks, load_task_)) load_task_ = 0;
+  if (!Live(tasks, track_task_)) track_task_ = 0;
+  if (!state.project) return;
+  if (state.project_generation != generation_) {
+    if (load_task_) tasks.Cancel(load_task_);
+    if (track_task_) tasks.Cancel(track_task_);
+    load_task_ = track_task_ = 0;
+    generation_ = state.project_generation;
+    submitted_version_ = state.edits_version;
+    if (state.project->detections.empty()) return;  // nothing to track (e.g. a new project)
+    const long gen = generation_, version = state.edits_version;
+    load_task_ = tasks.Submit("Tracking", [project = *state.project, gen, version](TaskContext& ctx) -> CommandPtr {
+      std::shared_ptr<TrackingEngine> engine;
+      try {
+        engine = TrackingEngine::Load(project, &ctx);
+      } catch (const Error& e) {
+        return std::make_unique<SetTrackingErrorCommand>(gen, e.what());
+      }
+      if (!engine) return nullptr;
+      auto result = std::make_shared<const TrackResult>(engine->Update(project.edits));
+      std::set<int> ids;
+      for (const auto& f : result->frames)
+        for (const auto& p : f.people) ids.insert(p.id);
+      ctx.SetProgress(1.f, "done");
+      return std::make_unique<SetTrackingCommand>(
+          gen, version, engine, result,
+          "Tracked " + std::to_string(ids.size()) + " people over " + std::to_string(result->frames.size()) +
+              " frames");
+    });
+    return;
+  }
+  if (load_task_ || !state.tracking.engine) return;
+  if (state.edits_version == submitted_version_ || state.tracking.result_edits_version == state.edits_version)
+    return;
+  if (track_task_) tasks.Cancel(track_task_);  // its result is superseded
+  submitted_version_ = state.edits_version;
+  track_task_ = tasks.Submit(
+      "Re-tracking", [engine = state.tracking.engine, edits = state.project->edits, gen = generation_,
+                      version = state.edits_version](TaskContext& ctx) -> CommandPtr {
+        ctx.SetProgress(0.1f, "re-tracking after the edit");
+        auto result = std::make_shared<const TrackResult>(engine->Update(edits));
+        if (ctx.Cancelled()) return nullptr;
+        ctx.SetProgress(1.f, "done");
+        return std::make_unique<SetTrackingCommand>(gen, version, engine, result, "Re-tracked after the edit");
+      });
+}
+
+void TrackingController::WaitForJobs(TaskRunner& tasks) {
+  while (Live(tasks, load_task_) || Live(tasks, track_task_))
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  load_task_ = track_task_ = 0;
+}
+
+}  // namespace panopose::ui
