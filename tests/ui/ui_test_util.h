@@ -76,6 +76,11 @@ class Driver {
     wheel_ = notches;
     Frames(1);
   }
+  // Holds (or releases) modifiers for the following mouse actions.
+  void Hold(bool ctrl, bool shift) {
+    ctrl_ = ctrl;
+    shift_ = shift;
+  }
   // Presses and releases a key (GLFW code) with modifiers.
   void Key(int key, bool ctrl = false, bool shift = false) {
     ctrl_ = ctrl;

@@ -1,0 +1,268 @@
+// The Player tab driven in-process on a small synthetic project (tests/ui/
+// player_test_util.h): default tab, frame-accurate step and play, roll with overlays
+// following the image, click-select + seed, undo/redo with background re-tracking,
+// the GUI's tracking equal to the engine's and the CLI's, and goldens.
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+#include <cstdlib>
+
+#include "engine/io/segments_project.h"
+#include "engine/session/project.h"
+#include "engine/track/track_project.h"
+#include "engine/track/tracker.h"
+#include "tests/ui/player_test_util.h"
+#include "tests/ui/ui_test_util.h"
+#include "ui/app_commands.h"
+#include "ui/player_view.h"
+#include "ui/tracking.h"
+
+namespace panopose::test {
+namespace {
+
+ui::GuiOptions PlayerOptions(int frame = 0) {
+  ChdirToSourceRoot();
+  ui::GuiOptions o = DeterministicOptions(1280, 720);
+  o.project = SmallSynthProject();
+  o.frame = frame;
+  return o;
+}
+
+// The engine alone, as `panopose track` runs it.
+TrackResult EngineTrack(const Project& p) {
+  const ProjectSegments segs = LoadProjectSegments(p);
+  std::vector<std::string> warnings;
+  const SequenceFeatures f = ComputeProjectFeatures(p, segs, &warnings);
+  Tracker t(p.rig.cameras[p.rig.Find(segs.cameras[0])], p.rig.cameras[p.rig.Find(segs.cameras[1])], &f,
+            TrackerOptionsFromProject(p));
+  return t.Run(p.edits);
+}
+
+void ExpectSameTracks(const TrackResult& a, const TrackResult& b) {
+  ASSERT_EQ(a.frames.size(), b.frames.size());
+  for (size_t n = 0; n < a.frames.size(); ++n)
+    for (int c = 0; c < 2; ++c)
+      ASSERT_EQ(a.frames[n].segment_person[c], b.frames[n].segment_person[c]) << "frame " << n << " camera " << c;
+}
+
+// A screen point inside the biggest segment of view `view` at the current frame, and
+// the segment the player must pick there (the smallest containing it).
+struct Target {
+  ImVec2 screen;
+  int camera = -1, segment = -1;
+};
+Target PointInBiggestSegment(ui::GuiApp& app, int view) {
+  const auto& pl = app.central().player();
+  const auto& segs = *app.state().tracking.segments;
+  Target t;
+  for (int c = 0; c < 2; ++c)
+    if (segs.cameras[c] == pl.cameras()[view]) t.camera = c;
+  const auto& frame = segs.detections[t.camera].frames[app.state().frame];
+  int big = -1;
+  for (size_t i = 0; i < frame.segments.size(); ++i)
+    if (big < 0 || frame.segments[i].mask.Area() > frame.segments[big].mask.Area()) big = int(i);
+  const WrappedMask& mk = frame.segments[big].mask;
+  const int r = mk.crop.rows / 2;
+  int c = 0;
+  while (c < mk.crop.cols && !mk.crop(r, c)) ++c;
+  c = std::min(mk.crop.cols - 1, c + 2);
+  const double x = (mk.x0 + c) % mk.image_width, y = mk.y0 + r;
+  int best = -1;
+  for (size_t i = 0; i < frame.segments.size(); ++i)
+    if (frame.segments[i].mask.Contains(x, y) &&
+        (best < 0 || frame.segments[i].mask.Area() < frame.segments[best].mask.Area()))
+      best = int(i);
+  t.segment = best;
+  const ui::ViewMapping m(mk.image_width, mk.image_height, pl.view_rect(view), app.view().player.views[view]);
+  t.screen = ImVec2(m.ScreenX(x + 0.5), m.ScreenY(y + 0.5));
+  return t;
+}
+
+TEST(Player, OpensOnThePlayerWithBothViewsAndTracking) {
+  ui::GuiApp app(PlayerOptions());
+  app.Capture(2);
+  EXPECT_EQ(app.view().tab, ui::CentralTab::kPlayer);
+  const auto& pl = app.central().player();
+  ASSERT_EQ(pl.cameras().size(), 2u);
+  EXPECT_EQ(pl.shown_frame(0), 0);
+  EXPECT_EQ(pl.shown_frame(1), 0);
+  ASSERT_TRUE(app.state().tracking.result);
+  EXPECT_TRUE(app.state().tracking.Current(app.state().edits_version));
+  EXPECT_EQ(app.state().tracking.result->frames.size(), size_t(kSmallFrames));
+  ExpectSameTracks(*app.state().tracking.result, EngineTrack(*app.state().project));
+}
+
+TEST(Player, StepAndPlayAreFrameAccurate) {
+  ui::GuiApp app(PlayerOptions());
+  Driver d(&app);
+  d.Frames(2);
+  const auto& pl = app.central().player();
+  d.Key(GLFW_KEY_RIGHT);
+  EXPECT_EQ(app.state().frame, 1);
+  d.Key(GLFW_KEY_RIGHT);
+  d.Key(GLFW_KEY_LEFT);
+  EXPECT_EQ(app.state().frame, 1);
+  d.Frames(1);
+  EXPECT_EQ(pl.shown_frame(0), 1);
+  EXPECT_EQ(pl.shown_frame(1), 1);
+  d.Key(GLFW_KEY_SPACE);
+  ASSERT_TRUE(app.view().player.playing);
+  int last = app.state().frame;
+  for (int i = 0; i < 30; ++i) {
+    d.Frames(1);
+    const int f = app.state().frame;
+    EXPECT_LE(f - last, 1) << "playback skipped a frame";
+    EXPECT_GE(f, last);
+    last = f;
+  }
+  // 30 UI frames at 1/60 s play about 15 video frames at 30 fps.
+  EXPECT_GE(app.state().frame, 12);
+  EXPECT_LE(app.state().frame, 20);
+  d.Key(GLFW_KEY_SPACE);
+  EXPECT_FALSE(app.view().player.playing);
+  const int paused = app.state().frame;
+  d.Frames(10);
+  EXPECT_EQ(app.state().frame, paused);
+  EXPECT_EQ(pl.shown_frame(0), paused);
+  EXPECT_EQ(pl.shown_frame(1), paused);
+}
+
+TEST(Player, ShiftDragRollsImageAndOverlaysTogether) {
+  ui::GuiApp app(PlayerOptions(10));
+  Driver d(&app);
+  const cv::Mat before = app.Capture(2).clone();
+  const ui::ScreenRect r = app.central().player().view_rect(0);
+  const float cy = r.y + 0.5f * r.h;
+  d.Hold(false, true);
+  d.Drag(r.x + 0.75f * r.w, cy, r.x + 0.25f * r.w, cy, 8);
+  d.Hold(false, false);
+  EXPECT_NEAR(app.view().player.views[0].roll, 0.5f, 0.02f);
+  EXPECT_FLOAT_EQ(app.view().player.views[1].roll, 0.f);
+  app.view().player.views[0].roll = 0.5f;  // exactly half a turn, for the pixel check
+  const cv::Mat after = app.Capture(2).clone();
+  // The left half of the rolled view is the right half of the unrolled one, overlays
+  // (outlines, fills, labels, joints) included.
+  const int x = int(std::ceil(r.x)) + 2, y = int(std::ceil(r.y)) + 2;
+  const int hw = int(r.w / 2) - 4, h = int(r.h) - 4;
+  const int shift = int(std::lround(r.w / 2));
+  const cv::Mat left_after = after(cv::Rect(x, y, hw, h));
+  const cv::Mat right_before = before(cv::Rect(x + shift, y, hw, h));
+  EXPECT_LT(MeanAbsDiff(left_after, right_before), 4.0);
+  EXPECT_GT(MeanAbsDiff(left_after, before(cv::Rect(x, y, hw, h))), 4.0);  // it did move
+}
+
+TEST(Player, ClickSelectsSeedRetracksUndoRedo) {
+  ui::GuiApp app(PlayerOptions(5));
+  Driver d(&app);
+  d.Frames(2);
+  const TrackResult initial = *app.state().tracking.result;
+  const Target t = PointInBiggestSegment(app, 0);
+  ASSERT_GE(t.segment, 0);
+  d.Click(t.screen.x, t.screen.y);
+  const ui::PlayerSelection& sel = app.view().player.selection;
+  EXPECT_EQ(sel.camera, t.camera);
+  EXPECT_EQ(sel.segment, t.segment);
+  EXPECT_EQ(sel.frame, 5);
+  EXPECT_EQ(sel.person, initial.frames[5].segment_person[t.camera][t.segment]);
+
+  app.view().player.target_person = 9;  // a new identity
+  d.Key(GLFW_KEY_S);
+  ASSERT_EQ(app.state().project->edits.size(), 1u);
+  const Edit& e = app.state().project->edits[0];
+  EXPECT_EQ(e.kind, EditKind::kSeed);
+  EXPECT_EQ(e.frame, 5);
+  EXPECT_EQ(e.segment, t.segment);
+  EXPECT_EQ(e.person, 9);
+  d.Frames(1);
+  ASSERT_TRUE(app.state().tracking.Current(app.state().edits_version));
+  const TrackResult edited = *app.state().tracking.result;
+  EXPECT_EQ(edited.frames[5].segment_person[t.camera][t.segment], 9);
+  ExpectSameTracks(edited, EngineTrack(*app.state().project));
+  EXPECT_TRUE(app.state().Dirty());
+
+  d.Key(GLFW_KEY_Z, /*ctrl=*/true);
+  EXPECT_TRUE(app.state().project->edits.empty());
+  d.Frames(1);
+  ASSERT_TRUE(app.state().tracking.Current(app.state().edits_version));
+  ExpectSameTracks(*app.state().tracking.result, initial);
+
+  d.Key(GLFW_KEY_Z, true, /*shift=*/true);
+  ASSERT_EQ(app.state().project->edits.size(), 1u);
+  d.Frames(1);
+  ExpectSameTracks(*app.state().tracking.result, edited);
+}
+
+TEST(Player, GuiRetrackEqualsCliForTheSameEdits) {
+  ui::GuiApp app(PlayerOptions(8));
+  Driver d(&app);
+  d.Frames(2);
+  const Target t = PointInBiggestSegment(app, 1);
+  d.Click(t.screen.x, t.screen.y);
+  const int person = app.view().player.selection.person;
+  ASSERT_GE(person, 0);
+  // Swap the selected person with another tracked one from frame 8, then seed.
+  int other = -1;
+  for (const auto& q : app.state().tracking.result->frames[8].people)
+    if (q.id != person) other = q.id;
+  ASSERT_GE(other, 0);
+  app.view().player.other_person = other;
+  d.Key(GLFW_KEY_W);
+  d.Key(GLFW_KEY_RIGHT);
+  d.Key(GLFW_KEY_RIGHT);
+  app.view().player.selection.person = other;
+  app.view().player.occluded_frames = 5;
+  d.Key(GLFW_KEY_O);
+  ASSERT_EQ(app.state().project->edits.size(), 2u);
+  d.Frames(1);
+  ASSERT_TRUE(app.state().tracking.Current(app.state().edits_version));
+
+  TempDir dir;
+  const auto file = dir.path() / "edited.json";
+  app.commands().Emplace<ui::SaveProjectCommand>(file);
+  d.Frames(1);
+  ASSERT_TRUE(std::filesystem::exists(file));
+  const auto tracks = dir.path() / "tracks.json";
+  const std::string cmd = std::string(PANOPOSE_BINARY) + " track " + file.string() + " --out " + tracks.string() +
+                          " --quiet";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  ExpectSameTracks(*app.state().tracking.result, ReadTracks(tracks).result);
+}
+
+TEST(Player, EditCommandsAreUndoableAndDescribed) {
+  ui::GuiApp app(PlayerOptions(3));
+  Edit e;
+  e.kind = EditKind::kOccluded;
+  e.frame = 3;
+  e.frame_end = 7;
+  e.person = 2;
+  app.commands().Emplace<ui::AddEditCommand>(e);
+  app.Frame();
+  ASSERT_EQ(app.state().project->edits.size(), 1u);
+  EXPECT_EQ(app.state().history.NextUndo()->Name(), "P2 occluded in frames 3\xE2\x80\x93" "7");
+  Edit bad = e;
+  bad.frame = 1000;  // outside the project: refused, nothing recorded
+  app.commands().Emplace<ui::AddEditCommand>(bad);
+  app.Frame();
+  EXPECT_EQ(app.state().project->edits.size(), 1u);
+  EXPECT_TRUE(app.state().status.is_error);
+}
+
+TEST(PlayerGolden, MainWithOverlays) {
+  ui::GuiApp app(PlayerOptions(12));
+  ExpectMatchesGolden(app.Capture(), "player_main");
+}
+
+TEST(PlayerGolden, SelectedPersonSideBySideRolled) {
+  ui::GuiApp app(PlayerOptions(20));
+  Driver d(&app);
+  d.Frames(2);
+  d.Key(GLFW_KEY_L);
+  d.Frames(1);
+  const Target t = PointInBiggestSegment(app, 0);
+  d.Click(t.screen.x, t.screen.y);
+  app.view().player.views[1].roll = 0.375f;
+  ExpectMatchesGolden(app.Capture(), "player_selected");
+}
+
+}  // namespace
+}  // namespace panopose::test

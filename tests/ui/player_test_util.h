@@ -1,0 +1,38 @@
+// A small synthetic project for the Player tests: the demo's preset (random-walk,
+// 4 people) at 480x240 and 40 frames, generated once per test process into a temp
+// folder (about a second), with videos, COCO segments and OpenPose joints.
+#pragma once
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <string>
+
+#include "engine/synth/presets.h"
+#include "engine/synth/scene_spec.h"
+#include "engine/synth/synth.h"
+
+namespace panopose::test {
+
+constexpr int kSmallFrames = 40;
+
+inline std::filesystem::path SmallSynthProject() {
+  static const std::filesystem::path project = [] {
+    const std::filesystem::path dir =
+        std::filesystem::temp_directory_path() / ("panopose-ui-small-" + std::to_string(::getpid()));
+    std::filesystem::remove_all(dir);
+    Json j = synth::PresetJson("random-walk");
+    synth::SpecOverrides o;
+    o.width = 480;
+    o.frames = kSmallFrames;
+    synth::ApplyOverrides(o, &j);
+    const synth::SceneSpec spec = synth::SceneSpecFromJson(JsonCursor(j, "small"), {});
+    synth::SynthOptions opt;
+    opt.write_masks = false;
+    opt.include_evaluation_camera = false;
+    return synth::GenerateScene(spec, j, dir, opt).project_file;
+  }();
+  return project;
+}
+
+}  // namespace panopose::test
