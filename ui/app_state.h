@@ -19,6 +19,7 @@
 namespace panopose {
 struct ProjectSegments;
 struct TrackResult;
+struct FitResults;
 }  // namespace panopose
 
 namespace panopose::ui {
@@ -31,6 +32,7 @@ struct TrackingData {
   std::shared_ptr<const ProjectSegments> segments;  // null: not loaded (yet)
   std::shared_ptr<const TrackResult> result;        // null: not tracked (yet)
   std::shared_ptr<TrackingEngine> engine;           // the tracker, used by re-track tasks
+  std::shared_ptr<const FitResults> fits;           // results.skeletons, when the file exists
   long result_edits_version = -1;  // AppState::edits_version the result honours
   std::string error;               // why there is no tracking (no segments, ...)
   bool Current(long edits_version) const { return result && result_edits_version == edits_version; }

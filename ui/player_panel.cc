@@ -9,6 +9,7 @@
 #include <imgui.h>
 #include <opencv2/imgproc.hpp>
 
+#include "engine/fit/fit_results_io.h"
 #include "engine/io/segments_project.h"
 #include "engine/skeleton/skeleton_def.h"
 #include "engine/track/tracker.h"
@@ -192,6 +193,10 @@ void PlayerPanel::DrawToolbar(PanelContext& ctx) {
   ImGui::Checkbox("Joints", &o.joints);
   ImGui::SameLine();
   ImGui::Checkbox("Trail", &o.trail);
+  if (ctx.state.tracking.fits) {
+    ImGui::SameLine();
+    ImGui::Checkbox("Fitted skeleton", &o.skeleton);
+  }
   ImGui::SameLine(0, 18);
   const TrackingData& t = ctx.state.tracking;
   if (!t.error.empty()) ImGui::TextColored(kWarnColor, "Tracking unavailable: %s", t.error.c_str());
@@ -301,6 +306,33 @@ void PlayerPanel::DrawOverlays(const PanelContext& ctx, int view, const ViewMapp
         dl->AddRectFilled(a, b, IM_COL32(20, 22, 26, 200), 3.f);
         dl->AddRect(a, b, PersonColor(person), 3.f);
         dl->AddText(ImVec2(a.x + 4.f, a.y + 1.f), PersonColor(person), label);
+      }
+    }
+  }
+
+  // Fitted 3D skeletons reprojected into this camera (white, outlined in the
+  // identity's colour), each bone unwrapped so that it crosses the seam correctly.
+  if (o.skeleton && s.tracking.fits) {
+    const int ci = s.project->rig.Find(cameras_[view]);
+    if (ci >= 0) {
+      const RigCamera& cam = s.project->rig.cameras[ci];
+      for (const PersonFit& pf : s.tracking.fits->people) {
+        if (frame >= static_cast<int>(pf.frames.size()) || pf.frames[frame].status == FitStatus::kMissing) continue;
+        const Pose3D& pose = pf.frames[frame].pose;
+        std::array<std::optional<Eigen::Vector2d>, kNumJoints> px;
+        for (int j = 0; j < kNumJoints; ++j)
+          if (pose.valid[j]) px[j] = cam.ProjectWorld(pose.joints[j]);
+        if (!px[kNeck]) continue;
+        const double ref = px[kNeck]->x();
+        for (int k : m.Shifts(ref - 0.25 * W, ref + 0.25 * W))
+          for (const Bone& b : kBones) {
+            if (!px[b.parent] || !px[b.child]) continue;
+            const double xa = UnwrapNear(px[b.parent]->x(), ref, W), xb = UnwrapNear(px[b.child]->x(), xa, W);
+            const ImVec2 a(m.ScreenX(xa, k), m.ScreenY(px[b.parent]->y()));
+            const ImVec2 c(m.ScreenX(xb, k), m.ScreenY(px[b.child]->y()));
+            dl->AddLine(a, c, PersonColor(pf.person_id), 4.f);
+            dl->AddLine(a, c, IM_COL32(255, 255, 255, 235), 1.5f);
+          }
       }
     }
   }

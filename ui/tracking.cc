@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <set>
+#include <system_error>
 #include <thread>
 
 #include "engine/core/error.h"
@@ -24,6 +25,17 @@ std::shared_ptr<TrackingEngine> TrackingEngine::Load(const Project& project, Tas
                                           rig.cameras[rig.Find(segs->cameras[1])], &e->features_,
                                           TrackerOptionsFromProject(project));
   e->segments_ = std::move(segs);
+  if (!project.results.skeletons.empty()) {
+    const auto file = project.Resolve(project.results.skeletons);
+    std::error_code ec;
+    if (std::filesystem::exists(file, ec)) {
+      try {
+        e->fits_ = std::make_shared<const FitResults>(LoadFitResults(file));
+      } catch (const Error& err) {
+        e->warnings_.push_back(std::string("fitted skeletons not shown: ") + err.what());
+      }
+    }
+  }
   return e;
 }
 
@@ -42,6 +54,7 @@ void SetTrackingCommand::Do(AppState& s) {
   if (!s.project || s.project_generation != generation_) return;  // stale
   s.tracking.engine = engine_;
   if (engine_) s.tracking.segments = engine_->segments();
+  if (engine_) s.tracking.fits = engine_->fits();
   s.tracking.result = result_;
   s.tracking.result_edits_version = edits_version_;
   s.tracking.error.clear();

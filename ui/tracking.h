@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/fit/fit_results_io.h"
 #include "engine/io/segments_project.h"
 #include "engine/match/segment_features.h"
 #include "engine/session/project.h"
@@ -34,6 +35,8 @@ class TrackingEngine {
   // the previous call). Throws Error for an invalid edit.
   TrackResult Update(const std::vector<Edit>& edits);
   const std::vector<std::string>& warnings() const { return warnings_; }
+  // The fitted skeletons of results.skeletons (null when the project has none).
+  std::shared_ptr<const FitResults> fits() const { return fits_; }
 
  private:
   std::shared_ptr<const ProjectSegments> segments_;
@@ -42,6 +45,7 @@ class TrackingEngine {
   bool ran_ = false;
   std::mutex mutex_;
   std::vector<std::string> warnings_;
+  std::shared_ptr<const FitResults> fits_;
 };
 
 // Installs a tracking result (from a background task). Ignored when the project it
