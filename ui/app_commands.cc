@@ -5,6 +5,7 @@
 #include "engine/core/error.h"
 #include "engine/session/project.h"
 #include "ui/app_state.h"
+#include "ui/autosave.h"
 #include "ui/recent_files.h"
 
 namespace panopose::ui {
@@ -58,6 +59,7 @@ void OpenProjectCommand::Do(AppState& s) {
   s.confirm.reset();
   Remember(s, file_);
   s.status = {"Opened " + file_.string(), false};
+  OfferRecovery(s);  // an autosave left by a session that did not end cleanly
 }
 
 void SaveProjectCommand::Do(AppState& s) {

@@ -48,6 +48,9 @@ struct StatusMessage {
 struct PendingConfirm {
   std::string text;
   std::function<CommandPtr()> on_discard;
+  std::string accept_label = "Discard";  // the button that runs on_discard
+  bool offer_save = true;                // show "Save first"
+  std::string title = "Unsaved changes";
 };
 
 struct AppState {

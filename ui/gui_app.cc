@@ -43,6 +43,8 @@ GuiApp::GuiApp(const GuiOptions& options) : options_(options) {
   if (options_.deterministic) offscreen_ = std::make_unique<RenderTarget>();
 
   tasks_.SetWakeCallback([] { glfwPostEmptyEvent(); });
+  if (options_.autosave_s >= 0) autosave_ = std::make_unique<Autosaver>(options_.autosave_s);
+  else if (!options_.deterministic) autosave_ = std::make_unique<Autosaver>(5.0);
   panels_.push_back(std::make_unique<MainMenuPanel>());
   auto central = std::make_unique<CentralPanel>();
   central_ = central.get();
@@ -175,6 +177,7 @@ bool GuiApp::Frame() {
 
   // 4. The frame's commands.
   ApplyCommands(queue_, state_);
+  if (autosave_) autosave_->Tick(state_, glfwGetTime());
   window_->SetTitle(state_.Title());
   return !state_.quit;
 }
@@ -194,7 +197,10 @@ int GuiApp::Run() {
       glfwSetWindowShouldClose(window_->handle(), GLFW_FALSE);
       queue_.Emplace<QuitCommand>();  // asks first when there are unsaved changes
     }
-    if (!Frame()) break;
+    if (!Frame()) {
+      RemoveAutosave(state_);  // a clean exit leaves nothing to recover
+      break;
+    }
     if (!offscreen_) glfwSwapBuffers(window_->handle());
     const ImGuiIO& io = ImGui::GetIO();
     bool mouse_down = false;

@@ -13,6 +13,7 @@
 #include <opencv2/core.hpp>
 
 #include "ui/app_state.h"
+#include "ui/autosave.h"
 #include "ui/command.h"
 #include "ui/gl_window.h"
 #include "ui/gui_main.h"
@@ -70,6 +71,7 @@ class GuiApp {
   std::vector<std::unique_ptr<Panel>> panels_;
   std::function<void(ImGuiIO&)> input_hook_;
   TrackingController tracking_;
+  std::unique_ptr<Autosaver> autosave_;  // null: no autosave
   CentralPanel* central_ = nullptr;
   long tab_generation_ = 0;  // project generation whose default tab was chosen
 };

@@ -21,6 +21,9 @@ struct GuiOptions {
   // Where imgui.ini and recent.json live; empty: DefaultConfigDir() (ui/recent_files.h).
   // Ignored when deterministic.
   std::filesystem::path config_dir;
+  // Autosave period in seconds (ui/autosave.h); < 0: on (5 s) unless deterministic,
+  // 0: every change (tests).
+  double autosave_s = -1;
 };
 
 // Runs the GUI until the window closes. Returns the process exit status.
