@@ -108,7 +108,7 @@ struct PlayerSelection {
 };
 
 struct PlayerSettings {
-  bool stacked = true;  // views one above the other (else side by side)
+  bool stacked = false;  // views one above the other (else side by side)
   PlayerViewState views[2];
   OverlayToggles overlays;
   PlayerSelection selection;

@@ -461,7 +461,8 @@ void PlayerPanel::DrawView(PanelContext& ctx, int view, ScreenRect avail) {
     ImGui::SameLine();
     ImGui::TextColored(kDim, "decoding\xE2\x80\xA6");
   }
-  const ScreenRect rect = FitRect(w, h, {avail.x, avail.y + header_h + 2.f, avail.w, avail.h - header_h - 2.f});
+  ScreenRect rect = FitRect(w, h, {avail.x, avail.y + header_h + 2.f, avail.w, avail.h - header_h - 2.f});
+  rect.y = avail.y + header_h + 2.f;  // top-aligned: spare height goes to the timeline
   rects_[view] = rect;
   const ViewMapping m(w, h, rect, v);
   ImGui::SetCursorScreenPos(ImVec2(rect.x, rect.y));
@@ -509,8 +510,8 @@ void PlayerPanel::DrawEditBar(PanelContext& ctx) {
   ImGui::SameLine(0, 24);
   ImGui::TextUnformatted("as P");
   ImGui::SameLine(0, 2);
-  ImGui::SetNextItemWidth(90);
-  ImGui::InputInt("##target", &p.target_person);
+  ImGui::SetNextItemWidth(48);
+  ImGui::InputInt("##target", &p.target_person, 0, 0);
   p.target_person = std::max(0, p.target_person);
   auto emit = [&](EditKind kind) {
     if (auto e = EditFromSelection(kind, s, p)) ctx.commands.Emplace<AddEditCommand>(*e);
@@ -531,8 +532,8 @@ void PlayerPanel::DrawEditBar(PanelContext& ctx) {
   std::snprintf(swap_label, sizeof swap_label, "Swap with P%d from here##swap", p.other_person);
   if (ImGui::Button(swap_label)) emit(EditKind::kSwap);
   ImGui::SameLine(0, 2);
-  ImGui::SetNextItemWidth(90);
-  ImGui::InputInt("##other", &p.other_person);
+  ImGui::SetNextItemWidth(48);
+  ImGui::InputInt("##other", &p.other_person, 0, 0);
   p.other_person = std::max(0, p.other_person);
   ImGui::SameLine(0, 18);
   if (ImGui::Button("Occluded")) emit(EditKind::kOccluded);
@@ -541,8 +542,8 @@ void PlayerPanel::DrawEditBar(PanelContext& ctx) {
   ImGui::SameLine(0, 4);
   ImGui::TextUnformatted("for");
   ImGui::SameLine(0, 4);
-  ImGui::SetNextItemWidth(90);
-  ImGui::InputInt("##occl", &p.occluded_frames);
+  ImGui::SetNextItemWidth(48);
+  ImGui::InputInt("##occl", &p.occluded_frames, 0, 0);
   p.occluded_frames = std::max(1, p.occluded_frames);
   ImGui::SameLine(0, 4);
   ImGui::TextUnformatted("frames");
@@ -570,11 +571,11 @@ void PlayerPanel::Draw(PanelContext& ctx) {
     return static_cast<int>(ids.size());
   }();
   const float lane_h = 15.f;
-  const float timeline_h = ImGui::GetFrameHeightWithSpacing() + 22.f + std::clamp(n_lanes, 1, 8) * lane_h + 8.f;
+  const float timeline_min_h = ImGui::GetFrameHeightWithSpacing() + 22.f + std::clamp(n_lanes, 1, 8) * lane_h + 8.f;
   const float edit_h = ImGui::GetFrameHeightWithSpacing();
   const ImVec2 origin = ImGui::GetCursorScreenPos();
   const ImVec2 avail = ImGui::GetContentRegionAvail();
-  const float views_h = std::max(60.f, avail.y - timeline_h - edit_h - 6.f);
+  const float views_h = std::max(60.f, avail.y - timeline_min_h - edit_h - 6.f);
   const int n_views = std::min<int>(2, static_cast<int>(cameras_.size()));
   const float gap = 6.f;
   for (int v = 0; v < n_views; ++v) {
@@ -585,9 +586,11 @@ void PlayerPanel::Draw(PanelContext& ctx) {
       r = {origin.x + v * (avail.x + gap) / n_views, origin.y, (avail.x - gap * (n_views - 1)) / n_views, views_h};
     DrawView(ctx, v, r);
   }
-  ImGui::SetCursorScreenPos(ImVec2(origin.x, origin.y + views_h + 4.f));
+  float bottom = origin.y;
+  for (int v = 0; v < n_views; ++v) bottom = std::max(bottom, rects_[v].y + rects_[v].h);
+  ImGui::SetCursorScreenPos(ImVec2(origin.x, bottom + 6.f));
   DrawEditBar(ctx);
-  DrawTimeline(ctx, timeline_h);
+  DrawTimeline(ctx, std::max(timeline_min_h, ImGui::GetContentRegionAvail().y));
 }
 
 }  // namespace panopose::ui

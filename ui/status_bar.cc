@@ -47,7 +47,7 @@ void StatusBarPanel::Draw(PanelContext& ctx) {
     // Right: frame and (outside deterministic mode) frame rate.
     char right[96];
     if (s.HasProject() && s.FrameCount() > 0)
-      std::snprintf(right, sizeof(right), "Frame %d / %d", s.frame + 1, s.FrameCount());
+      std::snprintf(right, sizeof(right), "Frame %d of 0\xE2\x80\x93%d", s.frame, s.FrameCount() - 1);
     else if (s.HasProject())
       std::snprintf(right, sizeof(right), "Frame count unknown");
     else

@@ -64,7 +64,14 @@ void PlayerPanel::DrawTimeline(PanelContext& ctx, float height) {
   auto fx = [&](double f) { return x0 + float(f / std::max(1, n)) * w; };
   // Ruler: ticks every 10 / 50 frames; drag to scrub.
   dl->AddRectFilled(ImVec2(x0, o.y), ImVec2(x0 + w, o.y + ruler_h), IM_COL32(36, 39, 45, 255));
-  const int minor = n > 600 ? 50 : 10, major = minor * 5;
+  // About 40 minor ticks at most, on a 1-2-5 sequence; a labelled major tick every 5.
+  int minor = 1;
+  for (int step : {1, 2, 5, 10, 20, 50, 100, 200, 500, 1000, 2000, 5000})
+    if (n / step <= 40) {
+      minor = step;
+      break;
+    }
+  const int major = minor * 5;
   for (int f = 0; f < n; f += minor) {
     const bool big = f % major == 0;
     dl->AddLine(ImVec2(fx(f), o.y + (big ? 2.f : 10.f)), ImVec2(fx(f), o.y + ruler_h), IM_COL32(120, 125, 135, 255));

@@ -252,11 +252,12 @@ TEST(PlayerGolden, MainWithOverlays) {
   ExpectMatchesGolden(app.Capture(), "player_main");
 }
 
-TEST(PlayerGolden, SelectedPersonSideBySideRolled) {
+TEST(PlayerGolden, SelectedPersonStackedRolled) {
   ui::GuiApp app(PlayerOptions(20));
   Driver d(&app);
   d.Frames(2);
-  d.Key(GLFW_KEY_L);
+  d.Key(GLFW_KEY_L);  // stacked
+  ASSERT_TRUE(app.view().player.stacked);
   d.Frames(1);
   const Target t = PointInBiggestSegment(app, 0);
   d.Click(t.screen.x, t.screen.y);
