@@ -145,7 +145,7 @@ TEST(GuiApp, QuitWithUnsavedChangesAsksFirst) {
   d.Key(GLFW_KEY_Q, true);
   EXPECT_FALSE(app.state().quit);
   ASSERT_TRUE(app.state().confirm.has_value());
-  ImGuiWindow* dialog = ImGui::FindWindowByName("Unsaved changes");
+  ImGuiWindow* dialog = ImGui::FindWindowByName("Confirm###confirm");
   ASSERT_NE(dialog, nullptr);
   EXPECT_TRUE(dialog->Active) << "the unsaved-changes dialog is not shown";
   app.commands().Push(app.state().confirm->on_discard());  // what "Discard" emits

@@ -1,0 +1,53 @@
+// Not a check: regenerates docs/images/gui_*.png from the built-in demo scene when
+// PANOPOSE_DOC_IMAGES=<dir> is set (skipped otherwise). Run:
+//   PANOPOSE_DOC_IMAGES=docs/images xvfb-run -a build/tests/ui_tests --gtest_filter='DocImages*'
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+#include <cstdlib>
+
+#include "engine/synth/demo.h"
+#include "tests/ui/ui_test_util.h"
+#include "ui/tracking.h"
+
+namespace panopose::test {
+namespace {
+
+TEST(DocImages, PlayerAnd3DAndEditInProgress) {
+  const char* out = std::getenv("PANOPOSE_DOC_IMAGES");
+  if (!out) GTEST_SKIP() << "set PANOPOSE_DOC_IMAGES=<dir> to regenerate the documentation images";
+  const std::filesystem::path dir = out;
+  ui::GuiOptions o = DeterministicOptions(1600, 900);
+  o.project = synth::EnsureDemoProject();
+  o.frame = 150;
+  {
+    ui::GuiApp app(o);
+    ASSERT_TRUE(cv::imwrite((dir / "gui_player.png").string(), app.Capture()));
+    Driver d(&app);
+    // An edit in progress: select the biggest person in cam_a, roll cam_b, seed them
+    // as a new identity and show the edit history.
+    const auto& pl = app.central().player();
+    const auto& segs = *app.state().tracking.segments;
+    const auto& frame = segs.detections[0].frames[app.state().frame];
+    int big = 0;
+    for (size_t i = 0; i < frame.segments.size(); ++i)
+      if (frame.segments[i].mask.Area() > frame.segments[big].mask.Area()) big = int(i);
+    const WrappedMask& mk = frame.segments[big].mask;
+    const int r = mk.crop.rows / 2;
+    int c = 0;
+    while (c < mk.crop.cols && !mk.crop(r, c)) ++c;
+    const ui::ViewMapping m(mk.image_width, mk.image_height, pl.view_rect(0), app.view().player.views[0]);
+    d.Click(m.ScreenX((mk.x0 + c + 2) % mk.image_width + 0.5), m.ScreenY(mk.y0 + r + 0.5));
+    app.view().player.views[1].roll = 0.25f;
+    app.view().player.target_person = 7;
+    d.Key(GLFW_KEY_S);
+    d.Key(GLFW_KEY_H, true);
+    ASSERT_TRUE(cv::imwrite((dir / "gui_edit.png").string(), app.Capture()));
+  }
+  o.view = "3d";
+  ui::GuiApp app3d(o);
+  ASSERT_TRUE(cv::imwrite((dir / "gui_3d.png").string(), app3d.Capture()));
+}
+
+}  // namespace
+}  // namespace panopose::test
