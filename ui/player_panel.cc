@@ -557,6 +557,11 @@ void PlayerPanel::Draw(PanelContext& ctx) {
   }
   SyncVideos(ctx);
   UpdateTextures(ctx);
+  // A selected segment's identity follows the latest tracking result (e.g. after a
+  // re-track), and a selection from another frame is only a person.
+  PlayerSelection& sel = ctx.view.player.selection;
+  if (sel.segment >= 0 && sel.frame == ctx.state.frame && ctx.state.tracking.result)
+    sel.person = PersonOf(ctx.state, sel.camera, sel.frame, sel.segment);
   AdvancePlayback(ctx);
   if (cameras_.empty()) {
     ImGui::TextDisabled("This project has no videos yet.");

@@ -41,7 +41,6 @@ TEST(DocImages, PlayerAnd3DAndEditInProgress) {
     app.view().player.views[1].roll = 0.25f;
     app.view().player.target_person = 7;
     d.Key(GLFW_KEY_S);
-    d.Key(GLFW_KEY_H, true);
     ASSERT_TRUE(cv::imwrite((dir / "gui_edit.png").string(), app.Capture()));
   }
   o.view = "3d";

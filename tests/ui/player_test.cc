@@ -177,6 +177,8 @@ TEST(Player, ClickSelectsSeedRetracksUndoRedo) {
   ASSERT_TRUE(app.state().tracking.Current(app.state().edits_version));
   const TrackResult edited = *app.state().tracking.result;
   EXPECT_EQ(edited.frames[5].segment_person[t.camera][t.segment], 9);
+  d.Frames(1);
+  EXPECT_EQ(app.view().player.selection.person, 9) << "the selection follows the re-track";
   ExpectSameTracks(edited, EngineTrack(*app.state().project));
   EXPECT_TRUE(app.state().Dirty());
 
