@@ -5,7 +5,9 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
+#include <chrono>
 #include <cstdlib>
+#include <thread>
 
 #include "engine/io/segments_project.h"
 #include "engine/session/project.h"
@@ -13,7 +15,9 @@
 #include "engine/track/tracker.h"
 #include "tests/ui/player_test_util.h"
 #include "tests/ui/ui_test_util.h"
+#include "engine/core/atomic_file.h"
 #include "ui/app_commands.h"
+#include "ui/autosave.h"
 #include "ui/player_view.h"
 #include "ui/tracking.h"
 
@@ -265,6 +269,60 @@ TEST(PlayerGolden, SelectedPersonStackedRolled) {
   d.Click(t.screen.x, t.screen.y);
   app.view().player.views[1].roll = 0.375f;
   ExpectMatchesGolden(app.Capture(), "player_selected");
+}
+
+}  // namespace
+}  // namespace panopose::test
+
+namespace panopose::test {
+namespace {
+
+// The interactive path (not deterministic): tracking and decoding run in the
+// background, the draw never waits; both arrive within a few seconds.
+TEST(PlayerInteractive, TrackingAndFramesArriveInTheBackground) {
+  ChdirToSourceRoot();
+  TempDir config;
+  ui::GuiOptions o;
+  o.project = SmallSynthProject();
+  o.width = 1280;
+  o.height = 720;
+  o.config_dir = config.path();
+  ui::GuiApp app(o);
+  Driver d(&app);
+  app.commands().Emplace<ui::SetFrameCommand>(30);
+  const auto& pl = app.central().player();
+  bool tracked = false, shown = false;
+  for (int i = 0; i < 2000 && !(tracked && shown); ++i) {
+    d.Frames(1);
+    tracked = app.state().tracking.Current(app.state().edits_version);
+    shown = pl.shown_frame(0) == 30 && pl.shown_frame(1) == 30;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  EXPECT_TRUE(tracked);
+  EXPECT_TRUE(shown);
+  EXPECT_EQ(app.state().frame, 30);
+  // An edit re-tracks in the background too.
+  Edit e;
+  e.kind = EditKind::kOccluded;
+  e.frame = 30;
+  e.frame_end = 35;
+  e.person = app.state().tracking.result->frames[30].people.at(0).id;
+  app.commands().Emplace<ui::AddEditCommand>(e);
+  d.Frames(1);
+  bool retracked = false;
+  for (int i = 0; i < 2000 && !retracked; ++i) {
+    d.Frames(1);
+    retracked = app.state().tracking.Current(app.state().edits_version);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_TRUE(retracked);
+  for (const auto& q : app.state().tracking.result->frames[32].people)
+    EXPECT_FALSE(q.id == e.person && (q.segment[0] >= 0 || q.segment[1] >= 0)) << "occluded person took a segment";
+  // Interactive mode autosaves by default; remove it so later tests open the project clean.
+  const auto autosave = ui::AutosavePath(o.project);
+  EXPECT_TRUE(std::filesystem::exists(autosave));
+  std::filesystem::remove(autosave);
+  std::filesystem::remove(BackupPath(autosave));
 }
 
 }  // namespace
