@@ -29,6 +29,8 @@ const std::vector<Shortcut>& Shortcuts() {
        "Player: swap selected and other id from here", "Edit"},
       {Action::kOccludeSelection, GLFW_KEY_O, false, false, "O",
        "Player: selected person occluded N frames", "Edit"},
+      {Action::kSplitSelection, GLFW_KEY_X, false, false, "X", "Player: split selected, rest to other id", "Edit"},
+      {Action::kMergeSelection, GLFW_KEY_M, false, false, "M", "Player: merge selected into P", "Edit"},
       {Action::kToggleHistory, GLFW_KEY_H, true, false, "Ctrl+H", "Show the edit history",
        "Edit"},
       {Action::kShowProjectTab, GLFW_KEY_1, true, false, "Ctrl+1", "Project summary", "View"},
@@ -162,10 +164,14 @@ void Trigger(Action action, PanelContext& ctx) {
     case Action::kSeedSelection:
     case Action::kReassignSelection:
     case Action::kSwapSelection:
-    case Action::kOccludeSelection: {
+    case Action::kOccludeSelection:
+    case Action::kSplitSelection:
+    case Action::kMergeSelection: {
       const EditKind kind = action == Action::kSeedSelection       ? EditKind::kSeed
                             : action == Action::kReassignSelection ? EditKind::kReassign
                             : action == Action::kSwapSelection     ? EditKind::kSwap
+                            : action == Action::kSplitSelection    ? EditKind::kSplit
+                            : action == Action::kMergeSelection    ? EditKind::kMerge
                                                                    : EditKind::kOccluded;
       if (auto e = EditFromSelection(kind, s, ctx.view.player)) ctx.commands.Emplace<AddEditCommand>(*e);
       else ctx.commands.Emplace<SetStatusCommand>("Select a person in a view first", false);

@@ -28,6 +28,8 @@ enum class Action {
   kReassignSelection,
   kSwapSelection,
   kOccludeSelection,
+  kSplitSelection,
+  kMergeSelection,
   kToggleHistory,
   kToggleStatusBar,
   kHelp,

@@ -493,6 +493,7 @@ void PlayerPanel::DrawEditBar(PanelContext& ctx) {
   const AppState& s = ctx.state;
   const bool has_seg = sel.camera >= 0 && sel.segment >= 0 && sel.frame == s.frame && s.tracking.segments;
   const bool has_person = sel.person >= 0;
+  // Row 1: the selection and the edit parameters.
   ImGui::AlignTextToFramePadding();
   if (has_seg) {
     ImGui::Text("Selected: %s segment %d at frame %d", s.tracking.segments->cameras[sel.camera].c_str(), sel.segment,
@@ -507,47 +508,46 @@ void PlayerPanel::DrawEditBar(PanelContext& ctx) {
   } else {
     ImGui::TextColored(kDim, "Click a person in a view (or a timeline lane) to select them");
   }
-  ImGui::SameLine(0, 24);
-  ImGui::TextUnformatted("as P");
-  ImGui::SameLine(0, 2);
-  ImGui::SetNextItemWidth(48);
-  ImGui::InputInt("##target", &p.target_person, 0, 0);
-  p.target_person = std::max(0, p.target_person);
+  auto field = [](const char* label, const char* id, int* v, int min_value) {
+    ImGui::SameLine(0, 18);
+    ImGui::TextUnformatted(label);
+    ImGui::SameLine(0, 4);
+    ImGui::SetNextItemWidth(48);
+    ImGui::InputInt(id, v, 0, 0);
+    *v = std::max(min_value, *v);
+  };
+  ImGui::SameLine(0, 30);
+  ImGui::TextColored(kDim, "Edit parameters:");
+  field("P", "##target", &p.target_person, 0);
+  field("other P", "##other", &p.other_person, 0);
+  field("frames", "##occl", &p.occluded_frames, 1);
+
+  // Row 2: one button per edit kind, each saying what it will do.
   auto emit = [&](EditKind kind) {
     if (auto e = EditFromSelection(kind, s, p)) ctx.commands.Emplace<AddEditCommand>(*e);
   };
-  ImGui::BeginDisabled(!has_seg);
-  ImGui::SameLine();
-  if (ImGui::Button("Seed")) emit(EditKind::kSeed);
-  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
-    ImGui::SetTooltip("This segment at this frame is person P (and their first appearance)");
-  ImGui::SameLine();
-  if (ImGui::Button("Reassign from here")) emit(EditKind::kReassign);
-  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
-    ImGui::SetTooltip("From this frame on, the track through this segment is person P");
-  ImGui::EndDisabled();
-  ImGui::BeginDisabled(!has_person);
-  ImGui::SameLine(0, 18);
-  char swap_label[48];
-  std::snprintf(swap_label, sizeof swap_label, "Swap with P%d from here##swap", p.other_person);
-  if (ImGui::Button(swap_label)) emit(EditKind::kSwap);
-  ImGui::SameLine(0, 2);
-  ImGui::SetNextItemWidth(48);
-  ImGui::InputInt("##other", &p.other_person, 0, 0);
-  p.other_person = std::max(0, p.other_person);
-  ImGui::SameLine(0, 18);
-  if (ImGui::Button("Occluded")) emit(EditKind::kOccluded);
-  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
-    ImGui::SetTooltip("The selected person is absent (both cameras) for the next N frames");
-  ImGui::SameLine(0, 4);
-  ImGui::TextUnformatted("for");
-  ImGui::SameLine(0, 4);
-  ImGui::SetNextItemWidth(48);
-  ImGui::InputInt("##occl", &p.occluded_frames, 0, 0);
-  p.occluded_frames = std::max(1, p.occluded_frames);
-  ImGui::SameLine(0, 4);
-  ImGui::TextUnformatted("frames");
-  ImGui::EndDisabled();
+  auto button = [&](const char* label, EditKind kind, const char* tip) {
+    const bool ok = EditFromSelection(kind, s, p).has_value();
+    ImGui::BeginDisabled(!ok);
+    if (ImGui::Button(label)) emit(kind);
+    ImGui::EndDisabled();
+    if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) ImGui::SetTooltip("%s", tip);
+    ImGui::SameLine();
+  };
+  char l[6][64];
+  std::snprintf(l[0], sizeof l[0], "Seed as P%d###seed", p.target_person);
+  std::snprintf(l[1], sizeof l[1], "Reassign to P%d from here###reassign", p.target_person);
+  std::snprintf(l[2], sizeof l[2], "Swap with P%d from here###swap", p.other_person);
+  std::snprintf(l[3], sizeof l[3], "Split here, rest \xE2\x86\x92 P%d###split", p.other_person);
+  std::snprintf(l[4], sizeof l[4], "Merge into P%d###merge", p.target_person);
+  std::snprintf(l[5], sizeof l[5], "Occluded for %d frames###occluded", p.occluded_frames);
+  button(l[0], EditKind::kSeed, "S: this segment at this frame is person P (and their first appearance)");
+  button(l[1], EditKind::kReassign, "R: from this frame on, the track through this segment is person P");
+  button(l[2], EditKind::kSwap, "W: the selected person and the other id exchange identities from this frame");
+  button(l[3], EditKind::kSplit, "X: the selected person's track from this frame on becomes the other id");
+  button(l[4], EditKind::kMerge, "M: the selected person is person P (from this frame on)");
+  button(l[5], EditKind::kOccluded, "O: the selected person is absent (both cameras) for the next N frames");
+  ImGui::NewLine();
 }
 
 void PlayerPanel::Draw(PanelContext& ctx) {
@@ -577,7 +577,7 @@ void PlayerPanel::Draw(PanelContext& ctx) {
   }();
   const float lane_h = 15.f;
   const float timeline_min_h = ImGui::GetFrameHeightWithSpacing() + 22.f + std::clamp(n_lanes, 1, 8) * lane_h + 8.f;
-  const float edit_h = ImGui::GetFrameHeightWithSpacing();
+  const float edit_h = 2 * ImGui::GetFrameHeightWithSpacing();
   const ImVec2 origin = ImGui::GetCursorScreenPos();
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   const float views_h = std::max(60.f, avail.y - timeline_min_h - edit_h - 6.f);

@@ -107,6 +107,16 @@ std::optional<Edit> EditFromSelection(EditKind kind, const AppState& s, const Pl
       e.person = sel.person;
       e.other_person = p.other_person;
       return e;
+    case EditKind::kSplit:  // the selected person's track from here on becomes other_person
+      if (sel.person < 0 || p.other_person < 0 || p.other_person == sel.person) return std::nullopt;
+      e.person = sel.person;
+      e.other_person = p.other_person;
+      return e;
+    case EditKind::kMerge:  // the selected person is target_person (from here on)
+      if (sel.person < 0 || p.target_person < 0 || p.target_person == sel.person) return std::nullopt;
+      e.person = p.target_person;
+      e.other_person = sel.person;
+      return e;
     case EditKind::kOccluded:
       if (sel.person < 0 || s.FrameCount() <= 0) return std::nullopt;
       e.person = sel.person;

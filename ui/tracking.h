@@ -97,8 +97,9 @@ class AddEditCommand : public Command {
 // The edit the Player's edit bar makes of `kind` from the current selection and its
 // id fields (seed/reassign: the selected segment becomes P = target_person from the
 // current frame; swap: the selected person and other_person from the current frame;
-// occluded: the selected person over the next occluded_frames frames). Empty when the
-// selection does not allow it.
+// split: the selected person's track from here on becomes other_person; merge: the
+// selected person is target_person from here on; occluded: the selected person over
+// the next occluded_frames frames). Empty when the selection does not allow it.
 std::optional<Edit> EditFromSelection(EditKind kind, const AppState& state, const PlayerSettings& player);
 
 // A human description of an edit, e.g. "Seed cam_a segment 2 at frame 41 as P3".

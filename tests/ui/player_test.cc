@@ -327,3 +327,37 @@ TEST(PlayerInteractive, TrackingAndFramesArriveInTheBackground) {
 
 }  // namespace
 }  // namespace panopose::test
+
+namespace panopose::test {
+namespace {
+
+TEST(Player, SplitAndMergeFromTheSelection) {
+  ui::GuiApp app(PlayerOptions(10));
+  Driver d(&app);
+  d.Frames(2);
+  const Target t = PointInBiggestSegment(app, 0);
+  d.Click(t.screen.x, t.screen.y);
+  const int person = app.view().player.selection.person;
+  ASSERT_GE(person, 0);
+  app.view().player.other_person = 12;
+  d.Key(GLFW_KEY_X);  // split: from frame 10 on, the track is P12
+  ASSERT_EQ(app.state().project->edits.size(), 1u);
+  EXPECT_EQ(app.state().project->edits[0].kind, EditKind::kSplit);
+  d.Frames(1);
+  const TrackResult& split = *app.state().tracking.result;
+  EXPECT_EQ(split.frames[10].segment_person[t.camera][t.segment], 12);
+  EXPECT_EQ(app.view().player.selection.person, 12);
+  ExpectSameTracks(split, EngineTrack(*app.state().project));
+  // Merge P12 back into the original id: the segment is the original person again.
+  app.view().player.target_person = person;
+  d.Key(GLFW_KEY_M);
+  ASSERT_EQ(app.state().project->edits.size(), 2u);
+  EXPECT_EQ(app.state().project->edits[1].kind, EditKind::kMerge);
+  EXPECT_EQ(app.state().project->edits[1].other_person, 12);
+  d.Frames(1);
+  EXPECT_EQ(app.state().tracking.result->frames[10].segment_person[t.camera][t.segment], person);
+  ExpectSameTracks(*app.state().tracking.result, EngineTrack(*app.state().project));
+}
+
+}  // namespace
+}  // namespace panopose::test
