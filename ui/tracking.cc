@@ -158,11 +158,22 @@ bool Live(const TaskRunner& tasks, int id) {
 
 }  // namespace
 
+// What the features depend on besides the edits: a change (e.g. a video's sync offset)
+// reloads the tracking.
+std::string InputsKey(const Project& p) {
+  std::string k;
+  for (const auto& v : p.videos) k += v.camera + "|" + v.path.string() + "|" + std::to_string(v.time_offset_frames) + ";";
+  for (const auto& d : p.detections) k += d.camera + "|" + ToString(d.format) + "|" + d.path.string() + ";";
+  return k;
+}
+
 void TrackingController::Sync(const AppState& state, TaskRunner& tasks) {
   if (!Live(tasks, load_task_)) load_task_ = 0;
   if (!Live(tasks, track_task_)) track_task_ = 0;
   if (!state.project) return;
-  if (state.project_generation != generation_) {
+  const std::string key = InputsKey(*state.project);
+  if (state.project_generation != generation_ || key != inputs_key_) {
+    inputs_key_ = key;
     if (load_task_) tasks.Cancel(load_task_);
     if (track_task_) tasks.Cancel(track_task_);
     load_task_ = track_task_ = 0;

@@ -118,6 +118,7 @@ class TrackingController {
 
  private:
   long generation_ = -1;         // project generation the jobs were started for
+  std::string inputs_key_;       // videos (with sync offsets) and detections loaded
   long submitted_version_ = -1;  // edits version of the last re-track job
   int load_task_ = 0, track_task_ = 0;
 };

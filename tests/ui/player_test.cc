@@ -361,3 +361,47 @@ TEST(Player, SplitAndMergeFromTheSelection) {
 
 }  // namespace
 }  // namespace panopose::test
+
+namespace panopose::test {
+namespace {
+
+TEST(Player, WheelZoomsAboutTheMouseAndRightDragPans) {
+  ui::GuiApp app(PlayerOptions(6));
+  Driver d(&app);
+  d.Frames(2);
+  const ui::ScreenRect r = app.central().player().view_rect(1);
+  const float mx = r.x + 0.3f * r.w, my = r.y + 0.6f * r.h;
+  const int w = 480, h = 240;
+  const ui::ViewMapping before(w, h, r, app.view().player.views[1]);
+  const double ix = before.ImageX(mx), iy = before.ImageY(my);
+  d.Wheel(mx, my, 2.f);
+  const ui::PlayerViewState& v = app.view().player.views[1];
+  EXPECT_NEAR(v.zoom, 1.25f * 1.25f, 1e-4);
+  EXPECT_FLOAT_EQ(app.view().player.views[0].zoom, 1.f) << "only the view under the mouse";
+  const ui::ViewMapping after(w, h, r, v);
+  EXPECT_NEAR(after.ImageX(mx), ix, 0.5) << "the pixel under the mouse stays there";
+  EXPECT_NEAR(after.ImageY(my), iy, 0.5);
+  // Right drag by 100 screen px moves the image 100 px with the mouse.
+  const float pan0 = v.pan_x;
+  d.Drag(mx, my, mx + 100.f, my, 5, /*button=*/1);
+  const ui::ViewMapping panned(w, h, r, v);
+  EXPECT_NEAR(panned.ScreenX(ix) - after.ScreenX(ix), 100.f, 1.5f);
+  EXPECT_LT(v.pan_x, pan0);
+  EXPECT_TRUE(app.view().player.selection.segment < 0) << "a drag is not a click";
+}
+
+TEST(Player, ChangingASyncOffsetReloadsTracking) {
+  ui::GuiApp app(PlayerOptions());
+  app.Capture(1);
+  const auto before = app.state().tracking.result;
+  ASSERT_TRUE(before);
+  app.commands().Emplace<ui::SetVideoOffsetCommand>(app.state().project->videos[0].camera, 2);
+  app.Frame();
+  app.Frame();
+  ASSERT_TRUE(app.state().tracking.result);
+  EXPECT_NE(app.state().tracking.result, before) << "features depend on the offset: re-loaded";
+  ExpectSameTracks(*app.state().tracking.result, EngineTrack(*app.state().project));
+}
+
+}  // namespace
+}  // namespace panopose::test
