@@ -1,5 +1,6 @@
 #include <algorithm>
 
+#include "engine/track/tracker.h"
 #include "ui/line_renderer.h"
 #include "ui/orbit_camera.h"
 #include "ui/panels.h"
@@ -43,6 +44,18 @@ void BuildScene(const AppState& s, const ViewSettings& v, LineRenderer* lines) {
   const std::vector<int> in = rig.InputCameras();
   for (size_t i = 0; i + 1 < in.size(); ++i)
     lines->AddLine(rig.cameras[in[i]].position, rig.cameras[in[i + 1]].position, kBaseline);
+  // Tracked people at the current frame: a floor circle and a 1.7 m post at the
+  // tracker's floor point, in the identity's colour.
+  const auto& result = s.tracking.result;
+  if (result && s.frame >= 0 && s.frame < static_cast<int>(result->frames.size()))
+    for (const TrackedPerson& p : result->frames[s.frame].people) {
+      if (!p.floor_valid) continue;
+      const ImVec4 c = ImGui::ColorConvertU32ToFloat4(PersonColor(p.id));
+      const LineColor col{c.x, c.y, c.z, 1.f};
+      const Eigen::Vector3d foot(p.floor.x(), p.floor.y(), 0.0);
+      lines->AddCircle(foot, 0.25, 24, col);
+      lines->AddLine(foot, foot + Eigen::Vector3d(0, 0, 1.7), col);
+    }
 }
 
 }  // namespace
@@ -109,8 +122,21 @@ void View3DPanel::Draw(PanelContext& ctx) {
                   ToImU32(col), c.name.c_str());
     }
   }
+  const auto& result = ctx.state.tracking.result;
+  if (result && ctx.state.frame < static_cast<int>(result->frames.size()))
+    for (const TrackedPerson& p : result->frames[ctx.state.frame].people) {
+      Eigen::Vector2d px;
+      if (!p.floor_valid ||
+          !ProjectToViewport(clip_from_world, Eigen::Vector3d(p.floor.x(), p.floor.y(), 1.85), vp, &px))
+        continue;
+      char label[16];
+      std::snprintf(label, sizeof label, "P%d", p.id);
+      const ImVec2 ts = ImGui::CalcTextSize(label);
+      dl->AddText(ImVec2(p0.x + float(px.x()) - ts.x * 0.5f, p0.y + float(px.y()) - ts.y), PersonColor(p.id), label);
+    }
   const ImU32 hint = ImGui::GetColorU32(ImGuiCol_TextDisabled);
-  const char* title = ctx.state.project ? "Rig (input cameras blue, evaluation orange)"
+  const char* title = ctx.state.project ? (result ? "Rig (input cameras blue, evaluation orange) and tracked floor points"
+                                                  : "Rig (input cameras blue, evaluation orange)")
                                         : "No project: floor grid only";
   dl->AddText(ImVec2(p0.x + 10, p0.y + 8), ImGui::GetColorU32(ImGuiCol_Text), title);
   dl->AddText(ImVec2(p0.x + 10, p1.y - ImGui::GetTextLineHeight() - 8), hint,

@@ -405,3 +405,20 @@ TEST(Player, ChangingASyncOffsetReloadsTracking) {
 
 }  // namespace
 }  // namespace panopose::test
+
+namespace panopose::test {
+namespace {
+
+TEST(PlayerGolden, TrackedPeopleIn3DView) {
+  ui::GuiOptions o = PlayerOptions(12);
+  o.view = "3d";
+  ui::GuiApp app(o);
+  const cv::Mat with = app.Capture().clone();
+  int on_floor = 0;
+  for (const auto& q : app.state().tracking.result->frames[12].people) on_floor += q.floor_valid;
+  EXPECT_GE(on_floor, 2);
+  ExpectMatchesGolden(with, "tracked_3d");
+}
+
+}  // namespace
+}  // namespace panopose::test
