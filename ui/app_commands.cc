@@ -5,6 +5,7 @@
 #include "engine/core/error.h"
 #include "engine/session/project.h"
 #include "ui/app_state.h"
+#include "ui/autosave.h"
 #include "ui/recent_files.h"
 
 namespace panopose::ui {
@@ -36,6 +37,8 @@ void NewProjectCommand::Do(AppState& s) {
   Project p;
   p.rig = MakeStereo360Rig({});
   s.project = std::move(p);
+  ++s.project_generation;
+  s.tracking = {};
   s.history.Clear();
   s.history.MarkDirty();  // never saved
   s.frame = 0;
@@ -49,11 +52,14 @@ void OpenProjectCommand::Do(AppState& s) {
     return;
   Project p = LoadProject(file_);  // throws Error; the state is untouched then
   s.project = std::move(p);
+  ++s.project_generation;
+  s.tracking = {};
   s.history.Clear();
   s.frame = 0;
   s.confirm.reset();
   Remember(s, file_);
   s.status = {"Opened " + file_.string(), false};
+  OfferRecovery(s);  // an autosave left by a session that did not end cleanly
 }
 
 void SaveProjectCommand::Do(AppState& s) {

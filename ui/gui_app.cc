@@ -43,8 +43,12 @@ GuiApp::GuiApp(const GuiOptions& options) : options_(options) {
   if (options_.deterministic) offscreen_ = std::make_unique<RenderTarget>();
 
   tasks_.SetWakeCallback([] { glfwPostEmptyEvent(); });
+  if (options_.autosave_s >= 0) autosave_ = std::make_unique<Autosaver>(options_.autosave_s);
+  else if (!options_.deterministic) autosave_ = std::make_unique<Autosaver>(5.0);
   panels_.push_back(std::make_unique<MainMenuPanel>());
-  panels_.push_back(std::make_unique<CentralPanel>());
+  auto central = std::make_unique<CentralPanel>();
+  central_ = central.get();
+  panels_.push_back(std::move(central));
   panels_.push_back(std::make_unique<StatusBarPanel>());
   panels_.push_back(std::make_unique<HistoryPanel>());
   panels_.push_back(std::make_unique<FileBrowserPanel>());
@@ -75,8 +79,10 @@ GuiApp::GuiApp(const GuiOptions& options) : options_(options) {
     queue_.Emplace<SetFrameCommand>(options_.frame);
     ApplyCommands(queue_, state_);
   }
-  if (options_.view == "3d") {
-    view_.tab = CentralTab::k3D;
+  SyncDerived();
+  if (options_.view == "3d" || options_.view == "project" || options_.view == "player") {
+    view_.tab = options_.view == "3d" ? CentralTab::k3D
+                : options_.view == "player" ? CentralTab::kPlayer : CentralTab::kProject;
     view_.tab_changed = true;
   }
   if (options_.deterministic) state_.status = {};
@@ -100,6 +106,31 @@ Layout GuiApp::ComputeLayout() const {
   return l;
 }
 
+void GuiApp::SyncDerived() {
+  tracking_.Sync(state_, tasks_);
+  if (options_.deterministic && tracking_.Pending()) {
+    tracking_.WaitForJobs(tasks_);
+    tasks_.Drain(queue_);
+    ApplyCommands(queue_, state_);
+    tracking_.Sync(state_, tasks_);  // e.g. edits made meanwhile
+    tracking_.WaitForJobs(tasks_);
+    tasks_.Drain(queue_);
+    ApplyCommands(queue_, state_);
+  }
+  // A project with videos on disk opens on the Player tab.
+  if (state_.project && state_.project_generation != tab_generation_) {
+    tab_generation_ = state_.project_generation;
+    bool videos = false;
+    for (const auto& v : state_.project->videos) {
+      std::error_code ec;
+      videos |= std::filesystem::exists(state_.project->Resolve(v.path), ec);
+    }
+    view_.tab = videos ? CentralTab::kPlayer : CentralTab::kProject;
+    view_.tab_changed = true;
+    view_.player = {};
+  }
+}
+
 void GuiApp::DrawPanels(const Layout& layout) {
   PanelContext ctx{state_, view_, queue_, tasks_, layout};
   if (auto action = PressedShortcut()) Trigger(*action, ctx);
@@ -107,9 +138,10 @@ void GuiApp::DrawPanels(const Layout& layout) {
 }
 
 bool GuiApp::Frame() {
-  // 1. Background results.
+  // 1. Background results; start the jobs that keep tracking current.
   tasks_.Drain(queue_);
   ApplyCommands(queue_, state_);
+  SyncDerived();
 
   // 2. The frame.
   ImGui_ImplOpenGL3_NewFrame();
@@ -145,6 +177,7 @@ bool GuiApp::Frame() {
 
   // 4. The frame's commands.
   ApplyCommands(queue_, state_);
+  if (autosave_) autosave_->Tick(state_, glfwGetTime());
   window_->SetTitle(state_.Title());
   return !state_.quit;
 }
@@ -164,7 +197,10 @@ int GuiApp::Run() {
       glfwSetWindowShouldClose(window_->handle(), GLFW_FALSE);
       queue_.Emplace<QuitCommand>();  // asks first when there are unsaved changes
     }
-    if (!Frame()) break;
+    if (!Frame()) {
+      RemoveAutosave(state_);  // a clean exit leaves nothing to recover
+      break;
+    }
     if (!offscreen_) glfwSwapBuffers(window_->handle());
     const ImGuiIO& io = ImGui::GetIO();
     bool mouse_down = false;
