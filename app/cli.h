@@ -31,6 +31,7 @@ void RegisterInfo(CLI::App& app, Registry& reg);
 void RegisterDetect(CLI::App& app, Registry& reg);  // detect, bench detect
 void RegisterFit(CLI::App& app, Registry& reg);  // fit, eval-pose, bench fit
 void RegisterTrack(CLI::App& app, Registry& reg);  // track, bench track
+void RegisterRun(CLI::App& app, Registry& reg);    // run (detect + track + fit)
 void RegisterEval(CLI::App& app, Registry& reg);   // eval (tracking)
 void RegisterSynth(CLI::App& app, Registry& reg);
 void RegisterBenchSynth(CLI::App& app, Registry& reg);

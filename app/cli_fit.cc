@@ -3,6 +3,7 @@
 // on the built-in synthetic test bed (docs/fitting.md).
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <thread>
@@ -95,7 +96,21 @@ PersonScore Score(const PersonFit& fit, const std::vector<Pose3D>& gt, const std
 
 struct EvalArgs {
   std::string project, results;
+  bool match_gt = false;
 };
+
+// --match-gt: results whose person ids are track ids (`panopose run`) are scored
+// against the ground-truth person their fit is closest to (lowest MPJPE over at
+// least 5 frames' worth of joints); several tracks may map to one person.
+int MatchGroundTruth(const PersonFit& p, const GroundTruth& gt) {
+  int best = -1;
+  double best_mm = 1e18;
+  for (size_t g = 0; g < gt.joints3d.size(); ++g) {
+    const PoseErrors e = ComputePoseErrors(FittedPoses(p), gt.joints3d[g]);
+    if (e.joints >= 5 * kNumJoints && e.mpjpe_mm < best_mm) best_mm = e.mpjpe_mm, best = static_cast<int>(g);
+  }
+  return best;
+}
 
 int RunEvalPose(const EvalArgs& a) {
   const Project project = LoadProject(a.project);
@@ -107,9 +122,14 @@ int RunEvalPose(const EvalArgs& a) {
   std::printf("| person | MPJPE fit (mm) | MPJPE naive (mm) | fit on naive's joints | PA-MPJPE fit | PA-MPJPE naive | naive coverage | bone err max / mean |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
   for (const PersonFit& p : res.people) {
-    if (p.person_id < 0 || p.person_id >= static_cast<int>(gt.joints3d.size())) continue;
-    const PersonScore s = Score(p, gt.joints3d[p.person_id], gt.BoneLengths(p.person_id));
-    std::printf("| %d | %.1f | %.1f | %.1f | %.1f | %.1f | %.0f %% | %.1f %% / %.1f %% |\n", p.person_id,
+    const int g = a.match_gt ? MatchGroundTruth(p, gt) : p.person_id;
+    if (g < 0 || g >= static_cast<int>(gt.joints3d.size())) continue;
+    const PersonScore s = Score(p, gt.joints3d[g], gt.BoneLengths(g));
+    if (a.match_gt) std::printf("| %d (track %d) | %.1f | %.1f | %.1f | %.1f | %.1f | %.0f %% | %.1f %% / %.1f %% |\n", g, p.person_id,
+                s.fit.mpjpe_mm, s.naive.mpjpe_mm, s.fit_common.mpjpe_mm, s.fit.pa_mpjpe_mm,
+                s.naive.pa_mpjpe_mm, s.fit.joints > 0 ? 100.0 * s.naive.joints / s.fit.joints : 0.0,
+                100 * s.bone_max, 100 * s.bone_mean);
+    else std::printf("| %d | %.1f | %.1f | %.1f | %.1f | %.1f | %.0f %% | %.1f %% / %.1f %% |\n", p.person_id,
                 s.fit.mpjpe_mm, s.naive.mpjpe_mm, s.fit_common.mpjpe_mm, s.fit.pa_mpjpe_mm,
                 s.naive.pa_mpjpe_mm, s.fit.joints > 0 ? 100.0 * s.naive.joints / s.fit.joints : 0.0,
                 100 * s.bone_max, 100 * s.bone_mean);
@@ -120,13 +140,15 @@ int RunEvalPose(const EvalArgs& a) {
     std::printf("\nTable 3 protocol, evaluation camera %s (px; raw / distance-normalised)\n", cam.name.c_str());
     std::printf("| person | fit vs detections | naive vs detections | fit vs GT 2D | naive vs GT 2D |\n|---|---|---|---|---|\n");
     for (const PersonFit& p : res.people) {
+      const int g = a.match_gt ? MatchGroundTruth(p, gt) : p.person_id;
+      if (g < 0) continue;
       std::vector<std::optional<Pose2D>> det(p.frames.size()), ref(p.frames.size());
       for (const PersonObservations& o : obs.people)
-        if (o.person_id == p.person_id)
+        if (o.person_id == g)
           for (size_t f = 0; f < det.size() && f < o.frames.size(); ++f) det[f] = o.frames[f][c];
       if (c < static_cast<int>(gt.joints2d.size()))
         for (size_t f = 0; f < ref.size() && f < gt.joints2d[c].size(); ++f)
-          if (p.person_id < static_cast<int>(gt.joints2d[c][f].size())) ref[f] = gt.joints2d[c][f][p.person_id];
+          if (g < static_cast<int>(gt.joints2d[c][f].size())) ref[f] = gt.joints2d[c][f][g];
       const auto poses = FittedPoses(p);
       const auto fd = ComputeReprojectionErrors(cam, poses, det), nd = ComputeReprojectionErrors(cam, p.naive, det);
       const auto fg = ComputeReprojectionErrors(cam, poses, ref), ng = ComputeReprojectionErrors(cam, p.naive, ref);
@@ -193,6 +215,15 @@ struct BenchRow {
          naive_reproj = 0;
 };
 
+std::string LoadAverage() {
+  std::ifstream f("/proc/loadavg");
+  double a = 0, b = 0, c = 0;
+  if (!(f >> a >> b >> c)) return "load average unknown";
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "load average %.2f %.2f %.2f", a, b, c);
+  return buf;
+}
+
 BenchRow RunOne(const Rig& rig, const SyntheticScene& scene, const FitOptions& opt) {
   BenchRow r;
   const auto t0 = std::chrono::steady_clock::now();
@@ -226,8 +257,8 @@ void PrintRow(const char* label, const BenchRow& r) {
 }
 
 int RunBench(const BenchArgs& a) {
-  std::printf("panopose bench fit: %u hardware threads, %d frames, %d people, noise %s, 1 fitting thread\n",
-              std::thread::hardware_concurrency(), a.frames, a.people, a.noise.c_str());
+  std::printf("panopose bench fit: %u hardware threads, %d frames, %d people, noise %s, 1 fitting thread; %s\n",
+              std::thread::hardware_concurrency(), a.frames, a.people, a.noise.c_str(), LoadAverage().c_str());
   std::printf("| cameras | ms / person / frame | MPJPE fit (mm) | MPJPE naive | PA-MPJPE fit | PA-MPJPE naive | bone err max | "
               "eval-cam px fit | eval-cam px naive |\n|---|---|---|---|---|---|---|---|---|\n");
   const SyntheticSceneSpec spec = BenchScene(a);
@@ -237,6 +268,7 @@ int RunBench(const BenchArgs& a) {
     PrintRow(std::to_string(cams).c_str(), RunOne(rig, scene, FitOptions{}));
     std::fflush(stdout);
   }
+  std::printf("load average after: %s\n", LoadAverage().c_str());
   if (!a.ablate) return 0;
   std::printf("\nAblation (2 cameras)\n| variant | ms / person / frame | MPJPE fit (mm) | MPJPE naive | PA-MPJPE fit | "
               "PA-MPJPE naive | bone err max | eval-cam px fit | eval-cam px naive |\n|---|---|---|---|---|---|---|---|---|\n");
@@ -247,24 +279,34 @@ int RunBench(const BenchArgs& a) {
     std::function<void(FitOptions*)> apply;
   };
   const std::vector<Variant> variants = {
-      {"default (s=2, weights 1,1,1, Cauchy 20 px)", [](FitOptions*) {}},
+      {"default", [](FitOptions*) {}},
+      {"before issue 5 (weights 1,1,1, trimmed-mean lengths, autodiff, QR)",
+       [](FitOptions* o) {
+         o->weight_mv = 1, o->debias_bone_lengths = false, o->merge_temporal = false, o->normal_cholesky = false,
+         o->analytic_jacobian = false;
+       }},
+      {"paper lengths (10 % trimmed mean)", [](FitOptions* o) { o->debias_bone_lengths = false; }},
+      {"de-biased lengths, no prior", [](FitOptions* o) { o->bone_prior_relative_sd = 0; }},
+      {"weight_mv 1", [](FitOptions* o) { o->weight_mv = 1; }},
+      {"weight_mv 0.1", [](FitOptions* o) { o->weight_mv = 0.1; }},
+      {"weight_ac 0.3", [](FitOptions* o) { o->weight_ac = 0.3; }},
+      {"unobserved joints: lambda_mv + lambda_ac", [](FitOptions* o) { o->unobserved_temporal = UnobservedTemporal::kBoth; }},
+      {"unobserved joints: lambda_ac only",
+       [](FitOptions* o) { o->unobserved_temporal = UnobservedTemporal::kAccelerationOnly; }},
+      {"unobserved joints: none", [](FitOptions* o) { o->unobserved_temporal = UnobservedTemporal::kNone; }},
       {"s = 0.5", [](FitOptions* o) { o->s = 0.5; }},
       {"s = 1", [](FitOptions* o) { o->s = 1.0; }},
       {"s = 3", [](FitOptions* o) { o->s = 3.0; }},
       {"no lambda_mv", [](FitOptions* o) { o->weight_mv = 0; }},
       {"no lambda_ac", [](FitOptions* o) { o->weight_ac = 0; }},
       {"lambda_cv only", [](FitOptions* o) { o->weight_mv = o->weight_ac = 0; }},
-      {"weights 1, 0.3, 0.3", [](FitOptions* o) { o->weight_mv = o->weight_ac = 0.3; }},
-      {"weights 1, 0.1, 0.3", [](FitOptions* o) { o->weight_mv = 0.1, o->weight_ac = 0.3; }},
-      {"weights 1, 0.3, 1", [](FitOptions* o) { o->weight_mv = 0.3; }},
       {"no robust loss", [](FitOptions* o) { o->robust_loss_px = 0; }},
-      {"Cauchy 10 px", [](FitOptions* o) { o->robust_loss_px = 10; }},
       {"no L/R swap check", [](FitOptions* o) { o->swap_check = false; }},
       {"symmetric bones", [](FitOptions* o) { o->symmetric_bones = true; }},
-      {"no constant-velocity start", [](FitOptions* o) { o->constant_velocity_init = false; }},
-      {"no length refinement (paper: trimmed mean only)", [](FitOptions* o) { o->refine_bone_lengths = false; }},
-      {"trim 0 (plain mean)", [](FitOptions* o) { o->trim_fraction = 0; }},
-      {"trim 0.25", [](FitOptions* o) { o->trim_fraction = 0.25; }},
+      {"autodiff Jacobian", [](FitOptions* o) { o->analytic_jacobian = false; }},
+      {"no mv/ac merge", [](FitOptions* o) { o->merge_temporal = false; }},
+      {"dense QR", [](FitOptions* o) { o->normal_cholesky = false; }},
+      {"length refinement on", [](FitOptions* o) { o->refine_bone_lengths = true; }},
   };
   for (const Variant& v : variants) {
     FitOptions o;
@@ -291,6 +333,8 @@ void RegisterFit(CLI::App& app, Registry& reg) {
   CLI::App* ev = app.add_subcommand("eval-pose", "Score fitted skeletons against 3D ground truth (MPJPE, Table 3)");
   ev->add_option("project", e->project, "Project file")->required();
   ev->add_option("--results", e->results, "Skeleton results (default: the project's results.skeletons)");
+  ev->add_flag("--match-gt", e->match_gt,
+               "Person ids are track ids (panopose run): score each against its closest ground-truth person");
   reg.Add(ev, [e]() { return RunEvalPose(*e); });
 
   auto b = std::make_shared<BenchArgs>();

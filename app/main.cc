@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   panopose::cli::RegisterDetect(app, reg);
   panopose::cli::RegisterFit(app, reg);
   panopose::cli::RegisterTrack(app, reg);  // track, bench track
+  panopose::cli::RegisterRun(app, reg);    // run (detect + track + fit)
   panopose::cli::RegisterEval(app, reg);   // eval (tracking)
   panopose::cli::RegisterSynth(app, reg);
   panopose::cli::RegisterBenchSynth(app, reg);

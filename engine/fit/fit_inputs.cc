@@ -226,4 +226,70 @@ LoadedObservations LoadProjectObservations(const Project& project, const GroundT
   return out;
 }
 
+int AttachPosesToSegments(CameraDetections* detections, double min_confidence) {
+  int attached = 0;
+  for (FrameDetections& fd : detections->frames) {
+    struct Pair {
+      int inside, pose, segment;
+    };
+    std::vector<Pair> pairs;
+    for (size_t p = 0; p < fd.poses.size(); ++p) {
+      int present = 0;
+      for (const auto& k : fd.poses[p].joints) present += k.present() && k.confidence >= min_confidence;
+      for (size_t s = 0; s < fd.segments.size(); ++s) {
+        if (fd.segments[s].pose || fd.segments[s].mask.empty()) continue;
+        int inside = 0;
+        for (const auto& k : fd.poses[p].joints)
+          if (k.present() && k.confidence >= min_confidence && fd.segments[s].mask.Contains(k.px.x(), k.px.y()))
+            ++inside;
+        if (inside >= 3 && 2 * inside > present)
+          pairs.push_back({inside, static_cast<int>(p), static_cast<int>(s)});
+      }
+    }
+    std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) {
+      return a.inside != b.inside ? a.inside > b.inside : (a.pose != b.pose ? a.pose < b.pose : a.segment < b.segment);
+    });
+    std::vector<char> pose_used(fd.poses.size(), 0);
+    for (const Pair& pr : pairs) {
+      if (pose_used[pr.pose] || fd.segments[pr.segment].pose) continue;
+      fd.segments[pr.segment].pose = fd.poses[pr.pose];
+      pose_used[pr.pose] = 1;
+      ++attached;
+    }
+    std::vector<Pose2D> rest;
+    for (size_t p = 0; p < fd.poses.size(); ++p)
+      if (!pose_used[p]) rest.push_back(fd.poses[p]);
+    fd.poses = std::move(rest);
+  }
+  return attached;
+}
+
+LoadedObservations ObservationsFromTracks(const Rig& rig, const ProjectSegments& segments, const TrackResult& tracks) {
+  LoadedObservations out;
+  const int nf = std::min<int>(segments.frame_count(), static_cast<int>(tracks.frames.size()));
+  out.frame_count = nf;
+  std::array<int, 2> cam{};
+  for (int c = 0; c < 2; ++c) {
+    cam[c] = rig.Find(segments.cameras[c]);
+    if (cam[c] < 0) throw Error("tracked camera '" + segments.cameras[c] + "' is not in the rig");
+  }
+  std::map<int, PersonObservations> people;
+  for (int f = 0; f < nf; ++f)
+    for (const TrackedPerson& tp : tracks.frames[f].people) {
+      for (int c = 0; c < 2; ++c) {
+        const int s = tp.segment[c];
+        const auto& segs = segments.detections[c].frames[f].segments;
+        if (s < 0 || s >= static_cast<int>(segs.size()) || !segs[s].pose) continue;
+        PersonObservations& po = people[tp.id];
+        if (po.frames.empty()) {
+          po.person_id = tp.id;
+          po.frames.assign(nf, MultiViewPose2D(rig.cameras.size()));
+        }
+        po.frames[f][cam[c]] = *segs[s].pose;
+      }
+    }
+  for (auto& [id, po] : people) out.people.push_back(std::move(po));
+  return out;
+}
+
 }  // namespace panopose

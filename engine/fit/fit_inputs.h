@@ -9,7 +9,9 @@
 #include <vector>
 
 #include "engine/fit/skeleton_fitter.h"
+#include "engine/io/segments_project.h"
 #include "engine/session/project.h"
+#include "engine/track/tracker.h"
 
 namespace panopose {
 
@@ -50,5 +52,18 @@ struct LoadedObservations {
 // every rig camera (evaluation ones too) are filled.
 LoadedObservations LoadProjectObservations(const Project& project, const GroundTruth* gt = nullptr,
                                            const GroundTruthAssociationOptions& assoc = {});
+
+// Gives every unassigned 2D skeleton of `detections` to the segment whose mask holds
+// most of its joints (present with confidence >= min_confidence; at least 3 and more
+// than half of them), one skeleton per segment, best first. Returns the number of
+// skeletons attached. Segments built from skeletons already carry theirs.
+int AttachPosesToSegments(CameraDetections* detections, double min_confidence = 0.1);
+
+// The fitter's input from the tracker's association (the pipeline of `panopose run`):
+// person = track id; in each frame and tracked camera, the 2D skeleton of the
+// segment the track holds (none when the segment has no skeleton). Camera entries
+// are indexed like `rig.cameras` (only the two tracked cameras are filled).
+// People are sorted by id; `frame_count` frames each.
+LoadedObservations ObservationsFromTracks(const Rig& rig, const ProjectSegments& segments, const TrackResult& tracks);
 
 }  // namespace panopose

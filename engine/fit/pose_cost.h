@@ -93,6 +93,30 @@ class SkeletonProjectionCost {
   ResidualShaping shaping_, shaping_plain_;
 };
 
+// The same residuals as SkeletonProjectionCost with a closed-form Jacobian (ours, for
+// speed; SkeletonProjectionCost stays the autodiff reference it is tested against).
+// With G_b the global rotation of bone b at the current increments and J_r the
+// right Jacobian of SO(3) (d/dw Exp(w) v = -Exp(w) [v]x J_r(w)):
+//   d p_d / d t       = I                                 (root translation)
+//   d p_d / d w_root  = -[p_d - p_neck]x G_root J_r(w_root)
+//   d p_d / d w_b     = -[p_d - p_parent(b)]x G_b J_r(w_b)  for d below bone b
+// The 2x3 projection Jacobian and the 2x2 Jacobian of the residual shaping come
+// from small Jets (3 and 2 dimensions) of the same templated code.
+class SkeletonProjectionAnalyticCost : public ceres::CostFunction {
+ public:
+  SkeletonProjectionAnalyticCost(std::shared_ptr<const PoseFitModel> model, std::vector<ProjectionEntry> entries,
+                                 ResidualShaping shaping);
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+
+ private:
+  std::shared_ptr<const PoseFitModel> model_;
+  std::vector<ProjectionEntry> entries_;
+  ResidualShaping shaping_, shaping_plain_;
+};
+
+// The right Jacobian of SO(3) at axis-angle w (row-major 3x3 into `out`).
+Eigen::Matrix3d RightJacobianSO3(const Eigen::Vector3d& w);
+
 // The same residuals with the bone lengths as a second parameter block (17
 // values): used to refine the lengths jointly over many frames.
 class SkeletonLengthsProjectionCost {

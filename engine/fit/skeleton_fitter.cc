@@ -95,12 +95,17 @@ class PersonFitter {
     NaiveTriangulationOptions tri_opt;
     tri_opt.min_confidence = opt_.min_confidence;
     out.naive.resize(nf);
-    for (size_t f = 0; f < nf; ++f) out.naive[f] = TriangulatePose(rig_, person_.frames[f], tri_opt).pose;
+    std::vector<NaiveTriangulationResult> tri(nf);
+    for (size_t f = 0; f < nf; ++f) {
+      tri[f] = TriangulatePose(rig_, person_.frames[f], tri_opt);
+      out.naive[f] = tri[f].pose;
+    }
 
     BoneLengthOptions bl;
     bl.trim_fraction = opt_.trim_fraction;
     bl.symmetric = opt_.symmetric_bones;
-    out.bones = EstimateBoneLengths(out.naive, bl);
+    bl.prior_relative_sd = opt_.bone_prior_relative_sd;
+    out.bones = opt_.debias_bone_lengths ? EstimateBoneLengthsDebiased(tri, bl) : EstimateBoneLengths(out.naive, bl);
     lengths_ = out.bones.Lengths();
 
     psi_.assign(cams_.size(), {});
@@ -243,6 +248,54 @@ class PersonFitter {
     return out;
   }
 
+  // One LM solve of the increments from `start`; never returns a non-finite state.
+  SkeletonState Solve(const SkeletonState& start, const std::vector<ProjectionEntry>& entries, int* iterations) const {
+    auto model = std::make_shared<PoseFitModel>();
+    model->SetBase(start);
+    model->lengths = lengths_;
+    model->cameras = cams_;
+    std::array<double, kNumPoseParams> x{};
+    ceres::Problem problem;
+    if (!entries.empty())
+      problem.AddResidualBlock(opt_.analytic_jacobian
+                                   ? static_cast<ceres::CostFunction*>(
+                                         new SkeletonProjectionAnalyticCost(model, entries, shaping_))
+                                   : SkeletonProjectionCost::Create(model, entries, shaping_),
+                               nullptr, x.data());
+    problem.AddResidualBlock(IncrementDampingCost::Create(opt_.damping_translation, opt_.damping_rotation), nullptr,
+                             x.data());
+    ceres::Solver::Options so;
+    so.linear_solver_type = opt_.normal_cholesky ? ceres::DENSE_NORMAL_CHOLESKY : ceres::DENSE_QR;
+    so.max_num_iterations = opt_.max_iterations;
+    so.function_tolerance = opt_.function_tolerance;
+    so.num_threads = 1;
+    so.logging_type = ceres::SILENT;
+    so.minimizer_progress_to_stdout = false;
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &problem, &summary);
+    *iterations = static_cast<int>(summary.iterations.size());
+    const SkeletonState solved = ApplyIncrement(start, x.data());
+    const Pose3D pose = StatePose(solved, lengths_);
+    for (const auto& j : pose.joints)
+      if (!j.allFinite()) return start;  // never NaN: keep the start skeleton
+    return solved;
+  }
+
+  // Median pixel distance of the lambda_cv entries at `pose` (0 when none).
+  double MedianCvResidual(const std::vector<ProjectionEntry>& entries, const std::vector<int>& kind,
+                          const Pose3D& pose) const {
+    std::vector<double> d;
+    for (size_t i = 0; i < entries.size(); ++i) {
+      if (kind[i] != 0) continue;
+      Eigen::Vector2d px;
+      cams_[entries[i].camera].ProjectPoint(pose.joints[entries[i].joint], &px);
+      d.push_back(cams_[entries[i].camera].Difference(entries[i].target, px).norm());
+    }
+    if (d.empty()) return 0;
+    std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+    return d[d.size() / 2];
+  }
+
   void FitOne(int frame_index, const MultiViewPose2D& frame, const Pose3D& tri, FitFrame* ff) {
     ff->residual_px.fill(-1.0);
     int num_views = 0;
@@ -276,11 +329,6 @@ class PersonFitter {
     if (!fresh && opt_.constant_velocity_init && prev_.valid && prev2_.valid)
       start.root += prev_.root - prev2_.root;
 
-    auto model = std::make_shared<PoseFitModel>();
-    model->SetBase(start);
-    model->lengths = lengths_;
-    model->cameras = cams_;
-
     const Pose3D start_pose = StatePose(start, lengths_);
     const Projections pred = ProjectPose(cams_, start_pose);
 
@@ -302,11 +350,14 @@ class PersonFitter {
     if (!fresh) {
       for (int c : inputs_)
         for (int j = 0; j < kNumJoints; ++j) {
-          if (prev_.valid && opt_.weight_mv > 0) {
+          const bool observed = views[c] && Usable(used[c].joints[j], opt_.min_confidence);
+          const bool mv_here = observed || opt_.unobserved_temporal == UnobservedTemporal::kBoth;
+          const bool ac_here = observed || opt_.unobserved_temporal != UnobservedTemporal::kNone;
+          if (prev_.valid && opt_.weight_mv > 0 && mv_here) {
             entries.push_back({c, j, MotionTarget(prev_.proj[c][j], psi_[c][j]), opt_.weight_mv, false});
             kind.push_back(1);
           }
-          if (prev_.valid && prev2_.valid && opt_.weight_ac > 0) {
+          if (prev_.valid && prev2_.valid && opt_.weight_ac > 0 && ac_here) {
             entries.push_back(
                 {c, j, AccelerationTarget(cams_[c], prev2_.proj[c][j], prev_.proj[c][j]), opt_.weight_ac, false});
             kind.push_back(2);
@@ -314,31 +365,62 @@ class PersonFitter {
         }
     }
 
-    std::array<double, kNumPoseParams> x{};
-    ceres::Problem problem;
-    if (!entries.empty())
-      problem.AddResidualBlock(SkeletonProjectionCost::Create(model, entries, shaping_), nullptr, x.data());
-    problem.AddResidualBlock(
-        IncrementDampingCost::Create(opt_.damping_translation, opt_.damping_rotation), nullptr, x.data());
+    // For s = 2 the plain (non-robust) lambda_mv and lambda_ac entries of one
+    // (camera, joint) are one quadratic: w1 |r - t1|^2 + w2 |r - t2|^2 =
+    // (w1 + w2) |r - (w1 t1 + w2 t2) / (w1 + w2)|^2 + const, so they are merged into
+    // one residual (same minimiser, same Jacobian of the cost; fewer rows to solve).
+    std::vector<ProjectionEntry> solve_entries;
+    if (opt_.s == 2.0 && opt_.merge_temporal) {
+      std::vector<int> slot(cams_.size() * kNumJoints, -1);
+      for (size_t i = 0; i < entries.size(); ++i) {
+        const ProjectionEntry& e = entries[i];
+        if (kind[i] == 0) {
+          solve_entries.push_back(e);
+          continue;
+        }
+        int& k = slot[static_cast<size_t>(e.camera) * kNumJoints + e.joint];
+        if (k < 0) {
+          k = static_cast<int>(solve_entries.size());
+          solve_entries.push_back(e);
+          continue;
+        }
+        ProjectionEntry& m = solve_entries[k];
+        // Unwrap the second target next to the first (360 seam) before averaging.
+        const Eigen::Vector2d t = m.target + cams_[e.camera].Difference(e.target, m.target);
+        m.target = (m.weight * m.target + e.weight * t) / (m.weight + e.weight);
+        m.weight += e.weight;
+      }
+    } else {
+      solve_entries = entries;
+    }
 
-    ceres::Solver::Options so;
-    so.linear_solver_type = ceres::DENSE_QR;
-    so.max_num_iterations = opt_.max_iterations;
-    so.function_tolerance = opt_.function_tolerance;
-    so.num_threads = 1;
-    so.logging_type = ceres::SILENT;
-    so.minimizer_progress_to_stdout = false;
-    ceres::Solver::Summary summary;
-    ceres::Solve(so, &problem, &summary);
-    ff->iterations = static_cast<int>(summary.iterations.size());
-
-    SkeletonState solved = ApplyIncrement(start, x.data());
+    int iterations = 0;
+    SkeletonState solved = Solve(start, solve_entries, &iterations);
+    ff->iterations = iterations;
     Pose3D pose = StatePose(solved, lengths_);
-    bool finite = true;
-    for (const auto& j : pose.joints) finite = finite && j.allFinite();
-    if (!finite) {  // never NaN: keep the start skeleton
-      solved = start;
-      pose = start_pose;
+
+    // Divergence guard (ours): a two-view frame whose median lambda_cv residual is
+    // above `restart_residual_px` is solved again from the naive triangulation, with
+    // lambda_cv only; the restart is kept when its median residual is lower, and the
+    // temporal history restarts from it.
+    if (!fresh && num_views >= 2 && opt_.restart_residual_px > 0 &&
+        MedianCvResidual(entries, kind, pose) > opt_.restart_residual_px) {
+      SkeletonState init;
+      if (InitialState(tri, opt_.min_init_joints, &init)) {
+        std::vector<ProjectionEntry> cv_only;
+        for (size_t i = 0; i < entries.size(); ++i)
+          if (kind[i] == 0) cv_only.push_back(entries[i]);
+        int it2 = 0;
+        const SkeletonState again = Solve(init, cv_only, &it2);
+        const Pose3D pose2 = StatePose(again, lengths_);
+        ff->iterations += it2;
+        if (MedianCvResidual(entries, kind, pose2) < MedianCvResidual(entries, kind, pose)) {
+          solved = again;
+          pose = pose2;
+          ff->restarted = true;
+          prev_ = prev2_ = FrameHistory{};
+        }
+      }
     }
     state_ = solved;
     ff->pose = pose;
@@ -408,6 +490,15 @@ class PersonFitter {
 };
 
 }  // namespace
+
+const char* ToString(UnobservedTemporal u) {
+  switch (u) {
+    case UnobservedTemporal::kBoth: return "both";
+    case UnobservedTemporal::kAccelerationOnly: return "ac_only";
+    case UnobservedTemporal::kNone: return "none";
+  }
+  return "?";
+}
 
 const char* ToString(FitStatus s) {
   switch (s) {

@@ -45,19 +45,39 @@ struct FitFrame {
   Eq7Terms terms;      // eq. 7 sums at the solution
   double objective = 0;  // Eq7Objective(terms, s)
   int swapped_groups = 0;  // left/right groups un-swapped before the solve
+  bool restarted = false;  // the divergence guard re-solved from the triangulation
 };
+
+// Which lambda_mv / lambda_ac entries a (camera, joint) gets when that camera has no
+// usable observation of the joint in this frame (docs/fitting.md, ablation).
+enum class UnobservedTemporal {
+  kBoth,              // every joint in every camera (the paper's sums, literally)
+  kAccelerationOnly,  // lambda_ac only (constant image velocity), no lambda_mv
+  kNone,              // neither
+};
+const char* ToString(UnobservedTemporal u);
 
 struct FitOptions {
   // eq. 7
   double s = 2.0;
-  double weight_cv = 1.0, weight_mv = 1.0, weight_ac = 1.0;
+  double weight_cv = 1.0, weight_mv = 0.3, weight_ac = 1.0;
+  UnobservedTemporal unobserved_temporal = UnobservedTemporal::kBoth;
   double robust_loss_px = 20.0;  // Cauchy knee for lambda_cv (<= 0: none)
   double min_confidence = 0.1;
   int max_iterations = 50;
+  // Speed (same minimiser): merge the lambda_mv and lambda_ac residuals of a
+  // (camera, joint) into one when s = 2; dense normal Cholesky instead of dense QR.
+  bool merge_temporal = true;
+  bool normal_cholesky = true;
+  bool analytic_jacobian = true;  // SkeletonProjectionAnalyticCost instead of autodiff
   double function_tolerance = 1e-6;
   // Bone lengths
   double trim_fraction = 0.10;
   bool symmetric_bones = false;
+  // De-biased lengths (EstimateBoneLengthsDebiased) instead of the paper's plain
+  // trimmed mean; prior_relative_sd <= 0 switches the anthropometric prior off.
+  bool debias_bone_lengths = true;
+  double bone_prior_relative_sd = 0.12;
   // Refine the trimmed-mean lengths by a joint solve over up to `refine_frames`
   // two-view frames, then fit again (ours). Off: on the test bed it costs ~6x the
   // fit time for ~1 mm MPJPE (docs/fitting.md, ablation).
@@ -76,6 +96,9 @@ struct FitOptions {
   // Left/right swaps: per camera and limb group, use the mirrored joints when their
   // error against the predicted skeleton is below this fraction of the direct one.
   bool swap_check = true;
+  // Divergence guard: re-solve a two-view frame from the naive triangulation when
+  // its median lambda_cv residual exceeds this (pixels; <= 0: off).
+  double restart_residual_px = 10.0;
   double swap_ratio = 0.5;
 
   static FitOptions FromSettings(const Settings& settings);

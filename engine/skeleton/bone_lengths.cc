@@ -136,4 +136,101 @@ BoneLengths EstimateBoneLengths(const std::vector<Pose3D>& frames,
   return out;
 }
 
+BoneLengths EstimateBoneLengthsDebiased(const std::vector<NaiveTriangulationResult>& frames,
+                                        const BoneLengthOptions& options) {
+  std::vector<Pose3D> poses;
+  poses.reserve(frames.size());
+  for (const auto& f : frames) poses.push_back(f.pose);
+  // The paper's estimate: spread statistics, counts and the trimmed mean.
+  BoneLengths out = EstimateBoneLengths(poses, options);
+  const int nf = static_cast<int>(frames.size());
+
+  // Per joint and frame: sigma^2 pooled over the window (robustly clipped).
+  std::vector<std::array<double, kNumJoints>> sigma2(frames.size());
+  for (int j = 0; j < kNumJoints; ++j) {
+    std::vector<double> s(frames.size(), -1.0);
+    for (int f = 0; f < nf; ++f)
+      if (frames[f].pose.valid[j] && frames[f].dof[j] > 0) s[f] = frames[f].rss[j] / frames[f].dof[j];
+    for (int f = 0; f < nf; ++f) {
+      sigma2[f][j] = -1;
+      if (!frames[f].pose.valid[j]) continue;
+      std::vector<double> win;
+      for (int g = std::max(0, f - options.noise_window); g <= std::min(nf - 1, f + options.noise_window); ++g)
+        if (s[g] >= 0) win.push_back(s[g]);
+      if (win.empty()) continue;
+      std::vector<double> sorted = win;
+      std::sort(sorted.begin(), sorted.end());
+      const double cap = 20.0 * std::max(sorted[sorted.size() / 2], 1e-12);
+      double sum = 0;
+      for (double v : win) sum += std::min(v, cap);
+      sigma2[f][j] = sum / win.size();
+    }
+  }
+
+  const auto generic = DefaultBoneLengths(options.default_height_m);
+  std::array<bool, kNumBones> have{};
+  for (int b = 0; b < kNumBones; ++b) {
+    BoneLengthStats& st = out.bones[b];
+    const int a = kBones[b].parent, c = kBones[b].child;
+    const double l0 = st.estimated ? st.trimmed_mean_m : generic[b];
+    struct Sample {
+      double c, w;
+    };
+    std::vector<Sample> samples;
+    for (int f = 0; f < nf; ++f) {
+      const Pose3D& p = frames[f].pose;
+      if (!p.valid[a] || !p.valid[c] || sigma2[f][a] < 0 || sigma2[f][c] < 0) continue;
+      const double l2 = (p.joints[a] - p.joints[c]).squaredNorm();
+      const double v = sigma2[f][a] * frames[f].noise_factor[a] + sigma2[f][c] * frames[f].noise_factor[c];
+      if (!std::isfinite(l2) || !std::isfinite(v)) continue;
+      const double var = 4 * l0 * l0 * v + 2 * v * v + 1e-12;
+      samples.push_back({l2 - v, 1.0 / var});
+    }
+    if (static_cast<int>(samples.size()) < options.min_samples) continue;
+    std::sort(samples.begin(), samples.end(), [](const Sample& x, const Sample& y) { return x.c < y.c; });
+    const size_t n = samples.size();
+    size_t cut = static_cast<size_t>(std::floor(n * options.trim_fraction));
+    if (2 * cut >= n) cut = (n - 1) / 2;
+    double sw = 0, swc = 0;
+    for (size_t i = cut; i < n - cut; ++i) sw += samples[i].w, swc += samples[i].w * samples[i].c;
+    const double mean_l2 = swc / sw;
+    // Standard error of the weighted mean of c (1 / sum w), and of L by the delta method.
+    const double se_l2 = std::sqrt(1.0 / sw);
+    const double floor_l = 0.25 * l0;
+    const double l = std::sqrt(std::max(mean_l2, floor_l * floor_l));
+    st.data_m = l;
+    st.data_se_m = mean_l2 > floor_l * floor_l ? se_l2 / (2 * l) : l;  // no usable signal: huge se
+    have[b] = true;
+  }
+
+  // Person scale from the reliable bones.
+  std::vector<double> ratios;
+  for (int b = 0; b < kNumBones; ++b)
+    if (have[b] && out.bones[b].data_se_m < options.reliable_relative_se * out.bones[b].data_m)
+      ratios.push_back(out.bones[b].data_m / generic[b]);
+  if (ratios.empty())
+    for (int b = 0; b < kNumBones; ++b)
+      if (have[b]) ratios.push_back(out.bones[b].data_m / generic[b]);
+  double scale = 1.0;
+  if (!ratios.empty()) {
+    std::sort(ratios.begin(), ratios.end());
+    scale = ratios[ratios.size() / 2];
+  }
+  for (int b = 0; b < kNumBones; ++b) {
+    BoneLengthStats& st = out.bones[b];
+    const double prior = generic[b] * scale;
+    const double prior_sd = options.prior_relative_sd * prior;
+    if (!have[b]) {
+      const int m = BoneOfJoint(kJointMirror[kBones[b].child]);
+      st.length_m = have[m] ? out.bones[m].data_m : prior;
+      st.prior_weight = have[m] ? 0.0 : 1.0;
+      continue;
+    }
+    const double wd = 1.0 / (st.data_se_m * st.data_se_m + 1e-12), wp = 1.0 / (prior_sd * prior_sd);
+    st.prior_weight = options.prior_relative_sd > 0 ? wp / (wd + wp) : 0.0;
+    st.length_m = options.prior_relative_sd > 0 ? (wd * st.data_m + wp * prior) / (wd + wp) : st.data_m;
+  }
+  return out;
+}
+
 }  // namespace panopose

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "engine/data/pose2d.h"
+#include "engine/skeleton/naive_triangulation.h"
 #include "engine/skeleton/skeleton_def.h"
 
 namespace panopose {
@@ -24,6 +25,9 @@ struct BoneLengthStats {
   bool estimated = false;  // false: no samples, `length_m` is a fallback
   double trimmed_mean_m = 0;  // the section 3.3 estimate (or the fallback)
   bool refined = false;       // `length_m` was refined by the fitter
+  // De-biased estimate only (EstimateBoneLengthsDebiased): the data estimate and its
+  // standard error before the prior is blended in, and the prior's weight (0..1).
+  double data_m = 0, data_se_m = 0, prior_weight = 0;
 };
 
 struct BoneLengths {
@@ -39,11 +43,31 @@ struct BoneLengthOptions {
   // ablation on synthetic data decides (docs/fitting.md).
   bool symmetric = false;
   double default_height_m = 1.75;  // scales the generic fallback lengths
+  // De-biased estimator only (EstimateBoneLengthsDebiased):
+  int noise_window = 10;           // frames each side pooled for the per-joint noise variance
+  double prior_relative_sd = 0.12; // anthropometric prior: generic length x person scale, this relative sd
+  double reliable_relative_se = 0.05;  // bones below this relative standard error set the person scale
 };
 
 // Bone lengths from per-frame 3D joints (only joints marked valid are used).
 BoneLengths EstimateBoneLengths(const std::vector<Pose3D>& frames,
                                 const BoneLengthOptions& options = {});
+
+// Ours (docs/fitting.md, "Bone lengths"): the trimmed mean of lengths between noisy
+// triangulated points is biased long, E|a - b|^2 = |Ea - Eb|^2 + tr(Cov a + Cov b).
+// Per bone and frame the squared length is corrected by that trace,
+// c_i = L_i^2 - sigma_a^2 k_a - sigma_b^2 k_b, with k the ray-geometry factor of
+// each joint's triangulation (NaiveTriangulationResult::noise_factor) and sigma^2
+// the joint's perpendicular ray noise pooled over +-noise_window frames from the
+// triangulation residuals (rss / dof, per-sample values clipped at 20x the window
+// median). The c_i are trimmed (trim_fraction at each end) and averaged with
+// weights 1 / Var(c_i) ~ 1 / (4 L^2 v_i + 2 v_i^2); L = sqrt(mean). The data
+// estimate is then blended (inverse variance) with an anthropometric prior: the
+// generic length scaled to the person by the median ratio over the reliable bones
+// (relative se < reliable_relative_se), relative sd prior_relative_sd. This matters
+// for the 4-8 cm face bones, whose triangulation noise exceeds their length.
+BoneLengths EstimateBoneLengthsDebiased(const std::vector<NaiveTriangulationResult>& frames,
+                                        const BoneLengthOptions& options = {});
 
 // Generic adult bone lengths (metres) for a person of `height_m`, indexed like kBones.
 std::array<double, kNumBones> DefaultBoneLengths(double height_m = 1.75);

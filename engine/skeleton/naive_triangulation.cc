@@ -1,5 +1,7 @@
 #include "engine/skeleton/naive_triangulation.h"
 
+#include <Eigen/Dense>
+
 namespace panopose {
 
 NaiveTriangulationResult TriangulatePose(const Rig& rig, const MultiViewPose2D& views,
@@ -22,6 +24,17 @@ NaiveTriangulationResult TriangulatePose(const Rig& rig, const MultiViewPose2D& 
     if (t.ok() && t.point.allFinite()) {
       out.pose.joints[j] = t.point;
       out.pose.valid[j] = true;
+      Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
+      for (const Ray& r : rays) {
+        const Eigen::Vector3d u = r.direction.normalized();
+        a += Eigen::Matrix3d::Identity() - u * u.transpose();
+      }
+      const Eigen::Matrix3d inv = a.inverse();
+      out.noise_factor[j] = inv.allFinite() ? inv.trace() : 1e6;
+      double rss = 0;
+      for (double d : t.residuals) rss += d * d;
+      out.rss[j] = rss;
+      out.dof[j] = 2 * static_cast<int>(rays.size()) - 3;
     }
   }
   return out;

@@ -26,6 +26,16 @@ struct NaiveTriangulationResult {
   Pose3D pose;  // valid[j]: triangulated with status kOk
   std::array<TriangulationStatus, kNumJoints> status{};
   std::array<int, kNumJoints> num_views{};  // cameras that saw the joint
+  // Uncertainty of each valid joint (for de-biasing bone lengths, bone_lengths.h).
+  // Model: every ray's error is isotropic perpendicular to it with the same
+  // variance sigma^2 (metres^2) for all cameras of this joint. Then the
+  // least-squares point has covariance sigma^2 A^-1, A = sum_c (I - u_c u_c^T), and
+  // `noise_factor` = tr(A^-1) (two rays at angle g: 1/2 + 2/sin^2 g); `rss` is the
+  // sum of squared perpendicular distances of the point to its rays (metres^2),
+  // whose expectation is sigma^2 * dof, dof = 2 * rays - 3.
+  std::array<double, kNumJoints> noise_factor{};
+  std::array<double, kNumJoints> rss{};
+  std::array<int, kNumJoints> dof{};
 };
 
 // Uses only the rig's input cameras.

@@ -102,6 +102,65 @@ TEST(SkeletonProjectionCost, GradientCauchy) {
   CheckGradient(SkeletonProjectionCost::Create(m, TestEntries(*m), shaping), 0.03, 1e-2);
 }
 
+// The closed-form Jacobian against the autodiff reference, at increments away from
+// zero, for every shaping (s = 2 / 0.5 / 3, with and without the Cauchy part).
+TEST(SkeletonProjectionAnalyticCost, MatchesAutodiff) {
+  auto m = TestModel();
+  const auto entries = TestEntries(*m);
+  for (double s : {2.0, 0.5, 3.0})
+    for (double robust : {0.0, 10.0}) {
+      ResidualShaping sh;
+      sh.s = s;
+      sh.robust_px = robust;
+      std::unique_ptr<ceres::CostFunction> ad(SkeletonProjectionCost::Create(m, entries, sh));
+      SkeletonProjectionAnalyticCost an(m, entries, sh);
+      ASSERT_EQ(an.num_residuals(), ad->num_residuals());
+      std::array<double, kNumPoseParams> x;
+      for (int i = 0; i < kNumPoseParams; ++i) x[i] = 0.08 * std::sin(1.3 * i + 0.7);
+      const double* params[] = {x.data()};
+      const int n = ad->num_residuals();
+      std::vector<double> ra(n), rb(n), ja(n * kNumPoseParams), jb(n * kNumPoseParams), rc(n);
+      double* jpa[] = {ja.data()};
+      double* jpb[] = {jb.data()};
+      ASSERT_TRUE(ad->Evaluate(params, ra.data(), jpa));
+      ASSERT_TRUE(an.Evaluate(params, rb.data(), jpb));
+      ASSERT_TRUE(an.Evaluate(params, rc.data(), nullptr));
+      double jmax = 0;
+      for (double v : ja) jmax = std::max(jmax, std::fabs(v));
+      for (int i = 0; i < n; ++i) {
+        EXPECT_NEAR(ra[i], rb[i], 1e-9 * (1 + std::fabs(ra[i])));
+        EXPECT_EQ(rb[i], rc[i]);
+      }
+      for (size_t i = 0; i < ja.size(); ++i)
+        ASSERT_NEAR(ja[i], jb[i], 1e-8 * jmax) << "s " << s << " robust " << robust << " row " << i / kNumPoseParams
+                                               << " col " << i % kNumPoseParams;
+    }
+}
+
+// The GradientChecker discrepancy with shaped residuals (docs/fitting.md) is the
+// numeric side: ceres' forward difference takes its step relative to |x_i|, and
+// some x_i of the probe point are ~1e-3, so the step is ~1e-10 and cancellation
+// dominates where the shaped residual is large. Ridders' extrapolation with the same
+// probe point agrees with the autodiff Jacobian for every shaping.
+TEST(SkeletonProjectionCost, GradientShapedWithRidders) {
+  auto m = TestModel();
+  for (double s : {2.0, 0.5, 3.0}) {
+    ResidualShaping sh;
+    sh.s = s;
+    sh.robust_px = 10;
+    std::unique_ptr<ceres::CostFunction> owned(SkeletonProjectionCost::Create(m, TestEntries(*m), sh));
+    std::array<double, kNumPoseParams> x;
+    for (int i = 0; i < kNumPoseParams; ++i) x[i] = 0.03 * std::sin(0.9 * i + 0.2);
+    const double* params[] = {x.data()};
+    ceres::NumericDiffOptions nd;
+    nd.ridders_relative_initial_step_size = 1e-2;
+    const std::vector<const ceres::Manifold*>* no_manifolds = nullptr;
+    ceres::GradientChecker checker(owned.get(), no_manifolds, nd);
+    ceres::GradientChecker::ProbeResults results;
+    EXPECT_TRUE(checker.Probe(params, 1e-6, &results)) << "s " << s << "\n" << results.error_log;
+  }
+}
+
 TEST(SkeletonProjectionCost, ZeroResidualAtBaseAndFiniteBehindPinhole) {
   auto m = TestModel();
   auto entries = TestEntries(*m);

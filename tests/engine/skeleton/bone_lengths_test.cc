@@ -1,5 +1,7 @@
 #include "engine/skeleton/bone_lengths.h"
 
+#include <random>
+
 #include <gtest/gtest.h>
 
 #include "engine/camera/rig.h"
@@ -92,6 +94,92 @@ TEST(TriangulatePose, NeedsTwoConfidentInputViews) {
   EXPECT_FALSE(r.pose.valid[kNose]);
   EXPECT_EQ(r.num_views[kNose], 1);
   EXPECT_FALSE(r.pose.valid[kRWrist]);
+}
+
+TEST(TriangulatePose, NoiseFactorAndResidualsFollowTheRayGeometry) {
+  // Two rays at angle g: tr(A^-1) = 1/2 + 2 / sin^2 g (A = sum (I - u u^T)); exact
+  // observations give rss 0 and dof 2 * 2 - 3 = 1.
+  Stereo360RigOptions ro;
+  ro.evaluation_position = Eigen::Vector3d(0, 6, 1.4);
+  const Rig rig = MakeStereo360Rig(ro);
+  const Eigen::Vector3d p(0.7, 2.5, 1.3);
+  MultiViewPose2D views(rig.cameras.size());
+  for (size_t c = 0; c < rig.cameras.size(); ++c) {
+    Pose2D pose;
+    pose.joints[kNeck] = {*rig.cameras[c].ProjectWorld(p), 1.0};
+    views[c] = pose;
+  }
+  const auto r = TriangulatePose(rig, views);
+  ASSERT_TRUE(r.pose.valid[kNeck]);
+  const Eigen::Vector3d u0 = (p - rig.cameras[0].position).normalized(), u1 = (p - rig.cameras[1].position).normalized();
+  const double sin2 = u0.cross(u1).squaredNorm();
+  EXPECT_NEAR(r.noise_factor[kNeck], 0.5 + 2.0 / sin2, 1e-6 * (0.5 + 2.0 / sin2));
+  EXPECT_NEAR(r.rss[kNeck], 0, 1e-12);
+  EXPECT_EQ(r.dof[kNeck], 1);
+}
+
+// Noisy two-camera observations of a standing skeleton moving about the scene:
+// the plain trimmed mean (section 3.3) is biased long, the de-biased estimate is not.
+std::vector<NaiveTriangulationResult> NoisyTriangulations(const Rig& rig, const std::array<double, kNumBones>& l,
+                                                          double sigma_px, int frames) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> n01(0, 1);
+  std::array<Eigen::Vector3d, kNumBones> dirs;
+  for (int b = 0; b < kNumBones; ++b) dirs[b] = NeutralDirection(b);
+  std::vector<NaiveTriangulationResult> out;
+  for (int f = 0; f < frames; ++f) {
+    const double a = 0.1 * f;
+    const Eigen::Vector3d root(1.5 * std::cos(a), 3.0 + 1.0 * std::sin(a), 1.45);
+    const Eigen::Matrix3d rot = Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    std::array<Eigen::Vector3d, kNumBones> d;
+    for (int b = 0; b < kNumBones; ++b) d[b] = rot * dirs[b];
+    const Pose3D pose = StatePose(StateFromDirections(root, rot, d), l);
+    MultiViewPose2D views(rig.cameras.size());
+    for (size_t c = 0; c < 2; ++c) {
+      Pose2D p2;
+      for (int j = 0; j < kNumJoints; ++j) {
+        auto px = rig.cameras[c].ProjectWorld(pose.joints[j]);
+        if (!px) continue;
+        p2.joints[j] = {*px + sigma_px * Eigen::Vector2d(n01(rng), n01(rng)), 0.9};
+      }
+      views[c] = p2;
+    }
+    out.push_back(TriangulatePose(rig, views));
+  }
+  return out;
+}
+
+TEST(EstimateBoneLengthsDebiased, RemovesTheTriangulationNoiseBias) {
+  Stereo360RigOptions ro;
+  ro.evaluation_position = Eigen::Vector3d(0, 6, 1.4);
+  const Rig rig = MakeStereo360Rig(ro);
+  const auto truth = DefaultBoneLengths(1.7);
+  const auto tri = NoisyTriangulations(rig, truth, 3.0, 300);
+  std::vector<Pose3D> poses;
+  for (const auto& t : tri) poses.push_back(t.pose);
+  BoneLengthOptions no_prior;
+  no_prior.prior_relative_sd = 0;
+  const BoneLengths plain = EstimateBoneLengths(poses);
+  const BoneLengths debiased = EstimateBoneLengthsDebiased(tri, no_prior);
+  double plain_mean = 0, debiased_mean = 0;
+  const std::vector<int> limbs = {BoneOfJoint(kRElbow), BoneOfJoint(kLElbow), BoneOfJoint(kRKnee),
+                                  BoneOfJoint(kLKnee),  BoneOfJoint(kRAnkle), BoneOfJoint(kLAnkle),
+                                  BoneOfJoint(kRHip),   BoneOfJoint(kLHip)};
+  for (int b : limbs) {
+    const double ep = plain.Length(b) / truth[b] - 1, ed = debiased.Length(b) / truth[b] - 1;
+    plain_mean += ep / limbs.size();
+    debiased_mean += ed / limbs.size();
+    EXPECT_LT(std::fabs(ed), 0.04) << "bone " << b;
+  }
+  EXPECT_GT(plain_mean, 0.015);  // the bias this estimator exists to remove
+  EXPECT_LT(std::fabs(debiased_mean), 0.4 * plain_mean);
+  // The face bones: noise far above their length; the prior keeps them sane.
+  const BoneLengths with_prior = EstimateBoneLengthsDebiased(tri);
+  for (int j : {kREye, kLEye, kREar, kLEar}) {
+    const int b = BoneOfJoint(j);
+    EXPECT_LT(std::fabs(with_prior.Length(b) / truth[b] - 1), std::fabs(plain.Length(b) / truth[b] - 1) + 1e-9);
+    EXPECT_GT(with_prior.bones[b].prior_weight, 0.0);
+  }
 }
 
 TEST(Kinematics, TemplatedForwardKinematicsMatchesApplyIncrement) {

@@ -1,0 +1,77 @@
+// `panopose run` end to end on a small `panopose synth` project: detection is
+// skipped (the project has detections), tracking and fitting run, every result file
+// is written, and the fit uses the tracker's association (person ids are track ids,
+// each of which must follow one ground-truth person closely).
+#include <cstdlib>
+
+#include <gtest/gtest.h>
+
+#include "engine/eval/pose_metrics.h"
+#include "engine/fit/fit_inputs.h"
+#include "engine/fit/fit_results_io.h"
+#include "engine/session/project.h"
+#include "tests/test_util.h"
+
+namespace panopose {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(RunCli, TracksAndFitsASynthProject) {
+  test::TempDir dir;
+  std::string out;
+  ASSERT_EQ(test::RunPanopose("synth --preset random-walk --frames 30 --no-videos --out " + (dir / "rw").string(), &out),
+            0)
+      << out;
+  fs::path project;
+  for (const auto& e : fs::directory_iterator(dir / "rw"))
+    if (e.path().string().find(".panopose.json") != std::string::npos) project = e.path();
+  ASSERT_FALSE(project.empty());
+
+  ASSERT_EQ(test::RunPanopose("run " + project.string() + " --export export", &out), 0) << out;
+  EXPECT_NE(out.find("run [1/3] detect: skipped"), std::string::npos) << out;
+  EXPECT_NE(out.find("run [2/3] track"), std::string::npos) << out;
+  EXPECT_NE(out.find("run [3/3] fit"), std::string::npos) << out;
+
+  const Project p = LoadProject(project);
+  const fs::path tracks = p.Resolve(p.results.tracks.empty() ? fs::path("results/tracks.json") : p.results.tracks);
+  const fs::path skel =
+      p.Resolve(p.results.skeletons.empty() ? fs::path("results/skeletons.json") : p.results.skeletons);
+  EXPECT_TRUE(fs::exists(tracks));
+  ASSERT_TRUE(fs::exists(skel));
+  const FitResults res = LoadFitResults(skel);
+  ASSERT_GE(res.people.size(), 4u);  // four people walk in random-walk (false positives may add tracks)
+
+  // Every ground-truth person is followed by some track whose fit is close to it.
+  const GroundTruth gt = LoadGroundTruth(p);
+  ASSERT_EQ(gt.joints3d.size(), 4u);
+  for (size_t g = 0; g < gt.joints3d.size(); ++g) {
+    double best = 1e9;
+    int best_id = -1;
+    for (const PersonFit& f : res.people) {
+      EXPECT_EQ(f.frames.size(), 30u);
+      const PoseErrors e = ComputePoseErrors(FittedPoses(f), gt.joints3d[g]);
+      if (e.joints >= 18 * 10 && e.mpjpe_mm < best) best = e.mpjpe_mm, best_id = f.person_id;
+    }
+    EXPECT_LT(best, 250.0) << "ground-truth person " << g << " best track " << best_id;
+  }
+  EXPECT_TRUE(fs::exists(dir / "rw" / "export" / ("person_" + std::to_string(res.people[0].person_id) + ".bvh")));
+}
+
+TEST(RunCli, ProjectWithoutDetectionsOrDetectorIsAClearError) {
+  test::TempDir dir;
+  Project p;
+  p.name = "empty";
+  Stereo360RigOptions ro;
+  p.rig = MakeStereo360Rig(ro);
+  const fs::path file = dir / "e.panopose.json";
+  SaveProject(&p, file);
+  std::string out;
+  ::setenv("PANOPOSE_CACHE_DIR", (dir / "cache").string().c_str(), 1);  // no models there
+  EXPECT_NE(test::RunPanopose("run " + file.string(), &out), 0);
+  ::unsetenv("PANOPOSE_CACHE_DIR");
+  EXPECT_NE(out.find("no detections"), std::string::npos) << out;
+}
+
+}  // namespace
+}  // namespace panopose
