@@ -26,7 +26,48 @@ fs::path SkeletonsPath(const Project& p) {
   return p.Resolve(p.results.skeletons.empty() ? fs::path("results/skeletons.json") : p.results.skeletons);
 }
 
+// `fit --set key=value`: FitOptions overrides on top of the project's settings (for
+// ablations on real projects; the documented settings stay the interface).
+void ApplyOverride(const std::string& kv, FitOptions* o) {
+  const auto eq = kv.find('=');
+  if (eq == std::string::npos) throw Error("--set expects key=value, got '" + kv + "'");
+  const std::string k = kv.substr(0, eq), v = kv.substr(eq + 1);
+  auto num = [&]() {
+    try {
+      return std::stod(v);
+    } catch (...) {
+      throw Error("--set " + k + ": '" + v + "' is not a number");
+    }
+  };
+  if (k == "s") o->s = num();
+  else if (k == "weight_cv") o->weight_cv = num();
+  else if (k == "weight_mv") o->weight_mv = num();
+  else if (k == "weight_ac") o->weight_ac = num();
+  else if (k == "robust_loss_px") o->robust_loss_px = num();
+  else if (k == "unobserved_temporal") {
+    if (v == "both") o->unobserved_temporal = UnobservedTemporal::kBoth;
+    else if (v == "ac_only") o->unobserved_temporal = UnobservedTemporal::kAccelerationOnly;
+    else if (v == "none") o->unobserved_temporal = UnobservedTemporal::kNone;
+    else throw Error("--set unobserved_temporal: both, ac_only or none");
+  } else if (k == "debias_bone_lengths") o->debias_bone_lengths = num() != 0;
+  else if (k == "bone_prior_relative_sd") o->bone_prior_relative_sd = num();
+  else if (k == "restart_residual_px") o->restart_residual_px = num();
+  else if (k == "restart_distance_m") o->restart_distance_m = num();
+  else if (k == "single_view_root_weight") o->single_view_root_weight = num();
+  else if (k == "single_view_velocity_decay") o->single_view_velocity_decay = num();
+  else if (k == "analytic_jacobian") o->analytic_jacobian = num() != 0;
+  else if (k == "merge_temporal") o->merge_temporal = num() != 0;
+  else if (k == "normal_cholesky") o->normal_cholesky = num() != 0;
+  else if (k == "refine_bone_lengths") o->refine_bone_lengths = num() != 0;
+  else if (k == "damping_translation") o->damping_translation = num();
+  else if (k == "damping_rotation") o->damping_rotation = num();
+  else if (k == "swap_check") o->swap_check = num() != 0;
+  else if (k == "constant_velocity_init") o->constant_velocity_init = num() != 0;
+  else throw Error("--set: unknown fit option '" + k + "'");
+}
+
 struct FitArgs {
+  std::vector<std::string> overrides;
   std::string project;
   int threads = 0;
   std::string export_dir;
@@ -36,7 +77,8 @@ struct FitArgs {
 
 int RunFit(const FitArgs& a) {
   const Project project = LoadProject(a.project);
-  const FitOptions options = FitOptions::FromSettings(project.settings);
+  FitOptions options = FitOptions::FromSettings(project.settings);
+  for (const std::string& kv : a.overrides) ApplyOverride(kv, &options);
   GroundTruth gt;
   if (!a.no_gt) gt = LoadGroundTruth(project);
   const LoadedObservations obs = LoadProjectObservations(project, a.no_gt ? nullptr : &gt);
@@ -327,6 +369,7 @@ void RegisterFit(CLI::App& app, Registry& reg) {
   sub->add_option("--export", a->export_dir, "Also write BVH, CSV, JSON and TRC per person into this directory");
   sub->add_flag("--no-gt-association", a->no_gt, "Associate detections by OpenPose person_id / order, not ground truth");
   sub->add_flag("--quiet", a->quiet, "No progress output");
+  sub->add_option("--set", a->overrides, "Override a fit option, key=value (repeatable; docs/fitting.md)");
   reg.Add(sub, [a]() { return RunFit(*a); });
 
   auto e = std::make_shared<EvalArgs>();

@@ -114,6 +114,28 @@ class SkeletonProjectionAnalyticCost : public ceres::CostFunction {
   ResidualShaping shaping_, shaping_plain_;
 };
 
+// A prior on the root translation increment of a single-view frame (ours): the
+// root should be at `target` (world metres, as an increment on the base root),
+// the constant-velocity extrapolation from the last two-view frames. Residuals:
+// sqrt(weight) * (x[0..2] - target); exact Jacobian.
+class RootPriorCost : public ceres::SizedCostFunction<3, kNumPoseParams> {
+ public:
+  RootPriorCost(const Eigen::Vector3d& target_increment, double weight)
+      : target_(target_increment), sqrt_w_(std::sqrt(weight)) {}
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    for (int i = 0; i < 3; ++i) residuals[i] = sqrt_w_ * (parameters[0][i] - target_[i]);
+    if (jacobians && jacobians[0]) {
+      std::fill(jacobians[0], jacobians[0] + 3 * kNumPoseParams, 0.0);
+      for (int i = 0; i < 3; ++i) jacobians[0][i * kNumPoseParams + i] = sqrt_w_;
+    }
+    return true;
+  }
+
+ private:
+  Eigen::Vector3d target_;
+  double sqrt_w_;
+};
+
 // The right Jacobian of SO(3) at axis-angle w (row-major 3x3 into `out`).
 Eigen::Matrix3d RightJacobianSO3(const Eigen::Vector3d& w);
 

@@ -100,6 +100,7 @@ class PersonFitter {
       tri[f] = TriangulatePose(rig_, person_.frames[f], tri_opt);
       out.naive[f] = tri[f].pose;
     }
+    tri_ = tri;
 
     BoneLengthOptions bl;
     bl.trim_fraction = opt_.trim_fraction;
@@ -146,6 +147,7 @@ class PersonFitter {
     frames_unseen_ = 0;
     velocity_.setZero();
     prev_ = prev2_ = FrameHistory{};
+    two_view_roots_.clear();
     const size_t nf = person_.frames.size();
     frames->assign(nf, FitFrame{});
     solved_states_.assign(nf, std::nullopt);
@@ -249,7 +251,8 @@ class PersonFitter {
   }
 
   // One LM solve of the increments from `start`; never returns a non-finite state.
-  SkeletonState Solve(const SkeletonState& start, const std::vector<ProjectionEntry>& entries, int* iterations) const {
+  SkeletonState Solve(const SkeletonState& start, const std::vector<ProjectionEntry>& entries, int* iterations,
+                      const std::optional<Eigen::Vector3d>& root_target = std::nullopt) const {
     auto model = std::make_shared<PoseFitModel>();
     model->SetBase(start);
     model->lengths = lengths_;
@@ -264,6 +267,9 @@ class PersonFitter {
                                nullptr, x.data());
     problem.AddResidualBlock(IncrementDampingCost::Create(opt_.damping_translation, opt_.damping_rotation), nullptr,
                              x.data());
+    if (root_target)
+      problem.AddResidualBlock(new RootPriorCost(*root_target - start.root, opt_.single_view_root_weight), nullptr,
+                               x.data());
     ceres::Solver::Options so;
     so.linear_solver_type = opt_.normal_cholesky ? ceres::DENSE_NORMAL_CHOLESKY : ceres::DENSE_QR;
     so.max_num_iterations = opt_.max_iterations;
@@ -279,6 +285,41 @@ class PersonFitter {
     for (const auto& j : pose.joints)
       if (!j.allFinite()) return start;  // never NaN: keep the start skeleton
     return solved;
+  }
+
+  // Median distance (metres) of `pose` to the naive triangulation of frame f over its
+  // triangulated joints, and the median expected error of those joints
+  // (sqrt(rss / dof * noise_factor)); -1 when fewer than min_init_joints.
+  double MedianNaiveDistance(int f, const Pose3D& pose, double* expected) const {
+    std::vector<double> d, e;
+    const NaiveTriangulationResult& t = tri_[f];
+    for (int j = 0; j < kNumJoints; ++j) {
+      if (!t.pose.valid[j]) continue;
+      d.push_back((pose.joints[j] - t.pose.joints[j]).norm());
+      e.push_back(t.dof[j] > 0 ? std::sqrt(t.rss[j] / t.dof[j] * t.noise_factor[j]) : 0.0);
+    }
+    if (static_cast<int>(d.size()) < opt_.min_init_joints) return -1;
+    std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+    std::nth_element(e.begin(), e.begin() + e.size() / 2, e.end());
+    *expected = e[e.size() / 2];
+    return d[d.size() / 2];
+  }
+
+  // Root target of a single-view frame: the last two-view root moved on by the
+  // velocity over the last `anchor_window` two-view frames.
+  std::optional<Eigen::Vector3d> AnchorTarget(int f) const {
+    if (two_view_roots_.empty() || opt_.single_view_root_weight <= 0) return std::nullopt;
+    const auto& [fa, ra] = two_view_roots_.back();
+    Eigen::Vector3d v = Eigen::Vector3d::Zero();
+    for (const auto& [fb, rb] : two_view_roots_)
+      if (fa - fb <= opt_.anchor_window && fa - fb >= 3) {
+        v = (ra - rb) / (fa - fb);
+        break;
+      }
+    Eigen::Vector3d target = ra;
+    double k = 1;
+    for (int i = fa; i < f; ++i) k *= opt_.single_view_velocity_decay, target += k * v;
+    return target;
   }
 
   // Median pixel distance of the lambda_cv entries at `pose` (0 when none).
@@ -395,7 +436,9 @@ class PersonFitter {
     }
 
     int iterations = 0;
-    SkeletonState solved = Solve(start, solve_entries, &iterations);
+    const std::optional<Eigen::Vector3d> root_target =
+        num_views == 1 && !fresh ? AnchorTarget(frame_index) : std::nullopt;
+    SkeletonState solved = Solve(start, solve_entries, &iterations, root_target);
     ff->iterations = iterations;
     Pose3D pose = StatePose(solved, lengths_);
 
@@ -403,24 +446,43 @@ class PersonFitter {
     // above `restart_residual_px` is solved again from the naive triangulation, with
     // lambda_cv only; the restart is kept when its median residual is lower, and the
     // temporal history restarts from it.
-    if (!fresh && num_views >= 2 && opt_.restart_residual_px > 0 &&
-        MedianCvResidual(entries, kind, pose) > opt_.restart_residual_px) {
+    double expected = 0;
+    const double naive_dist = num_views >= 2 ? MedianNaiveDistance(frame_index, pose, &expected) : -1;
+    const bool off_residual = opt_.restart_residual_px > 0 && MedianCvResidual(entries, kind, pose) > opt_.restart_residual_px;
+    const bool off_naive = opt_.restart_distance_m > 0 && naive_dist > std::max(opt_.restart_distance_m, 3 * expected);
+    if (!fresh && num_views >= 2 && (off_residual || off_naive)) {
       SkeletonState init;
       if (InitialState(tri, opt_.min_init_joints, &init)) {
         std::vector<ProjectionEntry> cv_only;
-        for (size_t i = 0; i < entries.size(); ++i)
-          if (kind[i] == 0) cv_only.push_back(entries[i]);
+        for (int c : inputs_) {
+          if (!views[c]) continue;
+          for (int j = 0; j < kNumJoints; ++j) {  // the raw detections, no swap fix
+            const Keypoint2D& k = views[c]->joints[j];
+            if (Usable(k, opt_.min_confidence)) cv_only.push_back({c, j, k.px, opt_.weight_cv * k.confidence, true});
+          }
+        }
         int it2 = 0;
         const SkeletonState again = Solve(init, cv_only, &it2);
         const Pose3D pose2 = StatePose(again, lengths_);
         ff->iterations += it2;
-        if (MedianCvResidual(entries, kind, pose2) < MedianCvResidual(entries, kind, pose)) {
+        double e2 = 0;
+        const double d2 = MedianNaiveDistance(frame_index, pose2, &e2);
+        const bool better = naive_dist >= 0 && d2 >= 0
+                                ? d2 < naive_dist
+                                : MedianCvResidual(entries, kind, pose2) < MedianCvResidual(entries, kind, pose);
+        if (better) {
           solved = again;
           pose = pose2;
           ff->restarted = true;
           prev_ = prev2_ = FrameHistory{};
+          two_view_roots_.clear();
         }
       }
+    }
+    if (fresh) two_view_roots_.clear();
+    if (num_views >= 2) {
+      two_view_roots_.push_back({frame_index, solved.root});
+      if (two_view_roots_.size() > 64) two_view_roots_.erase(two_view_roots_.begin());
     }
     state_ = solved;
     ff->pose = pose;
@@ -485,6 +547,8 @@ class PersonFitter {
   SkeletonState state_;
   Eigen::Vector3d velocity_ = Eigen::Vector3d::Zero();
   FrameHistory prev_, prev2_;
+  std::vector<NaiveTriangulationResult> tri_;
+  std::vector<std::pair<int, Eigen::Vector3d>> two_view_roots_;  // since the last (re)start
   std::vector<std::optional<SkeletonState>> solved_states_;  // two-view frames of this pass
   std::vector<std::vector<ProjectionEntry>> solved_cv_;       // their lambda_cv entries
 };

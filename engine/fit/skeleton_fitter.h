@@ -60,8 +60,11 @@ const char* ToString(UnobservedTemporal u);
 struct FitOptions {
   // eq. 7
   double s = 2.0;
-  double weight_cv = 1.0, weight_mv = 0.3, weight_ac = 1.0;
-  UnobservedTemporal unobserved_temporal = UnobservedTemporal::kBoth;
+  // Defaults from the ablations in docs/fitting.md (the paper gives no weights).
+  // NB FromSettings copies the project's weights; engine/session/settings.h still
+  // defaults to 1, 1, 1 (see docs/fitting.md, "Defaults").
+  double weight_cv = 1.0, weight_mv = 0.3, weight_ac = 0.1;
+  UnobservedTemporal unobserved_temporal = UnobservedTemporal::kNone;
   double robust_loss_px = 20.0;  // Cauchy knee for lambda_cv (<= 0: none)
   double min_confidence = 0.1;
   int max_iterations = 50;
@@ -98,7 +101,18 @@ struct FitOptions {
   bool swap_check = true;
   // Divergence guard: re-solve a two-view frame from the naive triangulation when
   // its median lambda_cv residual exceeds this (pixels; <= 0: off).
-  double restart_residual_px = 10.0;
+  // Off by default: on the presets it never triggered (residual) or made the fit
+  // worse (distance; docs/fitting.md, ablation).
+  double restart_residual_px = 0.0;
+  // ... or when the median distance of the fitted joints to the naive triangulation
+  // exceeds max(restart_distance_m, 3 x the triangulation's expected error).
+  double restart_distance_m = 0.0;
+  // Single-view frames: pull the root towards the constant-velocity extrapolation
+  // from the last two-view frames (velocity over up to `anchor_window` frames,
+  // multiplied by `single_view_velocity_decay` per frame); weight per m^2 (<= 0: off).
+  double single_view_root_weight = 1e4;
+  double single_view_velocity_decay = 1.0;
+  int anchor_window = 10;
   double swap_ratio = 0.5;
 
   static FitOptions FromSettings(const Settings& settings);
