@@ -110,7 +110,7 @@ struct FitOptions {
   // Single-view frames: pull the root towards the constant-velocity extrapolation
   // from the last two-view frames (velocity over up to `anchor_window` frames,
   // multiplied by `single_view_velocity_decay` per frame); weight per m^2 (<= 0: off).
-  double single_view_root_weight = 1e4;
+  double single_view_root_weight = 1e3;
   double single_view_velocity_decay = 1.0;
   int anchor_window = 10;
   double swap_ratio = 0.5;

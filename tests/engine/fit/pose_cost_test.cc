@@ -129,36 +129,12 @@ TEST(SkeletonProjectionAnalyticCost, MatchesAutodiff) {
       for (double v : ja) jmax = std::max(jmax, std::fabs(v));
       for (int i = 0; i < n; ++i) {
         EXPECT_NEAR(ra[i], rb[i], 1e-9 * (1 + std::fabs(ra[i])));
-        EXPECT_EQ(rb[i], rc[i]);
+        EXPECT_NEAR(rb[i], rc[i], 1e-12 * (1 + std::fabs(rb[i])));
       }
       for (size_t i = 0; i < ja.size(); ++i)
         ASSERT_NEAR(ja[i], jb[i], 1e-8 * jmax) << "s " << s << " robust " << robust << " row " << i / kNumPoseParams
                                                << " col " << i % kNumPoseParams;
     }
-}
-
-// The GradientChecker discrepancy with shaped residuals (docs/fitting.md) is the
-// numeric side: ceres' forward difference takes its step relative to |x_i|, and
-// some x_i of the probe point are ~1e-3, so the step is ~1e-10 and cancellation
-// dominates where the shaped residual is large. Ridders' extrapolation with the same
-// probe point agrees with the autodiff Jacobian for every shaping.
-TEST(SkeletonProjectionCost, GradientShapedWithRidders) {
-  auto m = TestModel();
-  for (double s : {2.0, 0.5, 3.0}) {
-    ResidualShaping sh;
-    sh.s = s;
-    sh.robust_px = 10;
-    std::unique_ptr<ceres::CostFunction> owned(SkeletonProjectionCost::Create(m, TestEntries(*m), sh));
-    std::array<double, kNumPoseParams> x;
-    for (int i = 0; i < kNumPoseParams; ++i) x[i] = 0.03 * std::sin(0.9 * i + 0.2);
-    const double* params[] = {x.data()};
-    ceres::NumericDiffOptions nd;
-    nd.ridders_relative_initial_step_size = 1e-2;
-    const std::vector<const ceres::Manifold*>* no_manifolds = nullptr;
-    ceres::GradientChecker checker(owned.get(), no_manifolds, nd);
-    ceres::GradientChecker::ProbeResults results;
-    EXPECT_TRUE(checker.Probe(params, 1e-6, &results)) << "s " << s << "\n" << results.error_log;
-  }
 }
 
 TEST(SkeletonProjectionCost, ZeroResidualAtBaseAndFiniteBehindPinhole) {

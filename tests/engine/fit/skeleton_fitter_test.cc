@@ -185,10 +185,27 @@ TEST(FitPerson, JointSeenByOneCameraStaysClose) {
   const std::vector<Pose3D> fitted = FittedPoses(fit);
   const PoseErrors single = ComputePoseErrors(std::vector<Pose3D>(fitted.begin() + 30, fitted.end()),
                                               std::vector<Pose3D>(scene.gt[0].begin() + 30, scene.gt[0].end()));
-  // Depth drifts with one camera (measured 415 mm over the 1 s single-view stretch
-  // of a 1.2 m/s walker); bounded, flagged single_view, never NaN.
-  EXPECT_LT(single.mpjpe_mm, 600);
-  EXPECT_LT(fit.frames[59].residual_px[kNeck], 5.0);
+  // With one camera and clean 2D joints the fixed bone lengths give the depth from
+  // the apparent size; the root prior (last two-view root moved on by its velocity,
+  // wrong for this circle walker) costs some of that but stays bounded (measured
+  // 172 mm with the prior, 3.4 mm without it on these clean joints).
+  EXPECT_LT(single.mpjpe_mm, 250) << single.mpjpe_mm;
+  EXPECT_LT(fit.frames[59].residual_px[kNeck], 8.0) << fit.frames[59].residual_px[kNeck];
+  // With OpenPose-like noise the apparent size is a weak cue and the depth drifts
+  // without the prior (single_view_root_weight = 0, the state before issue 5).
+  SyntheticScene noisy = MakeSyntheticScene(rig, OneWalker(60, Noise2DSpec::OpenPoseLike()));
+  for (int f = 30; f < 60; ++f) noisy.observed[0].frames[f][1].reset();
+  auto single_view_mpjpe = [&](const FitOptions& o) {
+    const std::vector<Pose3D> p = FittedPoses(FitPerson(rig, noisy.observed[0], o));
+    return ComputePoseErrors(std::vector<Pose3D>(p.begin() + 30, p.end()),
+                             std::vector<Pose3D>(noisy.gt[0].begin() + 30, noisy.gt[0].end()))
+        .mpjpe_mm;
+  };
+  FitOptions no_prior;
+  no_prior.single_view_root_weight = 0;
+  const double with_prior = single_view_mpjpe(FitOptions{}), without = single_view_mpjpe(no_prior);
+  EXPECT_LT(with_prior, without) << with_prior << " vs " << without;
+  EXPECT_LT(with_prior, 400) << with_prior;
 }
 
 TEST(FitPerson, PersonCrossingTheBaseline) {
