@@ -90,11 +90,11 @@ TEST(ResidualShaping, JetDerivativeMatchesCentralDifference) {
   }
 }
 
-// Known issue (docs/fitting.md, "left to do"): with shaped residuals the checker
-// reports discrepancies on a few parameter columns (0.5 % for s = 2 + Cauchy, up to
-// 69 % for s = 0.5) although the kinematics (GradientLeastSquares) and the shaping
-// (JetDerivativeMatchesCentralDifference) each check exactly. s = 2 + Cauchy, the
-// default, is checked at 1 %; s = 0.5 is not checked until this is understood.
+// With shaped residuals ceres' checker reports discrepancies on a few (row, column)
+// pairs (0.5 % for s = 2 + Cauchy, up to 69 % for s = 0.5) although our own central
+// differences at the same probe point agree with the Jacobian everywhere
+// (ShapedJacobianMatchesCentralDifferences; docs/fitting.md). The default shaping is
+// kept under the checker at 1 %.
 TEST(SkeletonProjectionCost, GradientCauchy) {
   auto m = TestModel();
   ResidualShaping shaping;
@@ -135,6 +135,41 @@ TEST(SkeletonProjectionAnalyticCost, MatchesAutodiff) {
         ASSERT_NEAR(ja[i], jb[i], 1e-8 * jmax) << "s " << s << " robust " << robust << " row " << i / kNumPoseParams
                                                << " col " << i % kNumPoseParams;
     }
+}
+
+// Shaped residuals against our own central differences at GradientChecker's probe
+// point: they agree for every shaping, including the (row, column) pairs the checker
+// flags (docs/fitting.md: its numeric side is what disagrees).
+TEST(SkeletonProjectionCost, ShapedJacobianMatchesCentralDifferences) {
+  auto m = TestModel();
+  const auto entries = TestEntries(*m);
+  for (double s : {2.0, 0.5, 3.0}) {
+    ResidualShaping sh;
+    sh.s = s;
+    sh.robust_px = 10;
+    std::unique_ptr<ceres::CostFunction> cost(SkeletonProjectionCost::Create(m, entries, sh));
+    std::array<double, kNumPoseParams> x;
+    for (int i = 0; i < kNumPoseParams; ++i) x[i] = 0.03 * std::sin(0.9 * i + 0.2);
+    const int n = cost->num_residuals();
+    std::vector<double> r(n), jac(n * kNumPoseParams), rp(n), rm(n);
+    const double* params[] = {x.data()};
+    double* jacs[] = {jac.data()};
+    ASSERT_TRUE(cost->Evaluate(params, r.data(), jacs));
+    const double h = 1e-6;
+    for (int col = 0; col < kNumPoseParams; ++col) {
+      auto xp = x, xm = x;
+      xp[col] += h;
+      xm[col] -= h;
+      const double* pp[] = {xp.data()};
+      const double* pm[] = {xm.data()};
+      ASSERT_TRUE(cost->Evaluate(pp, rp.data(), nullptr));
+      ASSERT_TRUE(cost->Evaluate(pm, rm.data(), nullptr));
+      for (int row = 0; row < n; ++row) {
+        const double a = jac[row * kNumPoseParams + col], num = (rp[row] - rm[row]) / (2 * h);
+        ASSERT_NEAR(a, num, 1e-5 * (1 + std::fabs(a))) << "s " << s << " row " << row << " col " << col;
+      }
+    }
+  }
 }
 
 TEST(SkeletonProjectionCost, ZeroResidualAtBaseAndFiniteBehindPinhole) {
