@@ -93,6 +93,52 @@ class SkeletonProjectionCost {
   ResidualShaping shaping_, shaping_plain_;
 };
 
+// The same residuals as SkeletonProjectionCost with a closed-form Jacobian (ours, for
+// speed; SkeletonProjectionCost stays the autodiff reference it is tested against).
+// With G_b the global rotation of bone b at the current increments and J_r the
+// right Jacobian of SO(3) (d/dw Exp(w) v = -Exp(w) [v]x J_r(w)):
+//   d p_d / d t       = I                                 (root translation)
+//   d p_d / d w_root  = -[p_d - p_neck]x G_root J_r(w_root)
+//   d p_d / d w_b     = -[p_d - p_parent(b)]x G_b J_r(w_b)  for d below bone b
+// The 2x3 projection Jacobian and the 2x2 Jacobian of the residual shaping come
+// from small Jets (3 and 2 dimensions) of the same templated code.
+class SkeletonProjectionAnalyticCost : public ceres::CostFunction {
+ public:
+  SkeletonProjectionAnalyticCost(std::shared_ptr<const PoseFitModel> model, std::vector<ProjectionEntry> entries,
+                                 ResidualShaping shaping);
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+
+ private:
+  std::shared_ptr<const PoseFitModel> model_;
+  std::vector<ProjectionEntry> entries_;
+  ResidualShaping shaping_, shaping_plain_;
+};
+
+// A prior on the root translation increment of a single-view frame (ours): the
+// root should be at `target` (world metres, as an increment on the base root),
+// the constant-velocity extrapolation from the last two-view frames. Residuals:
+// sqrt(weight) * (x[0..2] - target); exact Jacobian.
+class RootPriorCost : public ceres::SizedCostFunction<3, kNumPoseParams> {
+ public:
+  RootPriorCost(const Eigen::Vector3d& target_increment, double weight)
+      : target_(target_increment), sqrt_w_(std::sqrt(weight)) {}
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    for (int i = 0; i < 3; ++i) residuals[i] = sqrt_w_ * (parameters[0][i] - target_[i]);
+    if (jacobians && jacobians[0]) {
+      std::fill(jacobians[0], jacobians[0] + 3 * kNumPoseParams, 0.0);
+      for (int i = 0; i < 3; ++i) jacobians[0][i * kNumPoseParams + i] = sqrt_w_;
+    }
+    return true;
+  }
+
+ private:
+  Eigen::Vector3d target_;
+  double sqrt_w_;
+};
+
+// The right Jacobian of SO(3) at axis-angle w (row-major 3x3 into `out`).
+Eigen::Matrix3d RightJacobianSO3(const Eigen::Vector3d& w);
+
 // The same residuals with the bone lengths as a second parameter block (17
 // values): used to refine the lengths jointly over many frames.
 class SkeletonLengthsProjectionCost {

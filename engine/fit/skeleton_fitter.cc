@@ -95,12 +95,18 @@ class PersonFitter {
     NaiveTriangulationOptions tri_opt;
     tri_opt.min_confidence = opt_.min_confidence;
     out.naive.resize(nf);
-    for (size_t f = 0; f < nf; ++f) out.naive[f] = TriangulatePose(rig_, person_.frames[f], tri_opt).pose;
+    std::vector<NaiveTriangulationResult> tri(nf);
+    for (size_t f = 0; f < nf; ++f) {
+      tri[f] = TriangulatePose(rig_, person_.frames[f], tri_opt);
+      out.naive[f] = tri[f].pose;
+    }
+    tri_ = tri;
 
     BoneLengthOptions bl;
     bl.trim_fraction = opt_.trim_fraction;
     bl.symmetric = opt_.symmetric_bones;
-    out.bones = EstimateBoneLengths(out.naive, bl);
+    bl.prior_relative_sd = opt_.bone_prior_relative_sd;
+    out.bones = opt_.debias_bone_lengths ? EstimateBoneLengthsDebiased(tri, bl) : EstimateBoneLengths(out.naive, bl);
     lengths_ = out.bones.Lengths();
 
     psi_.assign(cams_.size(), {});
@@ -141,6 +147,7 @@ class PersonFitter {
     frames_unseen_ = 0;
     velocity_.setZero();
     prev_ = prev2_ = FrameHistory{};
+    two_view_roots_.clear();
     const size_t nf = person_.frames.size();
     frames->assign(nf, FitFrame{});
     solved_states_.assign(nf, std::nullopt);
@@ -243,6 +250,93 @@ class PersonFitter {
     return out;
   }
 
+  // One LM solve of the increments from `start`; never returns a non-finite state.
+  SkeletonState Solve(const SkeletonState& start, const std::vector<ProjectionEntry>& entries, int* iterations,
+                      const std::optional<Eigen::Vector3d>& root_target = std::nullopt) const {
+    auto model = std::make_shared<PoseFitModel>();
+    model->SetBase(start);
+    model->lengths = lengths_;
+    model->cameras = cams_;
+    std::array<double, kNumPoseParams> x{};
+    ceres::Problem problem;
+    if (!entries.empty())
+      problem.AddResidualBlock(opt_.analytic_jacobian
+                                   ? static_cast<ceres::CostFunction*>(
+                                         new SkeletonProjectionAnalyticCost(model, entries, shaping_))
+                                   : SkeletonProjectionCost::Create(model, entries, shaping_),
+                               nullptr, x.data());
+    problem.AddResidualBlock(IncrementDampingCost::Create(opt_.damping_translation, opt_.damping_rotation), nullptr,
+                             x.data());
+    if (root_target)
+      problem.AddResidualBlock(new RootPriorCost(*root_target - start.root, opt_.single_view_root_weight), nullptr,
+                               x.data());
+    ceres::Solver::Options so;
+    so.linear_solver_type = opt_.normal_cholesky ? ceres::DENSE_NORMAL_CHOLESKY : ceres::DENSE_QR;
+    so.max_num_iterations = opt_.max_iterations;
+    so.function_tolerance = opt_.function_tolerance;
+    so.num_threads = 1;
+    so.logging_type = ceres::SILENT;
+    so.minimizer_progress_to_stdout = false;
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &problem, &summary);
+    *iterations = static_cast<int>(summary.iterations.size());
+    const SkeletonState solved = ApplyIncrement(start, x.data());
+    const Pose3D pose = StatePose(solved, lengths_);
+    for (const auto& j : pose.joints)
+      if (!j.allFinite()) return start;  // never NaN: keep the start skeleton
+    return solved;
+  }
+
+  // Median distance (metres) of `pose` to the naive triangulation of frame f over its
+  // triangulated joints, and the median expected error of those joints
+  // (sqrt(rss / dof * noise_factor)); -1 when fewer than min_init_joints.
+  double MedianNaiveDistance(int f, const Pose3D& pose, double* expected) const {
+    std::vector<double> d, e;
+    const NaiveTriangulationResult& t = tri_[f];
+    for (int j = 0; j < kNumJoints; ++j) {
+      if (!t.pose.valid[j]) continue;
+      d.push_back((pose.joints[j] - t.pose.joints[j]).norm());
+      e.push_back(t.dof[j] > 0 ? std::sqrt(t.rss[j] / t.dof[j] * t.noise_factor[j]) : 0.0);
+    }
+    if (static_cast<int>(d.size()) < opt_.min_init_joints) return -1;
+    std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+    std::nth_element(e.begin(), e.begin() + e.size() / 2, e.end());
+    *expected = e[e.size() / 2];
+    return d[d.size() / 2];
+  }
+
+  // Root target of a single-view frame: the last two-view root moved on by the
+  // velocity over the last `anchor_window` two-view frames.
+  std::optional<Eigen::Vector3d> AnchorTarget(int f) const {
+    if (two_view_roots_.empty() || opt_.single_view_root_weight <= 0) return std::nullopt;
+    const auto& [fa, ra] = two_view_roots_.back();
+    Eigen::Vector3d v = Eigen::Vector3d::Zero();
+    for (const auto& [fb, rb] : two_view_roots_)
+      if (fa - fb <= opt_.anchor_window && fa - fb >= 3) {
+        v = (ra - rb) / (fa - fb);
+        break;
+      }
+    Eigen::Vector3d target = ra;
+    double k = 1;
+    for (int i = fa; i < f; ++i) k *= opt_.single_view_velocity_decay, target += k * v;
+    return target;
+  }
+
+  // Median pixel distance of the lambda_cv entries at `pose` (0 when none).
+  double MedianCvResidual(const std::vector<ProjectionEntry>& entries, const std::vector<int>& kind,
+                          const Pose3D& pose) const {
+    std::vector<double> d;
+    for (size_t i = 0; i < entries.size(); ++i) {
+      if (kind[i] != 0) continue;
+      Eigen::Vector2d px;
+      cams_[entries[i].camera].ProjectPoint(pose.joints[entries[i].joint], &px);
+      d.push_back(cams_[entries[i].camera].Difference(entries[i].target, px).norm());
+    }
+    if (d.empty()) return 0;
+    std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+    return d[d.size() / 2];
+  }
+
   void FitOne(int frame_index, const MultiViewPose2D& frame, const Pose3D& tri, FitFrame* ff) {
     ff->residual_px.fill(-1.0);
     int num_views = 0;
@@ -276,11 +370,6 @@ class PersonFitter {
     if (!fresh && opt_.constant_velocity_init && prev_.valid && prev2_.valid)
       start.root += prev_.root - prev2_.root;
 
-    auto model = std::make_shared<PoseFitModel>();
-    model->SetBase(start);
-    model->lengths = lengths_;
-    model->cameras = cams_;
-
     const Pose3D start_pose = StatePose(start, lengths_);
     const Projections pred = ProjectPose(cams_, start_pose);
 
@@ -302,11 +391,14 @@ class PersonFitter {
     if (!fresh) {
       for (int c : inputs_)
         for (int j = 0; j < kNumJoints; ++j) {
-          if (prev_.valid && opt_.weight_mv > 0) {
+          const bool observed = views[c] && Usable(used[c].joints[j], opt_.min_confidence);
+          const bool mv_here = observed || opt_.unobserved_temporal == UnobservedTemporal::kBoth;
+          const bool ac_here = observed || opt_.unobserved_temporal != UnobservedTemporal::kNone;
+          if (prev_.valid && opt_.weight_mv > 0 && mv_here) {
             entries.push_back({c, j, MotionTarget(prev_.proj[c][j], psi_[c][j]), opt_.weight_mv, false});
             kind.push_back(1);
           }
-          if (prev_.valid && prev2_.valid && opt_.weight_ac > 0) {
+          if (prev_.valid && prev2_.valid && opt_.weight_ac > 0 && ac_here) {
             entries.push_back(
                 {c, j, AccelerationTarget(cams_[c], prev2_.proj[c][j], prev_.proj[c][j]), opt_.weight_ac, false});
             kind.push_back(2);
@@ -314,31 +406,83 @@ class PersonFitter {
         }
     }
 
-    std::array<double, kNumPoseParams> x{};
-    ceres::Problem problem;
-    if (!entries.empty())
-      problem.AddResidualBlock(SkeletonProjectionCost::Create(model, entries, shaping_), nullptr, x.data());
-    problem.AddResidualBlock(
-        IncrementDampingCost::Create(opt_.damping_translation, opt_.damping_rotation), nullptr, x.data());
+    // For s = 2 the plain (non-robust) lambda_mv and lambda_ac entries of one
+    // (camera, joint) are one quadratic: w1 |r - t1|^2 + w2 |r - t2|^2 =
+    // (w1 + w2) |r - (w1 t1 + w2 t2) / (w1 + w2)|^2 + const, so they are merged into
+    // one residual (same minimiser, same Jacobian of the cost; fewer rows to solve).
+    std::vector<ProjectionEntry> solve_entries;
+    if (opt_.s == 2.0 && opt_.merge_temporal) {
+      std::vector<int> slot(cams_.size() * kNumJoints, -1);
+      for (size_t i = 0; i < entries.size(); ++i) {
+        const ProjectionEntry& e = entries[i];
+        if (kind[i] == 0) {
+          solve_entries.push_back(e);
+          continue;
+        }
+        int& k = slot[static_cast<size_t>(e.camera) * kNumJoints + e.joint];
+        if (k < 0) {
+          k = static_cast<int>(solve_entries.size());
+          solve_entries.push_back(e);
+          continue;
+        }
+        ProjectionEntry& m = solve_entries[k];
+        // Unwrap the second target next to the first (360 seam) before averaging.
+        const Eigen::Vector2d t = m.target + cams_[e.camera].Difference(e.target, m.target);
+        m.target = (m.weight * m.target + e.weight * t) / (m.weight + e.weight);
+        m.weight += e.weight;
+      }
+    } else {
+      solve_entries = entries;
+    }
 
-    ceres::Solver::Options so;
-    so.linear_solver_type = ceres::DENSE_QR;
-    so.max_num_iterations = opt_.max_iterations;
-    so.function_tolerance = opt_.function_tolerance;
-    so.num_threads = 1;
-    so.logging_type = ceres::SILENT;
-    so.minimizer_progress_to_stdout = false;
-    ceres::Solver::Summary summary;
-    ceres::Solve(so, &problem, &summary);
-    ff->iterations = static_cast<int>(summary.iterations.size());
-
-    SkeletonState solved = ApplyIncrement(start, x.data());
+    int iterations = 0;
+    const std::optional<Eigen::Vector3d> root_target =
+        num_views == 1 && !fresh ? AnchorTarget(frame_index) : std::nullopt;
+    SkeletonState solved = Solve(start, solve_entries, &iterations, root_target);
+    ff->iterations = iterations;
     Pose3D pose = StatePose(solved, lengths_);
-    bool finite = true;
-    for (const auto& j : pose.joints) finite = finite && j.allFinite();
-    if (!finite) {  // never NaN: keep the start skeleton
-      solved = start;
-      pose = start_pose;
+
+    // Divergence guard (ours): a two-view frame whose median lambda_cv residual is
+    // above `restart_residual_px` is solved again from the naive triangulation, with
+    // lambda_cv only; the restart is kept when its median residual is lower, and the
+    // temporal history restarts from it.
+    double expected = 0;
+    const double naive_dist = num_views >= 2 ? MedianNaiveDistance(frame_index, pose, &expected) : -1;
+    const bool off_residual = opt_.restart_residual_px > 0 && MedianCvResidual(entries, kind, pose) > opt_.restart_residual_px;
+    const bool off_naive = opt_.restart_distance_m > 0 && naive_dist > std::max(opt_.restart_distance_m, 3 * expected);
+    if (!fresh && num_views >= 2 && (off_residual || off_naive)) {
+      SkeletonState init;
+      if (InitialState(tri, opt_.min_init_joints, &init)) {
+        std::vector<ProjectionEntry> cv_only;
+        for (int c : inputs_) {
+          if (!views[c]) continue;
+          for (int j = 0; j < kNumJoints; ++j) {  // the raw detections, no swap fix
+            const Keypoint2D& k = views[c]->joints[j];
+            if (Usable(k, opt_.min_confidence)) cv_only.push_back({c, j, k.px, opt_.weight_cv * k.confidence, true});
+          }
+        }
+        int it2 = 0;
+        const SkeletonState again = Solve(init, cv_only, &it2);
+        const Pose3D pose2 = StatePose(again, lengths_);
+        ff->iterations += it2;
+        double e2 = 0;
+        const double d2 = MedianNaiveDistance(frame_index, pose2, &e2);
+        const bool better = naive_dist >= 0 && d2 >= 0
+                                ? d2 < naive_dist
+                                : MedianCvResidual(entries, kind, pose2) < MedianCvResidual(entries, kind, pose);
+        if (better) {
+          solved = again;
+          pose = pose2;
+          ff->restarted = true;
+          prev_ = prev2_ = FrameHistory{};
+          two_view_roots_.clear();
+        }
+      }
+    }
+    if (fresh) two_view_roots_.clear();
+    if (num_views >= 2) {
+      two_view_roots_.push_back({frame_index, solved.root});
+      if (two_view_roots_.size() > 64) two_view_roots_.erase(two_view_roots_.begin());
     }
     state_ = solved;
     ff->pose = pose;
@@ -403,11 +547,22 @@ class PersonFitter {
   SkeletonState state_;
   Eigen::Vector3d velocity_ = Eigen::Vector3d::Zero();
   FrameHistory prev_, prev2_;
+  std::vector<NaiveTriangulationResult> tri_;
+  std::vector<std::pair<int, Eigen::Vector3d>> two_view_roots_;  // since the last (re)start
   std::vector<std::optional<SkeletonState>> solved_states_;  // two-view frames of this pass
   std::vector<std::vector<ProjectionEntry>> solved_cv_;       // their lambda_cv entries
 };
 
 }  // namespace
+
+const char* ToString(UnobservedTemporal u) {
+  switch (u) {
+    case UnobservedTemporal::kBoth: return "both";
+    case UnobservedTemporal::kAccelerationOnly: return "ac_only";
+    case UnobservedTemporal::kNone: return "none";
+  }
+  return "?";
+}
 
 const char* ToString(FitStatus s) {
   switch (s) {

@@ -47,9 +47,11 @@ struct SkeletonSettings {  // section 3.3, bone lengths
 
 struct FitSettings {  // eq. 7
   double s = 2.0;  // exponent: 2 indoor, 0.5 outdoor
+  // The paper gives no weights; these are the preset ablation's (docs/fitting.md):
+  // lambda_mv at 1 over-smooths and lambda_ac at 1 locked one walker into a mirrored pose.
   double weight_cv = 1.0;
-  double weight_mv = 1.0;
-  double weight_ac = 1.0;
+  double weight_mv = 0.3;
+  double weight_ac = 0.1;
   double robust_loss_px = 20.0;  // Cauchy loss scale against mis-detections
   double min_confidence = 0.1;   // 2D joints below this are treated as missing
   int max_iterations = 50;

@@ -90,16 +90,86 @@ TEST(ResidualShaping, JetDerivativeMatchesCentralDifference) {
   }
 }
 
-// Known issue (docs/fitting.md, "left to do"): with shaped residuals the checker
-// reports discrepancies on a few parameter columns (0.5 % for s = 2 + Cauchy, up to
-// 69 % for s = 0.5) although the kinematics (GradientLeastSquares) and the shaping
-// (JetDerivativeMatchesCentralDifference) each check exactly. s = 2 + Cauchy, the
-// default, is checked at 1 %; s = 0.5 is not checked until this is understood.
+// With shaped residuals ceres' checker reports discrepancies on a few (row, column)
+// pairs (0.5 % for s = 2 + Cauchy, up to 69 % for s = 0.5) although our own central
+// differences at the same probe point agree with the Jacobian everywhere
+// (ShapedJacobianMatchesCentralDifferences; docs/fitting.md). The default shaping is
+// kept under the checker at 1 %.
 TEST(SkeletonProjectionCost, GradientCauchy) {
   auto m = TestModel();
   ResidualShaping shaping;
   shaping.robust_px = 10;
   CheckGradient(SkeletonProjectionCost::Create(m, TestEntries(*m), shaping), 0.03, 1e-2);
+}
+
+// The closed-form Jacobian against the autodiff reference, at increments away from
+// zero, for every shaping (s = 2 / 0.5 / 3, with and without the Cauchy part).
+TEST(SkeletonProjectionAnalyticCost, MatchesAutodiff) {
+  auto m = TestModel();
+  const auto entries = TestEntries(*m);
+  for (double s : {2.0, 0.5, 3.0})
+    for (double robust : {0.0, 10.0}) {
+      ResidualShaping sh;
+      sh.s = s;
+      sh.robust_px = robust;
+      std::unique_ptr<ceres::CostFunction> ad(SkeletonProjectionCost::Create(m, entries, sh));
+      SkeletonProjectionAnalyticCost an(m, entries, sh);
+      ASSERT_EQ(an.num_residuals(), ad->num_residuals());
+      std::array<double, kNumPoseParams> x;
+      for (int i = 0; i < kNumPoseParams; ++i) x[i] = 0.08 * std::sin(1.3 * i + 0.7);
+      const double* params[] = {x.data()};
+      const int n = ad->num_residuals();
+      std::vector<double> ra(n), rb(n), ja(n * kNumPoseParams), jb(n * kNumPoseParams), rc(n);
+      double* jpa[] = {ja.data()};
+      double* jpb[] = {jb.data()};
+      ASSERT_TRUE(ad->Evaluate(params, ra.data(), jpa));
+      ASSERT_TRUE(an.Evaluate(params, rb.data(), jpb));
+      ASSERT_TRUE(an.Evaluate(params, rc.data(), nullptr));
+      double jmax = 0;
+      for (double v : ja) jmax = std::max(jmax, std::fabs(v));
+      for (int i = 0; i < n; ++i) {
+        EXPECT_NEAR(ra[i], rb[i], 1e-9 * (1 + std::fabs(ra[i])));
+        EXPECT_NEAR(rb[i], rc[i], 1e-12 * (1 + std::fabs(rb[i])));
+      }
+      for (size_t i = 0; i < ja.size(); ++i)
+        ASSERT_NEAR(ja[i], jb[i], 1e-8 * jmax) << "s " << s << " robust " << robust << " row " << i / kNumPoseParams
+                                               << " col " << i % kNumPoseParams;
+    }
+}
+
+// Shaped residuals against our own central differences at GradientChecker's probe
+// point: they agree for every shaping, including the (row, column) pairs the checker
+// flags (docs/fitting.md: its numeric side is what disagrees).
+TEST(SkeletonProjectionCost, ShapedJacobianMatchesCentralDifferences) {
+  auto m = TestModel();
+  const auto entries = TestEntries(*m);
+  for (double s : {2.0, 0.5, 3.0}) {
+    ResidualShaping sh;
+    sh.s = s;
+    sh.robust_px = 10;
+    std::unique_ptr<ceres::CostFunction> cost(SkeletonProjectionCost::Create(m, entries, sh));
+    std::array<double, kNumPoseParams> x;
+    for (int i = 0; i < kNumPoseParams; ++i) x[i] = 0.03 * std::sin(0.9 * i + 0.2);
+    const int n = cost->num_residuals();
+    std::vector<double> r(n), jac(n * kNumPoseParams), rp(n), rm(n);
+    const double* params[] = {x.data()};
+    double* jacs[] = {jac.data()};
+    ASSERT_TRUE(cost->Evaluate(params, r.data(), jacs));
+    const double h = 1e-6;
+    for (int col = 0; col < kNumPoseParams; ++col) {
+      auto xp = x, xm = x;
+      xp[col] += h;
+      xm[col] -= h;
+      const double* pp[] = {xp.data()};
+      const double* pm[] = {xm.data()};
+      ASSERT_TRUE(cost->Evaluate(pp, rp.data(), nullptr));
+      ASSERT_TRUE(cost->Evaluate(pm, rm.data(), nullptr));
+      for (int row = 0; row < n; ++row) {
+        const double a = jac[row * kNumPoseParams + col], num = (rp[row] - rm[row]) / (2 * h);
+        ASSERT_NEAR(a, num, 1e-5 * (1 + std::fabs(a))) << "s " << s << " row " << row << " col " << col;
+      }
+    }
+  }
 }
 
 TEST(SkeletonProjectionCost, ZeroResidualAtBaseAndFiniteBehindPinhole) {
