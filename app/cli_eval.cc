@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "app/cli.h"
+#include "engine/session/result_paths.h"
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
 #include "engine/eval/track_ground_truth.h"
@@ -30,7 +31,7 @@ void RegisterEval(CLI::App& app, Registry& reg) {
     if (gt.empty()) throw Error("no ground truth: pass --gt DIR or set ground_truth in the project");
     if (a->gt.empty()) gt = p.Resolve(gt);
     fs::path tracks = a->tracks.empty()
-                          ? p.Resolve(p.results.tracks.empty() ? fs::path("results/tracks.json") : p.results.tracks)
+                          ? TracksResultPath(p)
                           : fs::path(a->tracks);
     if (!fs::exists(tracks)) throw Error("no tracks file " + tracks.string() + ": run 'panopose track' first");
     const TracksFile tf = ReadTracks(tracks);

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "app/cli.h"
+#include "engine/session/result_paths.h"
 #include "engine/core/error.h"
 #include "engine/eval/pose_metrics.h"
 #include "engine/export/skeleton_export.h"
@@ -23,7 +24,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path SkeletonsPath(const Project& p) {
-  return p.Resolve(p.results.skeletons.empty() ? fs::path("results/skeletons.json") : p.results.skeletons);
+  return SkeletonsResultPath(p);
 }
 
 // `fit --set key=value`: FitOptions overrides on top of the project's settings (for

@@ -12,6 +12,7 @@
 #include <memory>
 
 #include "app/cli.h"
+#include "engine/session/result_paths.h"
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
 #include "engine/core/paths.h"
@@ -73,8 +74,7 @@ int RunPipeline(const RunArgs& a) {
   Tracker tracker(rig.cameras[rig.Find(segs.cameras[0])], rig.cameras[rig.Find(segs.cameras[1])], &features,
                   TrackerOptionsFromProject(project));
   const TrackResult& tracks = tracker.Run(project.edits);
-  const fs::path tracks_file =
-      project.Resolve(project.results.tracks.empty() ? fs::path("results/tracks.json") : project.results.tracks);
+  const fs::path tracks_file = TracksResultPath(project);
   if (tracks_file.has_parent_path()) fs::create_directories(tracks_file.parent_path());
   WriteTracks(tracks_file, segs.cameras, tracks);
   for (int c = 0; c < 2; ++c)
@@ -100,8 +100,7 @@ int RunPipeline(const RunArgs& a) {
   results.fps = project.fps;
   results.settings = SettingsToJson(project.settings)["fit"];
   results.people = fits;
-  const fs::path skel_file = project.Resolve(
-      project.results.skeletons.empty() ? fs::path("results/skeletons.json") : project.results.skeletons);
+  const fs::path skel_file = SkeletonsResultPath(project);
   SaveFitResults(results, skel_file);
   if (!a.export_dir.empty()) {
     ExportOptions eo;

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "app/cli.h"
+#include "engine/session/result_paths.h"
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
 #include "engine/eval/track_metrics.h"
@@ -154,9 +155,7 @@ void RegisterTrack(CLI::App& app, Registry& reg) {
     Tracker tracker(rig.cameras[rig.Find(segs.cameras[0])], rig.cameras[rig.Find(segs.cameras[1])], &features, o);
     const TrackResult& result = tracker.Run(p.edits);
     const auto t2 = Clock::now();
-    fs::path out = a->out.empty() ? (p.results.tracks.empty() ? fs::path("results/tracks.json") : p.results.tracks)
-                                  : fs::path(a->out);
-    if (a->out.empty()) out = p.Resolve(out);
+    const fs::path out = a->out.empty() ? TracksResultPath(p) : fs::path(a->out);
     if (out.has_parent_path()) fs::create_directories(out.parent_path());
     WriteTracks(out, segs.cameras, result);
     const fs::path mot = a->mot_dir.empty() ? out.parent_path() : fs::path(a->mot_dir);

@@ -123,6 +123,7 @@ struct PlayerSettings {
 struct ViewSettings {
   bool show_help = false;
   bool show_history = false;
+  bool show_inspector = false;
   bool show_status_bar = true;
   bool show_grid = true;
   bool show_camera_labels = true;

@@ -51,6 +51,7 @@ GuiApp::GuiApp(const GuiOptions& options) : options_(options) {
   panels_.push_back(std::move(central));
   panels_.push_back(std::make_unique<StatusBarPanel>());
   panels_.push_back(std::make_unique<HistoryPanel>());
+  panels_.push_back(std::make_unique<InspectorPanel>());
   panels_.push_back(std::make_unique<FileBrowserPanel>());
   panels_.push_back(std::make_unique<HelpPanel>());
   panels_.push_back(std::make_unique<ConfirmPanel>());

@@ -61,6 +61,7 @@ void ViewMenu(PanelContext& ctx) {
   ImGui::MenuItem("Camera labels", nullptr, &ctx.view.show_camera_labels);
   ImGui::MenuItem("Status bar", nullptr, &ctx.view.show_status_bar);
   ImGui::MenuItem("Edit history", ShortcutKeys(Action::kToggleHistory), &ctx.view.show_history);
+  ImGui::MenuItem("Inspector", nullptr, &ctx.view.show_inspector);
   ImGui::EndMenu();
 }
 

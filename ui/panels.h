@@ -78,6 +78,15 @@ class HistoryPanel : public Panel {
   void Draw(PanelContext& ctx) override;
 };
 
+// The selected person's numbers over time: eq. 6 and eq. 3 cost terms from the
+// tracker, fit status and per-joint residuals, bone lengths (inspector_panel.cc).
+// Clicking a plot moves to that frame.
+class InspectorPanel : public Panel {
+ public:
+  const char* Name() const override { return "Inspector"; }
+  void Draw(PanelContext& ctx) override;
+};
+
 // The "unsaved changes" question (confirm_dialog.cc).
 class ConfirmPanel : public Panel {
  public:

@@ -5,6 +5,7 @@
 #include <system_error>
 #include <thread>
 
+#include "engine/session/result_paths.h"
 #include "engine/core/error.h"
 #include "engine/track/track_project.h"
 
@@ -25,8 +26,10 @@ std::shared_ptr<TrackingEngine> TrackingEngine::Load(const Project& project, Tas
                                           rig.cameras[rig.Find(segs->cameras[1])], &e->features_,
                                           TrackerOptionsFromProject(project));
   e->segments_ = std::move(segs);
-  if (!project.results.skeletons.empty()) {
-    const auto file = project.Resolve(project.results.skeletons);
+  {
+    // The same file `panopose fit` / `panopose run` write (the default when the
+    // project names none).
+    const auto file = SkeletonsResultPath(project);
     std::error_code ec;
     if (std::filesystem::exists(file, ec)) {
       try {

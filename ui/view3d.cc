@@ -1,5 +1,7 @@
 #include <algorithm>
 
+#include "engine/fit/fit_results_io.h"
+#include "engine/skeleton/skeleton_def.h"
 #include "engine/track/tracker.h"
 #include "ui/line_renderer.h"
 #include "ui/orbit_camera.h"
@@ -44,6 +46,33 @@ void BuildScene(const AppState& s, const ViewSettings& v, LineRenderer* lines) {
   const std::vector<int> in = rig.InputCameras();
   for (size_t i = 0; i + 1 < in.size(); ++i)
     lines->AddLine(rig.cameras[in[i]].position, rig.cameras[in[i + 1]].position, kBaseline);
+  // Fitted skeletons (results.skeletons) at the current frame in identity colours,
+  // with the neck's trail over the player's trail length; coasting / single-view
+  // frames are drawn fainter.
+  const auto& fits = s.tracking.fits;
+  if (fits && v.player.overlays.skeleton)
+    for (const PersonFit& pf : fits->people) {
+      if (s.frame < 0 || s.frame >= static_cast<int>(pf.frames.size())) continue;
+      const FitFrame& ff = pf.frames[s.frame];
+      const ImVec4 c = ImGui::ColorConvertU32ToFloat4(PersonColor(pf.person_id));
+      const float a = ff.status == FitStatus::kFitted ? 1.f : 0.45f;
+      const LineColor col{c.x, c.y, c.z, a};
+      if (ff.status != FitStatus::kMissing)
+        for (const Bone& b : kBones) {
+          if (!ff.pose.valid[b.parent] || !ff.pose.valid[b.child]) continue;
+          lines->AddLine(ff.pose.joints[b.parent], ff.pose.joints[b.child], col);
+        }
+      if (!v.player.overlays.trail) continue;
+      const int first = std::max(0, s.frame - v.player.trail_frames);
+      const LineColor trail{c.x, c.y, c.z, 0.4f};
+      for (int f = first; f < s.frame; ++f) {
+        const FitFrame& f0 = pf.frames[f];
+        const FitFrame& f1 = pf.frames[f + 1];
+        if (f0.status == FitStatus::kMissing || f1.status == FitStatus::kMissing) continue;
+        if (!f0.pose.valid[kNeck] || !f1.pose.valid[kNeck]) continue;
+        lines->AddLine(f0.pose.joints[kNeck], f1.pose.joints[kNeck], trail);
+      }
+    }
   // Tracked people at the current frame: a floor circle and a 1.7 m post at the
   // tracker's floor point, in the identity's colour.
   const auto& result = s.tracking.result;
@@ -135,9 +164,12 @@ void View3DPanel::Draw(PanelContext& ctx) {
       dl->AddText(ImVec2(p0.x + float(px.x()) - ts.x * 0.5f, p0.y + float(px.y()) - ts.y), PersonColor(p.id), label);
     }
   const ImU32 hint = ImGui::GetColorU32(ImGuiCol_TextDisabled);
-  const char* title = ctx.state.project ? (result ? "Rig (input cameras blue, evaluation orange) and tracked floor points"
-                                                  : "Rig (input cameras blue, evaluation orange)")
-                                        : "No project: floor grid only";
+  const char* title =
+      !ctx.state.project ? "No project: floor grid only"
+      : ctx.state.tracking.fits
+          ? "Rig (input cameras blue, evaluation orange), fitted skeletons and tracked floor points"
+      : result ? "Rig (input cameras blue, evaluation orange) and tracked floor points"
+               : "Rig (input cameras blue, evaluation orange)";
   dl->AddText(ImVec2(p0.x + 10, p0.y + 8), ImGui::GetColorU32(ImGuiCol_Text), title);
   dl->AddText(ImVec2(p0.x + 10, p1.y - ImGui::GetTextLineHeight() - 8), hint,
               "Left drag: orbit   Right drag: pan   Wheel: zoom   Double click: reset   "

@@ -466,6 +466,32 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
     const bool reset_first_any = std::any_of(fc.forced.begin(), fc.forced.end(), [&](const Forced& f) {
       return f.person == tr.id && f.reset_first;
     });
+    // The cost terms of this association, from the state before it is updated.
+    AssociationTerms terms;
+    for (int c = 0; c < 2; ++c) {
+      const int s = asg[c][t];
+      if (s < 0 || t >= static_cast<int>(preds[c].size()) || options_.nearest_centroid_baseline) continue;
+      const CameraTrackState& cs = tr.cam[c];
+      const CameraTrackState& other = tr.cam[1 - c];
+      if (cs.frame1 < 0 && other.frame1 < 0) continue;  // born this frame: nothing to compare
+      const BandModel& prev = cs.last.empty() ? other.last : cs.last;
+      const BandModel& first = cs.first.empty() ? other.first : cs.first;
+      const TemporalCost tc =
+          TemporalAssociationCost((*segs[c])[s], prev, first, preds[c][t], width, ts, options_.track_interp);
+      terms.temporal[c] = tc.total;
+      terms.app_prev[c] = tc.app_prev;
+      terms.app_first[c] = tc.app_first;
+      terms.height[c] = tc.d;
+      terms.azimuth[c] = tc.a;
+    }
+    if (asg[0][t] >= 0 && asg[1][t] >= 0) {
+      const PairCost& pc = M.pair(asg[0][t], asg[1][t]);
+      if (std::isfinite(pc.total)) {
+        terms.pair = pc.total;
+        terms.pair_colour = pc.col.total();
+        terms.pair_scale = pc.scale;
+      }
+    }
     bool seen = false;
     for (int c = 0; c < 2; ++c) {
       const int s = asg[c][t];
@@ -542,6 +568,7 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
     person.segment = {asg[0][t], asg[1][t]};
     person.floor = tr.floor;
     person.floor_valid = floor_valid;
+    person.terms = terms;
     out->people.push_back(person);
   }
   std::sort(out->people.begin(), out->people.end(),

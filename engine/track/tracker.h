@@ -39,11 +39,25 @@ struct TrackerOptions {
 };
 
 // Names of the two input cameras, in the order the tracker indexes them.
+// The cost terms behind one frame's association of a person (what the GUI's
+// inspector plots). -1 where the term does not exist (camera did not see the
+// person, a new track with no prediction, a pair that could not be triangulated).
+struct AssociationTerms {
+  std::array<double, 2> temporal{-1, -1};   // eq. 6 F per camera (before any widening cap)
+  std::array<double, 2> app_prev{-1, -1};   // Phi_P col_reg(s_n, s_{n-1})
+  std::array<double, 2> app_first{-1, -1};  // Phi_O col_reg(s_n, s_0)
+  std::array<double, 2> height{-1, -1};     // D (unweighted)
+  std::array<double, 2> azimuth{-1, -1};    // A (unweighted)
+  double pair = -1;                         // eq. 3 C(i, j) of the person's two segments
+  double pair_colour = -1, pair_scale = -1;  // its col and eq. 5 scale parts
+};
+
 struct TrackedPerson {
   int id = -1;
   std::array<int, 2> segment{-1, -1};  // per camera, -1 = not seen
   Eigen::Vector2d floor = Eigen::Vector2d::Zero();
   bool floor_valid = false;
+  AssociationTerms terms;
 };
 
 struct TrackFrame {

@@ -1,5 +1,7 @@
 // Autosave + crash recovery (ui/autosave.h) and the fitted-skeleton overlay, on copies
 // of the small synthetic project.
+#include <opencv2/imgproc.hpp>
+
 #include "engine/fit/fit_results_io.h"
 #include "engine/session/project.h"
 #include "tests/ui/player_test_util.h"
@@ -109,6 +111,55 @@ TEST(PlayerOverlay, FittedSkeletonIsReprojectedIntoEachView) {
   // And nowhere far from it (a 60 px band above the head is untouched).
   const cv::Rect above(sx - 30, std::max(0, sy - 140), 60, 40);
   EXPECT_LT(MeanAbsDiff(on(above), off(above)), 0.5);
+}
+
+TEST(View3D, FittedSkeletonsAndTrailAreDrawn) {
+  ChdirToSourceRoot();
+  TempDir dir;
+  // A made-up fitted person walking along +y at the rig's centre: a standing stick
+  // figure (neck 1.5 m, head 1.7 m, hips and legs 1.0 m) moving 2 cm per frame.
+  const Project src = LoadProject(SmallSynthProject());
+  FitResults fits;
+  PersonFit pf;
+  pf.person_id = 2;
+  pf.frames.resize(kSmallFrames);
+  for (int n = 0; n < kSmallFrames; ++n) {
+    FitFrame& f = pf.frames[n];
+    f.status = FitStatus::kFitted;
+    const double y = 1.0 + 0.02 * n;
+    for (int j = 0; j < kNumJoints; ++j) {
+      f.pose.joints[j] = Eigen::Vector3d(0.1 * (j % 3 - 1), y, 1.0);
+      f.pose.valid[j] = true;
+    }
+    f.pose.joints[kNeck] = Eigen::Vector3d(0, y, 1.5);
+    f.pose.joints[kNose] = Eigen::Vector3d(0, y, 1.7);
+  }
+  fits.people.push_back(pf);
+  SaveFitResults(fits, dir.path() / "skeletons.json");
+  ui::GuiOptions o = DeterministicOptions();
+  o.project = CopySmallProject(dir.path(), dir.path() / "skeletons.json");
+  o.frame = 30;
+  o.view = "3d";
+  ui::GuiApp app(o);
+  const cv::Mat all = app.Capture(2).clone();
+  ASSERT_TRUE(app.state().tracking.fits);
+  app.view().player.overlays.trail = false;
+  const cv::Mat no_trail = app.Capture(2).clone();
+  app.view().player.overlays.skeleton = false;
+  const cv::Mat none = app.Capture(2).clone();
+  auto changed = [](const cv::Mat& a, const cv::Mat& b) {
+    cv::Mat d;
+    cv::absdiff(a, b, d);
+    cv::Mat g;
+    cv::cvtColor(d, g, cv::COLOR_BGR2GRAY);
+    return cv::countNonZero(g > 30);
+  };
+  const int skeleton_px = changed(no_trail, none);
+  const int trail_px = changed(all, no_trail);
+  EXPECT_GT(skeleton_px, 40) << "no skeleton in the 3D view";
+  EXPECT_GT(trail_px, 10) << "no trail in the 3D view";
+  // A stick figure, not a repaint of the view.
+  EXPECT_LT(skeleton_px, all.rows * all.cols / 50);
 }
 
 }  // namespace

@@ -57,6 +57,41 @@ TEST(Tracker, WalkingRoundTheBackOfTheCamerasCrossesTheSeam) {
   EXPECT_GT(rb.combined.id_switches + rb.combined.misses, r.combined.id_switches + r.combined.misses);
 }
 
+TEST(Tracker, ReportsTheCostTermsOfEachAssociation) {
+  const BedSequence seq = RenderBed(Small(MakeBedPreset("occluded-crate"), 60));
+  Tracker tracker = MakeBedTracker(seq);
+  const TrackResult& res = tracker.Run({});
+  ASSERT_FALSE(res.frames.empty());
+  // Frame 0: people are born, nothing to compare against.
+  for (const TrackedPerson& p : res.frames[0].people) {
+    EXPECT_EQ(p.terms.temporal[0], -1);
+    EXPECT_EQ(p.terms.temporal[1], -1);
+  }
+  int both = 0;
+  const TrackSettings ts;
+  for (size_t n = 1; n < res.frames.size(); ++n)
+    for (const TrackedPerson& p : res.frames[n].people) {
+      for (int c = 0; c < 2; ++c) {
+        if (p.segment[c] < 0) {
+          EXPECT_EQ(p.terms.temporal[c], -1) << n;
+          continue;
+        }
+        if (p.terms.temporal[c] < 0) continue;  // first sighting in this camera
+        // eq. 6's F is the sum of its weighted parts (no widening after a seen frame).
+        const double parts = p.terms.app_prev[c] + p.terms.app_first[c] + ts.phi_d * p.terms.height[c] +
+                             ts.phi_a * p.terms.azimuth[c];
+        EXPECT_LE(p.terms.temporal[c], parts + 1e-9) << n;
+        EXPECT_GE(p.terms.height[c], 0);
+        EXPECT_GE(p.terms.azimuth[c], 0);
+      }
+      if (p.segment[0] >= 0 && p.segment[1] >= 0 && p.terms.pair >= 0) {
+        ++both;
+        EXPECT_NEAR(p.terms.pair, p.terms.pair_colour + p.terms.pair_scale, 1e-9);
+      }
+    }
+  EXPECT_GT(both, 20) << "the person is seen by both cameras in most frames";
+}
+
 TEST(Tracker, FourPeopleRandomWalk) {
   const BedSequence seq = RenderBed(Small(MakeBedPreset("random-walk"), 300));
   Tracker tracker = MakeBedTracker(seq);
