@@ -25,6 +25,12 @@ endif()
 
 if(PANOPOSE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # Under ASan, Eigen stops trusting glibc's 16-byte malloc alignment and switches to
+  # its own aligned allocator; Debian's libceres (built without ASan) allocates with
+  # plain malloc, so a matrix allocated in Ceres and freed in our code (e.g.
+  # GradientChecker::ProbeResults) would be freed the wrong way. Keep the ABI of the
+  # installed libraries.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)

@@ -118,7 +118,7 @@ void RegisterBenchVideo(CLI::App& app, Registry& reg) {
     const size_t cache_bytes = videos.cache().bytes();
 
     // 4. Baseline: OpenCV seek + read for each step back.
-    cv::VideoCapture cap(p.Resolve(p.videos[0].path).string());
+    cv::VideoCapture cap(p.Resolve(p.videos[0].path).string(), cv::CAP_FFMPEG);
     cv::Mat img;
     double naive_sum = 0;
     for (int k = 0; k < 5; ++k) {

@@ -8,7 +8,9 @@ namespace panopose {
 
 VideoReader::VideoReader(const std::filesystem::path& file) : file_(file) {
   if (!std::filesystem::exists(file)) throw Error(file.string() + ": video file does not exist");
-  if (!cap_.open(file.string(), cv::CAP_FFMPEG) && !cap_.open(file.string(), cv::CAP_ANY))
+  // FFmpeg only: the other backends (GStreamer, ...) add nothing for files, print
+  // noise on corrupt input and leak in their own initialisation.
+  if (!cap_.open(file.string(), cv::CAP_FFMPEG))
     throw Error(file.string() + ": cannot open as a video (unknown or corrupt format)");
   info_.width = static_cast<int>(cap_.get(cv::CAP_PROP_FRAME_WIDTH));
   info_.height = static_cast<int>(cap_.get(cv::CAP_PROP_FRAME_HEIGHT));

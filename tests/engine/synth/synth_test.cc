@@ -53,7 +53,7 @@ TEST_F(SmallScene, WritesTheDocumentedLayout) {
   EXPECT_EQ(proj.ground_truth, fs::path("ground_truth"));
   for (const auto& v : proj.videos) EXPECT_TRUE(fs::exists(proj.Resolve(v.path))) << v.path;
   for (const auto& d : proj.detections) EXPECT_TRUE(fs::exists(proj.Resolve(d.path))) << d.path;
-  cv::VideoCapture cap((Out() / "videos/cam_a.mp4").string());
+  cv::VideoCapture cap((Out() / "videos/cam_a.mp4").string(), cv::CAP_FFMPEG);
   ASSERT_TRUE(cap.isOpened());
   cv::Mat frame;
   ASSERT_TRUE(cap.read(frame));
