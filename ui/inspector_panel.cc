@@ -114,6 +114,8 @@ void InspectorPanel::Draw(PanelContext& ctx) {
     ImGui::TextWrapped("Select a person in the Player (click a segment, or a lane of the timeline).");
   } else if (!result) {
     ImGui::TextDisabled("Tracking has not finished yet.");
+  } else if (result->frames.empty()) {
+    ImGui::TextDisabled("The project has no frames.");
   } else {
     const int frames = static_cast<int>(result->frames.size());
     // ---- tracking
@@ -182,7 +184,7 @@ void InspectorPanel::Draw(PanelContext& ctx) {
       for (const PersonFit& pf : s.tracking.fits->people)
         if (pf.person_id == person) fit = &pf;
     if (ImGui::CollapsingHeader("Skeleton fit", ImGuiTreeNodeFlags_DefaultOpen)) {
-      if (!fit) {
+      if (!fit || fit->frames.empty()) {
         ImGui::TextWrapped("No fitted skeleton for P%d (run `panopose fit` or `panopose run` on the project).",
                            person);
       } else {
