@@ -1,11 +1,17 @@
 // The command-line front end: each subcommand registers itself on the CLI11 app.
 #pragma once
 
+#include <filesystem>
 #include <functional>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
+
+namespace panopose {
+struct Project;
+struct PersonFit;
+}  // namespace panopose
 
 namespace panopose::cli {
 
@@ -26,6 +32,12 @@ inline CLI::App* BenchCommand(CLI::App& app) {
   bench->require_subcommand(1);
   return bench;
 }
+
+// Writes results.skeletons (the fit settings and every person) and, when
+// `export_dir` is not empty, BVH/CSV/JSON/TRC per person into it (relative to the
+// project). Returns the skeletons file. Shared by `fit` and `run` (cli_fit.cc).
+std::filesystem::path WriteFitOutputs(const Project& project, const std::vector<PersonFit>& fits,
+                                      const std::string& export_dir);
 
 void RegisterInfo(CLI::App& app, Registry& reg);
 void RegisterDetect(CLI::App& app, Registry& reg);  // detect, bench detect

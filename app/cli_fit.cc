@@ -23,10 +23,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path SkeletonsPath(const Project& p) {
-  return SkeletonsResultPath(p);
-}
-
 // `fit --set key=value`: FitOptions overrides on top of the project's settings (for
 // ablations on real projects; the documented settings stay the interface).
 void ApplyOverride(const std::string& kv, FitOptions* o) {
@@ -96,12 +92,7 @@ int RunFit(const FitArgs& a) {
         if (!a.quiet) std::fprintf(stderr, "fit: %d/%d people done\n", done, total);
       });
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  FitResults results;
-  results.fps = project.fps;
-  results.settings = SettingsToJson(project.settings)["fit"];
-  results.people = fits;
-  const fs::path out = SkeletonsPath(project);
-  SaveFitResults(results, out);
+  const fs::path out = WriteFitOutputs(project, fits, a.export_dir);
   if (!a.quiet) {
     for (const PersonFit& p : fits)
       std::printf("  person %d: fitted %d, single view %d, coasting %d, missing %d; %.1f iterations/frame; %.2f s\n",
@@ -109,12 +100,8 @@ int RunFit(const FitArgs& a) {
                   p.summary.missing, p.summary.mean_iterations, p.summary.seconds);
     std::printf("fit: %.2f s wall; wrote %s\n", secs, out.string().c_str());
   }
-  if (!a.export_dir.empty()) {
-    ExportOptions eo;
-    eo.fps = project.fps;
-    for (const PersonFit& p : fits) ExportPerson(p, project.Resolve(a.export_dir), eo);
-    if (!a.quiet) std::printf("fit: exported BVH/CSV/JSON/TRC to %s\n", project.Resolve(a.export_dir).string().c_str());
-  }
+  if (!a.export_dir.empty() && !a.quiet)
+    std::printf("fit: exported BVH/CSV/JSON/TRC to %s\n", project.Resolve(a.export_dir).string().c_str());
   return 0;
 }
 
@@ -159,7 +146,7 @@ int MatchGroundTruth(const PersonFit& p, const GroundTruth& gt) {
 
 int RunEvalPose(const EvalArgs& a) {
   const Project project = LoadProject(a.project);
-  const FitResults res = LoadFitResults(a.results.empty() ? SkeletonsPath(project) : project.Resolve(a.results));
+  const FitResults res = LoadFitResults(a.results.empty() ? SkeletonsResultPath(project) : project.Resolve(a.results));
   const GroundTruth gt = LoadGroundTruth(project);
   if (gt.joints3d.empty()) throw Error(a.project + ": the project has no 3D ground truth (ground_truth/joints3d.json)");
   const LoadedObservations obs = LoadProjectObservations(project, &gt);
@@ -391,6 +378,21 @@ void RegisterFit(CLI::App& app, Registry& reg) {
   bs->add_option("--seed", b->seed, "Scene seed");
   bs->add_flag("--ablate", b->ablate, "Also run the eq. 7 ablation table");
   reg.Add(bs, [b]() { return RunBench(*b); });
+}
+
+fs::path WriteFitOutputs(const Project& project, const std::vector<PersonFit>& fits, const std::string& export_dir) {
+  FitResults results;
+  results.fps = project.fps;
+  results.settings = SettingsToJson(project.settings)["fit"];
+  results.people = fits;
+  const fs::path file = SkeletonsResultPath(project);
+  SaveFitResults(results, file);
+  if (!export_dir.empty()) {
+    ExportOptions eo;
+    eo.fps = project.fps;
+    for (const PersonFit& p : fits) ExportPerson(p, project.Resolve(export_dir), eo);
+  }
+  return file;
 }
 
 }  // namespace panopose::cli

@@ -18,9 +18,7 @@
 #include "engine/core/paths.h"
 #include "engine/detect/detect_job.h"
 #include "engine/detect/model_files.h"
-#include "engine/export/skeleton_export.h"
 #include "engine/fit/fit_inputs.h"
-#include "engine/fit/fit_results_io.h"
 #include "engine/io/segments_project.h"
 #include "engine/session/project.h"
 #include "engine/track/track_project.h"
@@ -96,17 +94,7 @@ int RunPipeline(const RunArgs& a) {
     say("\r  fit: %d/%d people   ", done, total);
     if (done == total) say("\n");
   });
-  FitResults results;
-  results.fps = project.fps;
-  results.settings = SettingsToJson(project.settings)["fit"];
-  results.people = fits;
-  const fs::path skel_file = SkeletonsResultPath(project);
-  SaveFitResults(results, skel_file);
-  if (!a.export_dir.empty()) {
-    ExportOptions eo;
-    eo.fps = project.fps;
-    for (const PersonFit& p : fits) ExportPerson(p, project.Resolve(a.export_dir), eo);
-  }
+  const fs::path skel_file = WriteFitOutputs(project, fits, a.export_dir);
   const auto t3 = Clock::now();
 
   if (!a.quiet) {

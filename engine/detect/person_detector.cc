@@ -47,6 +47,22 @@ BlazePoseResult LandmarkWithRefinement(Crop* crop, int passes, double min_score,
   return r;
 }
 
+// A pose found in `crop` mapped back to source pixels: joints that do not map
+// (outside the crop's view) are left missing.
+Pose2D PoseToSource(const Pose2D& in_crop, const CropView& crop) {
+  Pose2D out;
+  out.score = in_crop.score;
+  for (int j = 0; j < kNumJoints; ++j) {
+    const Keypoint2D& k = in_crop.joints[j];
+    if (!k.present()) continue;
+    const auto s = crop.ToSource(k.px);
+    if (!s) continue;
+    out.joints[j].px = *s;
+    out.joints[j].confidence = k.confidence;
+  }
+  return out;
+}
+
 }  // namespace
 
 GnomonicCrop CropForAngularBox(const EquirectCamera& camera, const AngularBox& box, double scale,
@@ -86,15 +102,8 @@ std::optional<DetectedPerson> PersonDetector::Finish(const BlazePoseResult& r, c
   DetectedPerson d;
   d.score = r.pose_score;
   Pose2D in_crop = BlazePoseToCoco18(r, options_.joints);
-  d.pose.score = r.pose_score;
-  for (int j = 0; j < kNumJoints; ++j) {
-    const Keypoint2D& k = in_crop.joints[j];
-    if (!k.present()) continue;
-    const auto s = crop.ToSource(k.px);
-    if (!s) continue;
-    d.pose.joints[j].px = *s;
-    d.pose.joints[j].confidence = k.confidence;
-  }
+  in_crop.score = r.pose_score;
+  d.pose = PoseToSource(in_crop, crop);
   d.mask = crop.MaskToSource(r.segmentation, options_.mask_threshold);
   if (timings) timings->map_back_ms += Ms(t0, Clock::now());
   return d;
@@ -217,16 +226,8 @@ std::vector<DetectedPerson> DetectWithCropModel(CropPoseModel& model, const cv::
       if (in_crop.score < min_score) continue;
       DetectedPerson d;
       d.score = in_crop.score;
-      d.pose.score = in_crop.score;
       d.source = i < sources.size() ? sources[i] : "crop";
-      for (int j = 0; j < kNumJoints; ++j) {
-        const Keypoint2D& k = in_crop.joints[j];
-        if (!k.present()) continue;
-        const auto s = crop.ToSource(k.px);
-        if (!s) continue;
-        d.pose.joints[j].px = *s;
-        d.pose.joints[j].confidence = k.confidence;
-      }
+      d.pose = PoseToSource(in_crop, crop);
       if (d.pose.NumPresent() > 0) people.push_back(std::move(d));
     }
     if (timings) timings->crop_ms += Ms(t0, t1), timings->landmark_ms += Ms(t1, t2), ++timings->crops;
