@@ -86,7 +86,7 @@ int RunPipeline(const RunArgs& a) {
   // 3. Fitting with the tracker's association.
   int attached = 0;
   for (int c = 0; c < 2; ++c) attached += AttachPosesToSegments(&segs.detections[c]);
-  const LoadedObservations obs = ObservationsFromTracks(rig, segs, tracks);
+  const LoadedObservations obs = ObservationsFromTracks(rig, segs, tracks, &project.edits);
   if (obs.people.empty()) throw Error(a.project + ": no tracked person has a 2D skeleton; nothing to fit");
   const FitOptions options = FitOptions::FromSettings(project.settings);
   say("run [3/3] fit: %zu tracked people (%d skeletons attached to segments)\n", obs.people.size(), attached);

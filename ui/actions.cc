@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "ui/app_commands.h"
+#include "ui/fitting.h"
 #include "ui/tracking.h"
 
 namespace panopose::ui {
@@ -31,6 +32,10 @@ const std::vector<Shortcut>& Shortcuts() {
        "Player: selected person occluded N frames", "Edit"},
       {Action::kSplitSelection, GLFW_KEY_X, false, false, "X", "Player: split selected, rest to other id", "Edit"},
       {Action::kMergeSelection, GLFW_KEY_M, false, false, "M", "Player: merge selected into P", "Edit"},
+      {Action::kToggleMoveJoints, GLFW_KEY_J, false, false, "J",
+       "Player: move joints mode (drag a joint to fix it)", "Edit"},
+      {Action::kFitSkeletons, GLFW_KEY_F, true, false, "Ctrl+F",
+       "Fit the 3D skeletons (in the background)", "Edit"},
       {Action::kToggleHistory, GLFW_KEY_H, true, false, "Ctrl+H", "Show the edit history",
        "Edit"},
       {Action::kShowProjectTab, GLFW_KEY_1, true, false, "Ctrl+1", "Project summary", "View"},
@@ -64,6 +69,7 @@ const std::vector<MouseGesture>& MouseGestures() {
       {"Wheel", "3D view: zoom towards the target"},
       {"Double click", "3D view: reset the camera; file browser: open"},
       {"Click", "Player: select the segment (person) under the mouse; timeline lane: jump there"},
+      {"Ctrl + left drag on a joint", "Player: move that 2D joint (a joint_fix edit; also plain drag in J mode)"},
       {"Shift + left drag", "Player: roll the view horizontally (the seam moves, overlays follow)"},
       {"Right or middle drag", "Player: pan a zoomed view"},
       {"Wheel", "Player: zoom about the mouse"},
@@ -104,6 +110,8 @@ bool Enabled(Action action, const AppState& s) {
       return s.FrameCount() > 0;
     case Action::kShowPlayerTab:
       return s.HasProject();
+    case Action::kFitSkeletons:
+      return s.HasProject() && s.tracking.result != nullptr;
     default:
       return true;
   }
@@ -177,6 +185,12 @@ void Trigger(Action action, PanelContext& ctx) {
       else ctx.commands.Emplace<SetStatusCommand>("Select a person in a view first", false);
       break;
     }
+    case Action::kToggleMoveJoints:
+      ctx.view.player.move_joints = !ctx.view.player.move_joints;
+      break;
+    case Action::kFitSkeletons:
+      ctx.commands.Emplace<RequestFitCommand>();
+      break;
     case Action::kToggleHistory:
       ctx.view.show_history = !ctx.view.show_history;
       break;

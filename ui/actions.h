@@ -30,6 +30,8 @@ enum class Action {
   kOccludeSelection,
   kSplitSelection,
   kMergeSelection,
+  kToggleMoveJoints,
+  kFitSkeletons,
   kToggleHistory,
   kToggleStatusBar,
   kHelp,

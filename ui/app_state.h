@@ -34,6 +34,7 @@ struct TrackingData {
   std::shared_ptr<TrackingEngine> engine;           // the tracker, used by re-track tasks
   std::shared_ptr<const FitResults> fits;           // results.skeletons, when the file exists
   long result_edits_version = -1;  // AppState::edits_version the result honours
+  long fits_edits_version = -1;    // ... and `fits` (the file's: the version at load)
   std::string error;               // why there is no tracking (no segments, ...)
   bool Current(long edits_version) const { return result && result_edits_version == edits_version; }
 };
@@ -67,6 +68,9 @@ struct AppState {
   long project_generation = 0;
   // Bumped by every change of project->edits (edit commands, their undo/redo).
   long edits_version = 0;
+  // Bumped by RequestFitCommand (Fit skeletons): the FitController (ui/fitting.h)
+  // starts a background fit.
+  long fit_requests = 0;
   TrackingData tracking;
 
   bool HasProject() const { return project.has_value(); }
@@ -118,6 +122,9 @@ struct PlayerSettings {
   int other_person = 1;
   int occluded_frames = 30;  // length of an "occluded" range from the current frame
   int trail_frames = 60;
+  // "Move joints" (J; Ctrl + left drag works without it): a left drag that starts on a
+  // tracked person's 2D joint moves it and adds a joint_fix edit on release.
+  bool move_joints = false;
 };
 
 struct ViewSettings {
@@ -133,6 +140,9 @@ struct ViewSettings {
   OrbitView orbit;
   PlayerSettings player;
   bool deterministic = false;  // screenshot/test mode: no clocks or fps on screen
+  // Re-fit the skeletons in the background after every edit once fit results are
+  // shown (Fit › Re-fit after edits); Fit › Fit skeletons runs it on demand.
+  bool auto_refit = true;
 };
 
 }  // namespace panopose::ui

@@ -109,14 +109,18 @@ Layout GuiApp::ComputeLayout() const {
 
 void GuiApp::SyncDerived() {
   tracking_.Sync(state_, tasks_);
-  if (options_.deterministic && tracking_.Pending()) {
-    tracking_.WaitForJobs(tasks_);
-    tasks_.Drain(queue_);
-    ApplyCommands(queue_, state_);
-    tracking_.Sync(state_, tasks_);  // e.g. edits made meanwhile
-    tracking_.WaitForJobs(tasks_);
-    tasks_.Drain(queue_);
-    ApplyCommands(queue_, state_);
+  fitting_.Sync(state_, view_.auto_refit, tasks_);
+  if (options_.deterministic && (tracking_.Pending() || fitting_.Pending())) {
+    // Tracking, then the fit that waits for it (each may start the next).
+    for (int round = 0; round < 3; ++round) {
+      tracking_.WaitForJobs(tasks_);
+      fitting_.WaitForJobs(tasks_);
+      tasks_.Drain(queue_);
+      ApplyCommands(queue_, state_);
+      tracking_.Sync(state_, tasks_);  // e.g. edits made meanwhile
+      fitting_.Sync(state_, view_.auto_refit, tasks_);
+      if (!tracking_.Pending() && !fitting_.Pending()) break;
+    }
   }
   // A project with videos on disk opens on the Player tab.
   if (state_.project && state_.project_generation != tab_generation_) {

@@ -20,6 +20,7 @@
 #include "ui/panels.h"
 #include "ui/render_target.h"
 #include "ui/task_runner.h"
+#include "ui/fitting.h"
 #include "ui/tracking.h"
 
 struct ImGuiIO;
@@ -52,6 +53,7 @@ class GuiApp {
   TaskRunner& tasks() { return tasks_; }
   GlWindow& window() { return *window_; }
   TrackingController& tracking() { return tracking_; }
+  FitController& fitting() { return fitting_; }
   // The central panel (its Player), for tests.
   const CentralPanel& central() const { return *central_; }
 
@@ -71,6 +73,7 @@ class GuiApp {
   std::vector<std::unique_ptr<Panel>> panels_;
   std::function<void(ImGuiIO&)> input_hook_;
   TrackingController tracking_;
+  FitController fitting_;
   std::unique_ptr<Autosaver> autosave_;  // null: no autosave
   CentralPanel* central_ = nullptr;
   long tab_generation_ = 0;  // project generation whose default tab was chosen

@@ -65,6 +65,15 @@ void ViewMenu(PanelContext& ctx) {
   ImGui::EndMenu();
 }
 
+void ToolsMenu(PanelContext& ctx) {
+  if (!ImGui::BeginMenu("Tools")) return;
+  Item("Fit skeletons", Action::kFitSkeletons, ctx);
+  ImGui::MenuItem("Re-fit after edits", nullptr, &ctx.view.auto_refit);
+  ImGui::Separator();
+  ImGui::MenuItem("Move joints (Player)", ShortcutKeys(Action::kToggleMoveJoints), &ctx.view.player.move_joints);
+  ImGui::EndMenu();
+}
+
 void HelpMenu(PanelContext& ctx) {
   if (!ImGui::BeginMenu("Help")) return;
   ImGui::MenuItem("Shortcuts", ShortcutKeys(Action::kHelp), &ctx.view.show_help);
@@ -80,6 +89,7 @@ void MainMenuPanel::Draw(PanelContext& ctx) {
   FileMenu(ctx);
   EditMenu(ctx);
   ViewMenu(ctx);
+  ToolsMenu(ctx);
   HelpMenu(ctx);
   ImGui::EndMainMenuBar();
 }

@@ -11,6 +11,7 @@
 
 #include "engine/fit/fit_results_io.h"
 #include "engine/io/segments_project.h"
+#include "engine/session/joint_fixes.h"
 #include "engine/skeleton/skeleton_def.h"
 #include "engine/track/tracker.h"
 #include "ui/app_commands.h"
@@ -192,6 +193,10 @@ void PlayerPanel::DrawToolbar(PanelContext& ctx) {
   ImGui::SameLine();
   ImGui::Checkbox("Joints", &o.joints);
   ImGui::SameLine();
+  ImGui::Checkbox("Move joints", &p.move_joints);
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("J: drag a person's 2D joint to fix it (a joint_fix edit; Ctrl + drag works without it)");
+  ImGui::SameLine();
   ImGui::Checkbox("Trail", &o.trail);
   if (ctx.state.tracking.fits) {
     ImGui::SameLine();
@@ -208,6 +213,26 @@ void PlayerPanel::DrawToolbar(PanelContext& ctx) {
     ImGui::TextColored(kDim, "%zu identities%s", ids.size(),
                        t.Current(ctx.state.edits_version) ? "" : "  (re-tracking\xE2\x80\xA6)");
   }
+}
+
+Pose2D PlayerPanel::ShownPose(const AppState& s, int tc, int seg, const Pose2D& pose, int person,
+                              std::array<bool, kNumJoints>* fixed) const {
+  Pose2D out = pose;
+  if (fixed) fixed->fill(false);
+  if (person < 0 || tc < 0 || !s.tracking.segments) return out;
+  const std::string& cam = s.tracking.segments->cameras[tc];
+  if (fixed) {
+    Pose2D only;
+    ApplyJointFixes(s.project->edits, person, cam, s.frame, &only);
+    for (int j = 0; j < kNumJoints; ++j) (*fixed)[j] = only.joints[j].present();
+  }
+  ApplyJointFixes(s.project->edits, person, cam, s.frame, &out);
+  if (drag_.active && drag_.tracker_camera == tc && drag_.person == person && drag_.frame == s.frame) {
+    out.joints[drag_.joint] = {Eigen::Vector2d(drag_.x, drag_.y), 1.0};
+    if (fixed) (*fixed)[drag_.joint] = true;
+  }
+  (void)seg;
+  return out;
 }
 
 void PlayerPanel::DrawOverlays(const PanelContext& ctx, int view, const ViewMapping& m, ImDrawList* dl) {
@@ -276,6 +301,7 @@ void PlayerPanel::DrawOverlays(const PanelContext& ctx, int view, const ViewMapp
         }
       }
       if (o.joints) {
+        std::array<bool, kNumJoints> fixed{};
         auto draw_pose = [&](const Pose2D& pose, ImU32 col) {
           for (const Bone& b : kBones) {
             const Keypoint2D& pa = pose.joints[b.parent];
@@ -286,14 +312,18 @@ void PlayerPanel::DrawOverlays(const PanelContext& ctx, int view, const ViewMapp
             dl->AddLine(ImVec2(m.ScreenX(xa, k), m.ScreenY(pa.px.y())), ImVec2(m.ScreenX(xb, k), m.ScreenY(pb.px.y())),
                         col, 2.f);
           }
-          for (const Keypoint2D& j : pose.joints) {
+          for (int ji = 0; ji < kNumJoints; ++ji) {
+            const Keypoint2D& j = pose.joints[ji];
             if (!j.present()) continue;
             const double x = UnwrapNear(j.px.x(), mk.x0 + 0.5 * mk.crop.cols, W);
-            dl->AddCircleFilled(ImVec2(m.ScreenX(x, k), m.ScreenY(j.px.y())), 3.f, IM_COL32(255, 255, 255, 230));
-            dl->AddCircle(ImVec2(m.ScreenX(x, k), m.ScreenY(j.px.y())), 3.f, col, 0, 1.5f);
+            const ImVec2 c(m.ScreenX(x, k), m.ScreenY(j.px.y()));
+            dl->AddCircleFilled(c, 3.f, IM_COL32(255, 255, 255, 230));
+            dl->AddCircle(c, 3.f, col, 0, 1.5f);
+            if (fixed[ji]) dl->AddCircle(c, 6.f, IM_COL32(255, 220, 40, 255), 0, 2.f);  // a joint_fix
           }
         };
-        if (seg.pose) draw_pose(*seg.pose, PersonColor(person));
+        if (seg.pose)
+          draw_pose(ShownPose(s, tc, static_cast<int>(i), *seg.pose, person, &fixed), PersonColor(person));
       }
       if (o.labels) {
         char label[32];
@@ -409,8 +439,57 @@ void PlayerPanel::HandleViewInput(PanelContext& ctx, int view, const ViewMapping
       v.pan_x -= io.MouseDelta.x / r.w * span;
       v.pan_y = std::clamp(v.pan_y - io.MouseDelta.y / r.h * (m.v1() - m.v0()), -0.5f, 0.5f);
     }
+  // Move joints (J mode, or Ctrl): a left press near a tracked person's 2D joint grabs
+  // it; the drag moves it (wrap-aware: the image x under the mouse, through roll,
+  // zoom and pan); the release adds one joint_fix edit.
+  const bool joint_mode = ctx.view.player.move_joints || io.KeyCtrl;
+  if (hovered && joint_mode && !io.KeyShift && ImGui::IsMouseClicked(ImGuiMouseButton_Left) &&
+      ctx.view.player.overlays.joints) {
+    const int tc = TrackerCamera(ctx, view);
+    const FrameDetections* det = Detections(ctx.state, tc, ctx.state.frame);
+    float best_d2 = 10.f * 10.f;
+    drag_ = {};
+    if (det)
+      for (size_t i = 0; i < det->segments.size(); ++i) {
+        const Segment& seg = det->segments[i];
+        const int person = PersonOf(ctx.state, tc, ctx.state.frame, static_cast<int>(i));
+        if (!seg.pose || person < 0 || seg.mask.empty()) continue;
+        const Pose2D pose = ShownPose(ctx.state, tc, static_cast<int>(i), *seg.pose, person);
+        for (int j = 0; j < kNumJoints; ++j) {
+          const Keypoint2D& kp = pose.joints[j];
+          if (!kp.present()) continue;
+          for (int k : m.Shifts(kp.px.x(), kp.px.x())) {
+            const float dx = m.ScreenX(kp.px.x(), k) - io.MousePos.x, dy = m.ScreenY(kp.px.y()) - io.MousePos.y;
+            if (dx * dx + dy * dy >= best_d2) continue;
+            best_d2 = dx * dx + dy * dy;
+            drag_ = {true, view, tc, person, j, ctx.state.frame, kp.px.x(), kp.px.y()};
+          }
+        }
+      }
+  }
+  bool joint_released = false;
+  if (drag_.active && drag_.view == view) {
+    if (drag_.frame != ctx.state.frame) {
+      drag_ = {};  // the frame changed under the drag: nothing to fix
+    } else if (ImGui::IsMouseDown(ImGuiMouseButton_Left) || ImGui::IsMouseReleased(ImGuiMouseButton_Left)) {
+      if (io.MouseDragMaxDistanceSqr[0] >= 4.f) {
+        drag_.x = m.ImageX(io.MousePos.x);
+        drag_.y = std::clamp(m.ImageY(io.MousePos.y), 0.0, double(m.image_h() - 1));
+      }
+      if (ImGui::IsMouseReleased(ImGuiMouseButton_Left)) {
+        if (io.MouseDragMaxDistanceSqr[0] >= 4.f)
+          ctx.commands.Emplace<AddEditCommand>(MakeJointFix(drag_.person,
+                                                            ctx.state.tracking.segments->cameras[drag_.tracker_camera],
+                                                            drag_.frame, drag_.joint, drag_.x, drag_.y, m.image_w()));
+        joint_released = io.MouseDragMaxDistanceSqr[0] >= 4.f;
+        drag_ = {};
+      }
+    } else {
+      drag_ = {};
+    }
+  }
   // A click (no drag) selects the segment under the mouse.
-  if (hovered && ImGui::IsMouseReleased(ImGuiMouseButton_Left) && !io.KeyShift &&
+  if (hovered && !joint_released && ImGui::IsMouseReleased(ImGuiMouseButton_Left) && !io.KeyShift &&
       io.MouseDragMaxDistanceSqr[0] < 9.f) {
     PlayerSelection& sel = ctx.view.player.selection;
     const int tc = TrackerCamera(ctx, view);

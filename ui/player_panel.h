@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/data/pose2d.h"
 #include "engine/video/synced_videos.h"
 #include "ui/panel.h"
 #include "ui/player_view.h"
@@ -36,6 +37,15 @@ class PlayerPanel : public Panel {
   // Whether both views show the current frame (playback advances only then).
   bool FrameReady(int frame) const;
 
+  // A 2D joint being dragged (Move joints mode or Ctrl + left drag); released, it
+  // becomes one joint_fix edit.
+  struct JointDrag {
+    bool active = false;
+    int view = -1, tracker_camera = -1, person = -1, joint = -1, frame = -1;
+    double x = 0, y = 0;  // source pixels, x in [0, width)
+  };
+  const JointDrag& joint_drag() const { return drag_; }
+
  private:
   void SyncVideos(const PanelContext& ctx);
   void UpdateTextures(const PanelContext& ctx);
@@ -47,6 +57,12 @@ class PlayerPanel : public Panel {
   void DrawTimeline(PanelContext& ctx, float height);
   void AdvancePlayback(PanelContext& ctx);
   int TrackerCamera(const PanelContext& ctx, int view) const;
+  // Segment `seg`'s 2D skeleton as shown: joint fixes applied, a dragged joint at the
+  // mouse. `fixed` (optional) gets which joints a joint_fix edit sets.
+  Pose2D ShownPose(const AppState& s, int tc, int seg, const Pose2D& pose, int person,
+                   std::array<bool, kNumJoints>* fixed = nullptr) const;
+
+  JointDrag drag_;
 
   std::vector<std::string> cameras_;  // one per view (at most 2)
   long video_generation_ = -1;

@@ -7,6 +7,7 @@
 
 #include "engine/session/result_paths.h"
 #include "engine/core/error.h"
+#include "engine/fit/fit_inputs.h"
 #include "engine/track/track_project.h"
 
 namespace panopose::ui {
@@ -20,6 +21,10 @@ std::shared_ptr<TrackingEngine> TrackingEngine::Load(const Project& project, Tas
   if (ctx) ctx->SetProgress(0.3f, "appearance features");
   e->features_ = ComputeProjectFeatures(project, *segs, &e->warnings_);
   if (ctx && ctx->Cancelled()) return nullptr;
+  // Each skeleton goes to the segment holding it (as `panopose run` does before its
+  // fit; the features above do not depend on it): the Player draws it in the
+  // identity's colour, a joint drag knows whose joint it is, the fit finds it.
+  for (int c = 0; c < 2; ++c) AttachPosesToSegments(&segs->detections[c]);
   if (ctx) ctx->SetProgress(0.9f, "tracking");
   const Rig& rig = project.rig;
   e->tracker_ = std::make_unique<Tracker>(rig.cameras[rig.Find(segs->cameras[0])],
@@ -42,22 +47,40 @@ std::shared_ptr<TrackingEngine> TrackingEngine::Load(const Project& project, Tas
   return e;
 }
 
-TrackResult TrackingEngine::Update(const std::vector<Edit>& edits) {
+std::optional<TrackResult> TrackingEngine::Update(const std::vector<Edit>& edits, TaskContext* ctx) {
   std::lock_guard<std::mutex> lock(mutex_);
+  if (ctx)
+    tracker_->SetProgress([ctx, last = -1](int done, int total) mutable {
+      // At most ~100 updates (each takes the context's lock).
+      const int pct = 100 * done / std::max(1, total);
+      if (pct != last) {
+        last = pct;
+        ctx->SetProgress(float(done) / std::max(1, total),
+                         "frame " + std::to_string(done) + " of " + std::to_string(total));
+      }
+      return !ctx->Cancelled();
+    });
+  else
+    tracker_->SetProgress({});
   if (!ran_) {
     tracker_->Run(edits);
     ran_ = true;
   } else {
     tracker_->Update(edits);
   }
+  tracker_->SetProgress({});
+  if (tracker_->cancelled()) return std::nullopt;
   return tracker_->result();
 }
 
 void SetTrackingCommand::Do(AppState& s) {
   if (!s.project || s.project_generation != generation_) return;  // stale
+  if (engine_ && engine_ != s.tracking.engine) {  // a (re)load: the results file's fits
+    s.tracking.segments = engine_->segments();
+    s.tracking.fits = engine_->fits();
+    s.tracking.fits_edits_version = edits_version_;
+  }
   s.tracking.engine = engine_;
-  if (engine_) s.tracking.segments = engine_->segments();
-  if (engine_) s.tracking.fits = engine_->fits();
   s.tracking.result = result_;
   s.tracking.result_edits_version = edits_version_;
   s.tracking.error.clear();
@@ -192,7 +215,9 @@ void TrackingController::Sync(const AppState& state, TaskRunner& tasks) {
         return std::make_unique<SetTrackingErrorCommand>(gen, e.what());
       }
       if (!engine) return nullptr;
-      auto result = std::make_shared<const TrackResult>(engine->Update(project.edits));
+      auto tracked = engine->Update(project.edits, &ctx);
+      if (!tracked) return nullptr;  // cancelled
+      auto result = std::make_shared<const TrackResult>(std::move(*tracked));
       std::set<int> ids;
       for (const auto& f : result->frames)
         for (const auto& p : f.people) ids.insert(p.id);
@@ -212,9 +237,9 @@ void TrackingController::Sync(const AppState& state, TaskRunner& tasks) {
   track_task_ = tasks.Submit(
       "Re-tracking", [engine = state.tracking.engine, edits = state.project->edits, gen = generation_,
                       version = state.edits_version](TaskContext& ctx) -> CommandPtr {
-        ctx.SetProgress(0.1f, "re-tracking after the edit");
-        auto result = std::make_shared<const TrackResult>(engine->Update(edits));
-        if (ctx.Cancelled()) return nullptr;
+        auto tracked = engine->Update(edits, &ctx);
+        if (!tracked || ctx.Cancelled()) return nullptr;
+        auto result = std::make_shared<const TrackResult>(std::move(*tracked));
         ctx.SetProgress(1.f, "done");
         return std::make_unique<SetTrackingCommand>(gen, version, engine, result, "Re-tracked after the edit");
       });

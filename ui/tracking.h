@@ -32,8 +32,10 @@ class TrackingEngine {
 
   std::shared_ptr<const ProjectSegments> segments() const { return segments_; }
   // Tracks under `edits` (re-tracking from the earliest frame where they differ from
-  // the previous call). Throws Error for an invalid edit.
-  TrackResult Update(const std::vector<Edit>& edits);
+  // the previous call). Throws Error for an invalid edit. With `ctx`, reports
+  // per-frame progress and stops when it is cancelled (returns nullopt; the next
+  // call finishes the stopped frames).
+  std::optional<TrackResult> Update(const std::vector<Edit>& edits, TaskContext* ctx = nullptr);
   const std::vector<std::string>& warnings() const { return warnings_; }
   // The fitted skeletons of results.skeletons (null when the project has none).
   std::shared_ptr<const FitResults> fits() const { return fits_; }

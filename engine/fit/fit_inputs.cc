@@ -6,6 +6,7 @@
 
 #include "engine/core/error.h"
 #include "engine/core/json_file.h"
+#include "engine/session/joint_fixes.h"
 
 namespace panopose {
 namespace {
@@ -264,7 +265,8 @@ int AttachPosesToSegments(CameraDetections* detections, double min_confidence) {
   return attached;
 }
 
-LoadedObservations ObservationsFromTracks(const Rig& rig, const ProjectSegments& segments, const TrackResult& tracks) {
+LoadedObservations ObservationsFromTracks(const Rig& rig, const ProjectSegments& segments, const TrackResult& tracks,
+                                          const std::vector<Edit>* edits) {
   LoadedObservations out;
   const int nf = std::min<int>(segments.frame_count(), static_cast<int>(tracks.frames.size()));
   out.frame_count = nf;
@@ -287,6 +289,20 @@ LoadedObservations ObservationsFromTracks(const Rig& rig, const ProjectSegments&
         }
         po.frames[f][cam[c]] = *segs[s].pose;
       }
+    }
+  if (edits)  // the user's joint fixes (engine/session/joint_fixes.h)
+    for (const Edit& e : JointFixEdits(*edits)) {
+      const int ci = rig.Find(e.camera);
+      if (ci < 0 || e.frame < 0 || e.frame >= nf || e.person < 0) continue;
+      PersonObservations& po = people[e.person];
+      if (po.frames.empty()) {
+        po.person_id = e.person;
+        po.frames.assign(nf, MultiViewPose2D(rig.cameras.size()));
+      }
+      auto& view = po.frames[e.frame][ci];
+      Pose2D pose = view ? *view : Pose2D{};
+      ApplyJointFixes(*edits, e.person, e.camera, e.frame, &pose);
+      view = pose;
     }
   for (auto& [id, po] : people) out.people.push_back(std::move(po));
   return out;

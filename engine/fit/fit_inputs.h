@@ -64,6 +64,10 @@ int AttachPosesToSegments(CameraDetections* detections, double min_confidence = 
 // segment the track holds (none when the segment has no skeleton). Camera entries
 // are indexed like `rig.cameras` (only the two tracked cameras are filled).
 // People are sorted by id; `frame_count` frames each.
-LoadedObservations ObservationsFromTracks(const Rig& rig, const ProjectSegments& segments, const TrackResult& tracks);
+// With `edits`, every joint_fix edit (engine/session/joint_fixes.h) replaces that
+// joint of (track id, camera, frame) with the fixed position at confidence 1 (adding
+// the camera entry, or the person, when the tracker gave none).
+LoadedObservations ObservationsFromTracks(const Rig& rig, const ProjectSegments& segments, const TrackResult& tracks,
+                                          const std::vector<Edit>* edits = nullptr);
 
 }  // namespace panopose

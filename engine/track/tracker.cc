@@ -144,7 +144,8 @@ int Tracker::Update(const std::vector<Edit>& edits) {
     Run(edits);
     return 0;
   }
-  const int diff = EarliestEditDifference(edits_, edits);
+  int diff = EarliestEditDifference(edits_, edits);
+  if (stopped_at_ >= 0) diff = std::min(diff, stopped_at_);  // finish a stopped run
   edits_ = edits;
   if (diff >= n_frames) {
     frames_processed_last_ = 0;
@@ -158,9 +159,16 @@ int Tracker::Update(const std::vector<Edit>& edits) {
 void Tracker::RunFrom(int frame) {
   const int n_frames = features_->frame_count();
   TrackerState state = frame < n_frames ? before_[frame] : TrackerState{};
+  stopped_at_ = -1;
   for (int n = frame; n < n_frames; ++n) {
     before_[n] = state;
     ProcessFrame(n, &state, &result_.frames[n]);
+    if (progress_ && !progress_(n - frame + 1, n_frames - frame)) {
+      // before_[n] is current; frames after n are not: the next run starts at n.
+      stopped_at_ = n;
+      frames_processed_last_ = n - frame + 1;
+      return;
+    }
   }
   frames_processed_last_ = n_frames - frame;
 }

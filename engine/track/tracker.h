@@ -9,6 +9,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -111,6 +112,14 @@ class Tracker {
   const TrackResult& result() const { return result_; }
   int frames_processed_last() const { return frames_processed_last_; }
 
+  // Per-frame progress and cancel for Run/Update: called after each processed frame
+  // with (frames done, frames to do in this call); returning false stops the run
+  // there. A stopped run leaves result() incomplete from that frame on and
+  // cancelled() true; the next Run/Update re-tracks from there at the latest.
+  using ProgressFn = std::function<bool(int done, int total)>;
+  void SetProgress(ProgressFn progress) { progress_ = std::move(progress); }
+  bool cancelled() const { return stopped_at_ >= 0; }
+
  private:
   struct FrameConstraints;
   void RunFrom(int frame);
@@ -126,6 +135,8 @@ class Tracker {
   std::vector<TrackerState> before_;  // state before each frame
   TrackResult result_;
   int frames_processed_last_ = 0;
+  ProgressFn progress_;
+  int stopped_at_ = -1;  // first frame not re-tracked by a stopped run; -1: complete
 };
 
 // The earliest frame any edit present in only one of the lists affects; INT_MAX

@@ -15,15 +15,6 @@ namespace panopose::test {
 namespace {
 namespace fs = std::filesystem;
 
-// A copy of the small project in `dir` (relative paths rebased by SaveProject).
-fs::path CopySmallProject(const fs::path& dir, const fs::path& skeletons = {}) {
-  Project p = LoadProject(SmallSynthProject());
-  p.results.skeletons = skeletons;
-  const fs::path file = dir / "copy.panopose.json";
-  SaveProject(&p, file);
-  return file;
-}
-
 TEST(Autosave, WrittenWhileDirtyOfferedOnReopenRecoveredAndRemovedOnSave) {
   ChdirToSourceRoot();
   TempDir dir;

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <string>
 
+#include "engine/session/project.h"
 #include "engine/synth/presets.h"
 #include "engine/synth/scene_spec.h"
 #include "engine/synth/synth.h"
@@ -33,6 +34,18 @@ inline std::filesystem::path SmallSynthProject() {
     return synth::GenerateScene(spec, j, dir, opt).project_file;
   }();
   return project;
+}
+
+// A copy of the small project in `dir` (relative paths rebased by SaveProject), for
+// tests that write results next to it.
+inline std::filesystem::path CopySmallProject(const std::filesystem::path& dir,
+                                              const std::filesystem::path& skeletons = {},
+                                              const std::string& name = "copy.panopose.json") {
+  Project p = LoadProject(SmallSynthProject());
+  p.results.skeletons = skeletons;
+  const std::filesystem::path file = dir / name;
+  SaveProject(&p, file);
+  return file;
 }
 
 }  // namespace panopose::test

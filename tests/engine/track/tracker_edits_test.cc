@@ -90,6 +90,52 @@ TEST(TrackerEdits, SwapFromFrameExchangesIdentities) {
   EXPECT_EQ(t.frames_processed_last(), 120 - 50);
 }
 
+TEST(TrackerEdits, ProgressPerFrameAndCancelThenResume) {
+  const BedSequence& seq = Seq();
+  Tracker reference = MakeBedTracker(seq);
+  const TrackResult before = reference.Run({});
+  const int n = DetectedFrom(seq, 0, 50, 0);
+  const int id0 = IdOn(seq, before, 0, n, 0);
+  const int m = DetectedFrom(seq, 0, n, 1);
+  const int id1 = IdOn(seq, before, 0, m, 1);
+  ASSERT_NE(id0, id1);
+  const std::vector<Edit> edits = {Make(EditKind::kSwap, 50, id0, id1)};
+  reference.Update(edits);
+  const TrackResult expected = reference.result();
+
+  Tracker t = MakeBedTracker(seq);
+  std::vector<std::pair<int, int>> calls;
+  t.SetProgress([&](int done, int total) {
+    calls.emplace_back(done, total);
+    return true;
+  });
+  t.Run({});
+  ASSERT_EQ(calls.size(), 120u);
+  EXPECT_EQ(calls.front(), std::make_pair(1, 120));
+  EXPECT_EQ(calls.back(), std::make_pair(120, 120));
+  EXPECT_FALSE(t.cancelled());
+  // Stop the re-track after 10 of its 70 frames: incomplete, flagged.
+  calls.clear();
+  t.SetProgress([&](int done, int total) {
+    calls.emplace_back(done, total);
+    return done < 10;
+  });
+  t.Update(edits);
+  EXPECT_TRUE(t.cancelled());
+  ASSERT_EQ(calls.size(), 10u);
+  EXPECT_EQ(calls.back(), std::make_pair(10, 70));
+  EXPECT_EQ(t.frames_processed_last(), 10);
+  // The same edits again finish the stopped run from where it stopped: the result
+  // equals an uninterrupted re-track.
+  t.SetProgress({});
+  t.Update(edits);
+  EXPECT_FALSE(t.cancelled());
+  EXPECT_EQ(t.frames_processed_last(), 61);
+  for (int k = 0; k < 120; ++k)
+    for (int c = 0; c < 2; ++c)
+      ASSERT_EQ(t.result().frames[k].segment_person[c], expected.frames[k].segment_person[c]) << k;
+}
+
 TEST(TrackerEdits, SplitAndMerge) {
   const BedSequence& seq = Seq();
   Tracker t = MakeBedTracker(seq);

@@ -1,0 +1,111 @@
+// joint_fix edits: the override itself, and the fit's input from the tracker's
+// association (ObservationsFromTracks) using the fixed position at confidence 1.
+#include "engine/session/joint_fixes.h"
+
+#include <gtest/gtest.h>
+
+#include "engine/camera/rig.h"
+#include "engine/fit/fit_inputs.h"
+
+namespace panopose {
+namespace {
+
+Pose2D SomePose() {
+  Pose2D p;
+  for (int j = 0; j < kNumJoints; ++j) p.joints[j] = {Eigen::Vector2d(100 + j, 50 + 2 * j), 0.4};
+  return p;
+}
+
+TEST(JointFixes, OverrideMatchingJointWithConfidenceOne) {
+  std::vector<Edit> edits;
+  edits.push_back(MakeJointFix(3, "cam_a", 7, kNeck, 210.5, 60.25));
+  edits.push_back(MakeJointFix(3, "cam_b", 7, kNeck, 1, 1));  // other camera
+  edits.push_back(MakeJointFix(4, "cam_a", 7, kNeck, 2, 2));  // other person
+  edits.push_back(MakeJointFix(3, "cam_a", 8, kNeck, 3, 3));  // other frame
+  Edit seed;
+  seed.kind = EditKind::kSeed;
+  seed.person = 3, seed.camera = "cam_a", seed.frame = 7, seed.segment = 0;
+  edits.push_back(seed);
+  Pose2D p = SomePose();
+  EXPECT_EQ(ApplyJointFixes(edits, 3, "cam_a", 7, &p), 1);
+  EXPECT_EQ(p.joints[kNeck].px, Eigen::Vector2d(210.5, 60.25));
+  EXPECT_EQ(p.joints[kNeck].confidence, 1.0);
+  EXPECT_EQ(p.joints[kNose].px, SomePose().joints[kNose].px);  // untouched
+  EXPECT_EQ(p.joints[kNose].confidence, 0.4);
+  EXPECT_TRUE(HasJointFix(edits, 3, "cam_a", 7));
+  EXPECT_FALSE(HasJointFix(edits, 3, "cam_a", 9));
+  EXPECT_EQ(JointFixEdits(edits).size(), 4u);
+
+  // A later fix of the same joint wins; a missing joint becomes present.
+  edits.push_back(MakeJointFix(3, "cam_a", 7, kNeck, 220, 61));
+  Pose2D empty;
+  EXPECT_EQ(ApplyJointFixes(edits, 3, "cam_a", 7, &empty), 2);
+  EXPECT_EQ(empty.joints[kNeck].px, Eigen::Vector2d(220, 61));
+  EXPECT_EQ(empty.NumPresent(), 1);
+}
+
+TEST(JointFixes, MakeJointFixWrapsAtTheSeam) {
+  EXPECT_DOUBLE_EQ(MakeJointFix(0, "c", 0, 1, 1030.0, 5, 1000).position.x(), 30.0);
+  EXPECT_DOUBLE_EQ(MakeJointFix(0, "c", 0, 1, -10.0, 5, 1000).position.x(), 990.0);
+  EXPECT_DOUBLE_EQ(MakeJointFix(0, "c", 0, 1, -10.0, 5).position.x(), -10.0);  // no width: as given
+  const Edit e = MakeJointFix(2, "c", 4, kRWrist, 12, 34, 100);
+  EXPECT_EQ(e.kind, EditKind::kJointFix);
+  EXPECT_EQ(e.person, 2);
+  EXPECT_EQ(e.frame, 4);
+  EXPECT_EQ(e.joint, kRWrist);
+  // Round trip through the project's JSON.
+  const Json j = EditToJson(e);
+  EXPECT_EQ(EditFromJson(JsonCursor(j, "edit")), e);
+}
+
+TEST(JointFixes, ObservationsFromTracksUseTheFixedJoint) {
+  Stereo360RigOptions ro;
+  const Rig rig = MakeStereo360Rig(ro);
+  ProjectSegments segs;
+  segs.cameras = {rig.cameras[0].name, rig.cameras[1].name};
+  TrackResult tracks;
+  const int nf = 3;
+  tracks.frames.resize(nf);
+  for (int c = 0; c < 2; ++c) {
+    segs.detections[c].camera = segs.cameras[c];
+    segs.detections[c].frames.resize(nf);
+    for (int f = 0; f < nf; ++f) {
+      Segment s;
+      s.pose = SomePose();
+      segs.detections[c].frames[f].segments.push_back(s);
+      tracks.frames[f].segment_person[c] = {5};
+    }
+  }
+  for (int f = 0; f < nf; ++f) {
+    TrackedPerson tp;
+    tp.id = 5;
+    tp.segment = {0, 0};
+    tracks.frames[f].people.push_back(tp);
+  }
+  std::vector<Edit> edits = {MakeJointFix(5, segs.cameras[1], 1, kLAnkle, 321, 123),
+                             MakeJointFix(8, segs.cameras[0], 2, kNose, 10, 20)};  // an untracked id
+
+  const LoadedObservations plain = ObservationsFromTracks(rig, segs, tracks);
+  ASSERT_EQ(plain.people.size(), 1u);
+  EXPECT_EQ(plain.people[0].frames[1][1]->joints[kLAnkle].confidence, 0.4);
+
+  const LoadedObservations fixed = ObservationsFromTracks(rig, segs, tracks, &edits);
+  ASSERT_EQ(fixed.people.size(), 2u);
+  const PersonObservations& p5 = fixed.people[0];
+  EXPECT_EQ(p5.person_id, 5);
+  const Keypoint2D& k = p5.frames[1][1]->joints[kLAnkle];
+  EXPECT_EQ(k.px, Eigen::Vector2d(321, 123));
+  EXPECT_EQ(k.confidence, 1.0);
+  // Everything else as the tracker's association gave it.
+  EXPECT_EQ(p5.frames[1][0]->joints[kLAnkle].confidence, 0.4);
+  EXPECT_EQ(p5.frames[0][1]->joints[kLAnkle].confidence, 0.4);
+  EXPECT_EQ(p5.frames[1][1]->joints[kNose].confidence, 0.4);
+  // A fix for a person the tracker has no skeleton for adds that observation alone.
+  EXPECT_EQ(fixed.people[1].person_id, 8);
+  ASSERT_TRUE(fixed.people[1].frames[2][0]);
+  EXPECT_EQ(fixed.people[1].frames[2][0]->NumPresent(), 1);
+  EXPECT_FALSE(fixed.people[1].frames[1][0]);
+}
+
+}  // namespace
+}  // namespace panopose
