@@ -143,6 +143,8 @@ struct ViewSettings {
   // Re-fit the skeletons in the background after every edit once fit results are
   // shown (Fit › Re-fit after edits); Fit › Fit skeletons runs it on demand.
   bool auto_refit = true;
+  // File › New project from videos / Import detections / Export results dialogs.
+  bool show_new_project = false, show_import = false, show_export = false;
 };
 
 }  // namespace panopose::ui

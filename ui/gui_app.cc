@@ -53,6 +53,7 @@ GuiApp::GuiApp(const GuiOptions& options) : options_(options) {
   panels_.push_back(std::make_unique<HistoryPanel>());
   panels_.push_back(std::make_unique<InspectorPanel>());
   panels_.push_back(std::make_unique<FileBrowserPanel>());
+  panels_.push_back(std::make_unique<FilesDialogsPanel>());
   panels_.push_back(std::make_unique<HelpPanel>());
   panels_.push_back(std::make_unique<ConfirmPanel>());
 

@@ -15,6 +15,7 @@ void Item(const char* label, Action action, PanelContext& ctx) {
 void FileMenu(PanelContext& ctx) {
   if (!ImGui::BeginMenu("File")) return;
   Item("New", Action::kNewProject, ctx);
+  if (ImGui::MenuItem("New project from videos\xE2\x80\xA6")) ctx.view.show_new_project = true;
   Item("Open\xE2\x80\xA6", Action::kOpenProject, ctx);
   if (ImGui::BeginMenu("Recent", !ctx.state.recent.empty())) {
     for (const auto& f : ctx.state.recent)
@@ -28,6 +29,11 @@ void FileMenu(PanelContext& ctx) {
   ImGui::Separator();
   Item("Save", Action::kSave, ctx);
   Item("Save As\xE2\x80\xA6", Action::kSaveAs, ctx);
+  ImGui::Separator();
+  if (ImGui::MenuItem("Import detections\xE2\x80\xA6", nullptr, false, ctx.state.HasProject()))
+    ctx.view.show_import = true;
+  if (ImGui::MenuItem("Export results\xE2\x80\xA6", nullptr, false, ctx.state.HasProject()))
+    ctx.view.show_export = true;
   ImGui::Separator();
   Item("Quit", Action::kQuit, ctx);
   ImGui::EndMenu();

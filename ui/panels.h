@@ -96,6 +96,19 @@ class ConfirmPanel : public Panel {
 
 // A small ImGui file browser for Open / Save As (bookworm has no file-dialog library)
 // (file_browser.cc).
+// File › New project from videos, Import detections, Export results (ui/project_files.h).
+class FilesDialogsPanel : public Panel {
+ public:
+  FilesDialogsPanel();
+  ~FilesDialogsPanel() override;
+  const char* Name() const override { return "Files"; }
+  void Draw(PanelContext& ctx) override;
+
+ private:
+  struct Forms;
+  std::unique_ptr<Forms> forms_;
+};
+
 class FileBrowserPanel : public Panel {
  public:
   const char* Name() const override { return "File browser"; }
