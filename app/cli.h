@@ -45,6 +45,7 @@ void RegisterFit(CLI::App& app, Registry& reg);  // fit, eval-pose, bench fit
 void RegisterTrack(CLI::App& app, Registry& reg);  // track, bench track
 void RegisterRun(CLI::App& app, Registry& reg);    // run (detect + track + fit)
 void RegisterEval(CLI::App& app, Registry& reg);   // eval (tracking)
+void RegisterSync(CLI::App& app, Registry& reg);   // sync (motion-energy estimate)
 void RegisterSynth(CLI::App& app, Registry& reg);
 void RegisterBenchSynth(CLI::App& app, Registry& reg);
 void RegisterBenchVideo(CLI::App& app, Registry& reg);

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   panopose::cli::RegisterTrack(app, reg);  // track, bench track
   panopose::cli::RegisterRun(app, reg);    // run (detect + track + fit)
   panopose::cli::RegisterEval(app, reg);   // eval (tracking)
+  panopose::cli::RegisterSync(app, reg);   // sync (motion-energy estimate)
   panopose::cli::RegisterSynth(app, reg);
   panopose::cli::RegisterBenchSynth(app, reg);
   panopose::cli::RegisterBenchVideo(app, reg);
