@@ -6,6 +6,7 @@
 
 #include "ui/actions.h"
 #include "ui/app_commands.h"
+#include "ui/sync_estimate.h"
 #include "ui/panels.h"
 
 namespace panopose::ui {
@@ -85,6 +86,17 @@ void VideosTable(const Project& p, PanelContext& ctx) {
     ImGui::PopID();
   }
   ImGui::EndTable();
+  if (p.videos.size() >= 2) {
+    bool running = false;
+    for (const TaskInfo& t : ctx.tasks.Snapshot()) running = running || t.name == "Estimating sync";
+    ImGui::BeginDisabled(running);
+    if (ImGui::Button(running ? "Estimating sync\xE2\x80\xA6###syncest" : "Estimate sync from motion###syncest"))
+      SubmitSyncEstimate(ctx.tasks, ctx.state);
+    ImGui::EndDisabled();
+    ImGui::SameLine();
+    ImGui::TextDisabled("cross-correlates the videos' frame differences; proposes %s's offset",
+                        p.videos[1].camera.c_str());
+  }
 }
 
 }  // namespace
