@@ -8,6 +8,7 @@
 
 #include "engine/synth/demo.h"
 #include "tests/ui/ui_test_util.h"
+#include "ui/player_view.h"
 #include "ui/tracking.h"
 
 namespace panopose::test {
@@ -42,6 +43,40 @@ TEST(DocImages, PlayerAnd3DAndEditInProgress) {
     app.view().player.target_person = 7;
     d.Key(GLFW_KEY_S);
     ASSERT_TRUE(cv::imwrite((dir / "gui_edit.png").string(), app.Capture()));
+  }
+  {
+    // A joint fix: cam_a zoomed 3x onto the biggest tracked person, Move joints on,
+    // one joint dragged 30 px (the ring marks the fixed joint).
+    ui::GuiApp app(o);
+    app.view().auto_refit = false;  // a picture, not a fit of the cached demo
+    Driver d(&app);
+    app.Capture(2);
+    const auto& pl = app.central().player();
+    const auto& s = app.state();
+    const auto& frame = s.tracking.segments->detections[0].frames[s.frame];
+    int big = -1;
+    for (size_t i = 0; i < frame.segments.size(); ++i)
+      if (frame.segments[i].pose && s.tracking.result->frames[s.frame].segment_person[0][i] >= 0 &&
+          (big < 0 || frame.segments[i].mask.Area() > frame.segments[big].mask.Area()))
+        big = int(i);
+    ASSERT_GE(big, 0);
+    const WrappedMask& mk = frame.segments[big].mask;
+    const Keypoint2D& wrist = frame.segments[big].pose->joints[kRWrist].present()
+                                  ? frame.segments[big].pose->joints[kRWrist]
+                                  : frame.segments[big].pose->joints[kNeck];
+    ui::PlayerViewState& v = app.view().player.views[0];
+    v.zoom = 3.f;
+    v.pan_x = float((mk.x0 + 0.5 * mk.crop.cols) / mk.image_width - 0.5);
+    v.pan_y = float((mk.y0 + 0.5 * mk.crop.rows) / mk.image_height - 0.5);
+    app.view().player.move_joints = true;
+    app.Capture(2);
+    const ui::ViewMapping m(mk.image_width, mk.image_height, pl.view_rect(0), v);
+    const auto shifts = m.Shifts(wrist.px.x(), wrist.px.x());
+    ASSERT_FALSE(shifts.empty());
+    const float sx = m.ScreenX(wrist.px.x(), shifts[0]), sy = m.ScreenY(wrist.px.y());
+    d.Drag(sx, sy, sx + 30.f, sy - 20.f, 6);
+    ASSERT_EQ(app.state().project->edits.size(), 1u);
+    ASSERT_TRUE(cv::imwrite((dir / "gui_joint_fix.png").string(), app.Capture()));
   }
   o.view = "3d";
   ui::GuiApp app3d(o);
