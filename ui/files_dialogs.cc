@@ -39,8 +39,8 @@ FilesDialogsPanel::~FilesDialogsPanel() = default;
 void FilesDialogsPanel::Draw(PanelContext& ctx) {
   Forms& f = *forms_;
   const ImVec2 c(ctx.layout.display_size.x * 0.5f, ctx.layout.display_size.y * 0.5f);
-  const ImGuiWindowFlags flags = ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings |
-                                 ImGuiWindowFlags_NoCollapse;
+  const ImGuiWindowFlags flags = ImGuiWindowFlags_AlwaysAutoResize |
+                                 ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoCollapse;
   if (ctx.view.show_new_project) {
     ImGui::SetNextWindowPos(c, ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
     if (ImGui::Begin("New project from videos", &ctx.view.show_new_project, flags)) {
@@ -52,7 +52,8 @@ void FilesDialogsPanel::Draw(PanelContext& ctx) {
       if (ImGui::InputText("Name", name, sizeof name)) p.name = name;
       PathField("Video, camera 1", &p.video_a, "/path/to/left.mp4");
       PathField("Video, camera 2", &p.video_b, "/path/to/right.mp4");
-      PathField("Rig file (optional)", &p.rig_file, "empty: a stereo 360 rig from the fields below");
+      PathField("Rig file (optional)", &p.rig_file,
+                "empty: a stereo 360 rig from the fields below");
       ImGui::BeginDisabled(!p.rig_file.empty());
       ImGui::SetNextItemWidth(120);
       ImGui::InputDouble("Baseline (m)", &p.baseline_m, 0.1, 1.0, "%.2f");
@@ -77,17 +78,20 @@ void FilesDialogsPanel::Draw(PanelContext& ctx) {
       const Rig& rig = ctx.state.project->rig;
       f.import_camera = std::clamp(f.import_camera, 0, std::max(0, int(rig.cameras.size()) - 1));
       ImGui::SetNextItemWidth(200);
-      if (ImGui::BeginCombo("Camera", rig.cameras.empty() ? "" : rig.cameras[f.import_camera].name.c_str())) {
+      if (ImGui::BeginCombo("Camera",
+                            rig.cameras.empty() ? "" : rig.cameras[f.import_camera].name.c_str())) {
         for (int i = 0; i < int(rig.cameras.size()); ++i)
-          if (ImGui::Selectable(rig.cameras[i].name.c_str(), i == f.import_camera)) f.import_camera = i;
+          if (ImGui::Selectable(rig.cameras[i].name.c_str(), i == f.import_camera))
+            f.import_camera = i;
         ImGui::EndCombo();
       }
       ImGui::SetNextItemWidth(200);
       ImGui::Combo("Format", &f.import_format, kFormatLabels, 3);
       PathField("Path", &f.import_path, "a folder, or the COCO file");
       if (ImGui::Button("Import", ImVec2(120, 0)) && !rig.cameras.empty()) {
-        SubmitImportDetections(ctx.tasks, *ctx.state.project,
-                               {rig.cameras[f.import_camera].name, kFormats[f.import_format], f.import_path});
+        SubmitImportDetections(
+            ctx.tasks, *ctx.state.project,
+            {rig.cameras[f.import_camera].name, kFormats[f.import_format], f.import_path});
         ctx.view.show_import = false;
       }
       ImGui::SameLine();

@@ -11,9 +11,9 @@
 
 namespace panopose::ui {
 
-std::optional<FitResults> FitFromTracks(const Project& project, const ProjectSegments& segments,
-                                        const TrackResult& tracks,
-                                        const std::function<bool(float, const std::string&)>& progress) {
+std::optional<FitResults> FitFromTracks(
+    const Project& project, const ProjectSegments& segments, const TrackResult& tracks,
+    const std::function<bool(float, const std::string&)>& progress) {
   ProjectSegments segs = segments;  // AttachPosesToSegments moves skeletons into segments
   for (int c = 0; c < 2; ++c) AttachPosesToSegments(&segs.detections[c]);
   const LoadedObservations obs = ObservationsFromTracks(project.rig, segs, tracks, &project.edits);
@@ -34,7 +34,8 @@ std::optional<FitResults> FitFromTracks(const Project& project, const ProjectSeg
       return std::nullopt;
     const std::vector<PersonObservations> part(obs.people.begin() + first,
                                                obs.people.begin() + std::min(total, first + group));
-    for (PersonFit& f : FitPeople(project.rig, part, options, 0)) out.people.push_back(std::move(f));
+    for (PersonFit& f : FitPeople(project.rig, part, options, 0))
+      out.people.push_back(std::move(f));
   }
   if (progress && !progress(1.f, "done")) return std::nullopt;
   return out;
@@ -42,7 +43,8 @@ std::optional<FitResults> FitFromTracks(const Project& project, const ProjectSeg
 
 void RequestFitCommand::Do(AppState& s) {
   if (!s.project) throw Error("Fit skeletons: no project open");
-  if (!s.tracking.error.empty()) throw Error("Fit skeletons: no tracking (" + s.tracking.error + ")");
+  if (!s.tracking.error.empty())
+    throw Error("Fit skeletons: no tracking (" + s.tracking.error + ")");
   if (s.project->detections.empty()) throw Error("Fit skeletons: the project has no detections");
   ++s.fit_requests;
 }
@@ -84,25 +86,28 @@ void FitController::Sync(const AppState& s, bool auto_refit, TaskRunner& tasks) 
   if (task_) tasks.Cancel(task_);  // superseded
   submitted_version_ = s.edits_version;
   const long gen = generation_, version = s.edits_version;
-  task_ = tasks.Submit("Fitting", [project = *s.project, segments = t.segments, tracks = t.result, gen,
-                                   version](TaskContext& ctx) -> CommandPtr {
-    auto fits = FitFromTracks(project, *segments, *tracks, [&](float f, const std::string& detail) {
-      ctx.SetProgress(f, detail);
-      return !ctx.Cancelled();
-    });
-    if (!fits) return nullptr;
-    std::string where;
-    if (!project.file.empty()) {
-      const auto file = SkeletonsResultPath(project);
-      if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
-      SaveFitResults(*fits, file);
-      where = "; wrote " + file.string();
-    }
-    const std::string status =
-        "Fitted " + std::to_string(fits->people.size()) + " people over the whole sequence" + where;
-    return std::make_unique<SetFitsCommand>(gen, version, std::make_shared<const FitResults>(std::move(*fits)),
-                                            status);
-  });
+  task_ = tasks.Submit(
+      "Fitting",
+      [project = *s.project, segments = t.segments, tracks = t.result, gen,
+       version](TaskContext& ctx) -> CommandPtr {
+        auto fits =
+            FitFromTracks(project, *segments, *tracks, [&](float f, const std::string& detail) {
+              ctx.SetProgress(f, detail);
+              return !ctx.Cancelled();
+            });
+        if (!fits) return nullptr;
+        std::string where;
+        if (!project.file.empty()) {
+          const auto file = SkeletonsResultPath(project);
+          if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
+          SaveFitResults(*fits, file);
+          where = "; wrote " + file.string();
+        }
+        const std::string status = "Fitted " + std::to_string(fits->people.size()) +
+                                   " people over the whole sequence" + where;
+        return std::make_unique<SetFitsCommand>(
+            gen, version, std::make_shared<const FitResults>(std::move(*fits)), status);
+      });
 }
 
 void FitController::WaitForJobs(TaskRunner& tasks) {

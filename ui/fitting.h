@@ -26,9 +26,9 @@ namespace panopose::ui {
 // fit of every person. `progress(fraction, detail)` is called between groups of
 // people (as many as there are cores); returning false cancels (returns nullopt).
 // Throws Error when no tracked person has a 2D skeleton.
-std::optional<FitResults> FitFromTracks(const Project& project, const ProjectSegments& segments,
-                                        const TrackResult& tracks,
-                                        const std::function<bool(float, const std::string&)>& progress = {});
+std::optional<FitResults> FitFromTracks(
+    const Project& project, const ProjectSegments& segments, const TrackResult& tracks,
+    const std::function<bool(float, const std::string&)>& progress = {});
 
 // Asks for a background fit (not undoable). Throws Error when there is nothing to fit.
 class RequestFitCommand : public Command {
@@ -41,8 +41,12 @@ class RequestFitCommand : public Command {
 // Installs fit results from a background task; ignored when the project changed.
 class SetFitsCommand : public Command {
  public:
-  SetFitsCommand(long generation, long edits_version, std::shared_ptr<const FitResults> fits, std::string status)
-      : generation_(generation), edits_version_(edits_version), fits_(std::move(fits)), status_(std::move(status)) {}
+  SetFitsCommand(long generation, long edits_version, std::shared_ptr<const FitResults> fits,
+                 std::string status)
+      : generation_(generation),
+        edits_version_(edits_version),
+        fits_(std::move(fits)),
+        status_(std::move(status)) {}
   std::string Name() const override { return "Fit result"; }
   void Do(AppState& s) override;
   bool Undoable() const override { return false; }

@@ -21,14 +21,16 @@ namespace fs = std::filesystem;
 
 Project ProjectFromForm(const NewProjectForm& f) {
   if (f.project_file.empty()) throw Error("New project: choose where to save the project file");
-  if (f.video_a.empty() || f.video_b.empty()) throw Error("New project: choose a video for each camera");
+  if (f.video_a.empty() || f.video_b.empty())
+    throw Error("New project: choose a video for each camera");
   const VideoInfo a = VideoReader(f.video_a).info();  // throws naming the file
   const VideoInfo b = VideoReader(f.video_b).info();
   Project p;
   p.name = f.name.empty() ? fs::path(f.project_file).stem().string() : f.name;
   if (!f.rig_file.empty()) {
     p.rig = LoadRig(f.rig_file);  // throws naming the file
-    if (p.rig.InputCameras().size() < 2) throw Error(f.rig_file + ": the rig needs two input cameras");
+    if (p.rig.InputCameras().size() < 2)
+      throw Error(f.rig_file + ": the rig needs two input cameras");
   } else {
     if (!(f.baseline_m > 0) || !(f.height_m > 0))
       throw Error("New project: baseline and camera height must be positive");
@@ -41,7 +43,9 @@ Project ProjectFromForm(const NewProjectForm& f) {
   }
   const std::vector<int> inputs = p.rig.InputCameras();
   const fs::path dir = fs::absolute(f.project_file).parent_path();
-  auto rel = [&](const std::string& v) { return fs::absolute(v).lexically_normal().lexically_proximate(dir); };
+  auto rel = [&](const std::string& v) {
+    return fs::absolute(v).lexically_normal().lexically_proximate(dir);
+  };
   p.videos.push_back({p.rig.cameras[inputs[0]].name, rel(f.video_a), 0});
   p.videos.push_back({p.rig.cameras[inputs[1]].name, rel(f.video_b), 0});
   p.fps = a.fps > 0 ? a.fps : 30.0;
@@ -51,8 +55,10 @@ Project ProjectFromForm(const NewProjectForm& f) {
 
 void CreateProjectCommand::Do(AppState& s) {
   if (!force_ && s.Dirty()) {
-    s.confirm = PendingConfirm{"\"" + s.project->name + "\" has unsaved changes.\nStart a new project anyway and lose them?",
-                               [f = form_] { return std::make_unique<CreateProjectCommand>(f, true); }};
+    s.confirm =
+        PendingConfirm{"\"" + s.project->name +
+                           "\" has unsaved changes.\nStart a new project anyway and lose them?",
+                       [f = form_] { return std::make_unique<CreateProjectCommand>(f, true); }};
     return;
   }
   Project p = ProjectFromForm(form_);
@@ -68,7 +74,9 @@ void CreateProjectCommand::Do(AppState& s) {
   s.confirm.reset();
   AddRecentFile(&s.recent, file);
   SaveRecentFiles(s.config_dir, s.recent);
-  s.status = {"Created " + file.string() + " (" + std::to_string(s.project->frame_count) + " frames)", false};
+  s.status = {
+      "Created " + file.string() + " (" + std::to_string(s.project->frame_count) + " frames)",
+      false};
 }
 
 std::string CheckDetectionSource(const Project& project, const DetectionSource& src) {
@@ -122,9 +130,11 @@ void AddDetectionSourceCommand::Do(AppState& s) {
   if (s.project->rig.Find(source_.camera) < 0)
     throw Error("Import detections: camera '" + source_.camera + "' is not in the rig");
   for (const auto& d : s.project->detections)
-    if (d == source_) throw Error(source_.path.string() + ": already a detection source of " + source_.camera);
+    if (d == source_)
+      throw Error(source_.path.string() + ": already a detection source of " + source_.camera);
   s.project->detections.push_back(source_);
-  s.status = {"Imported " + source_.path.string() + " for " + source_.camera + ": " + summary_, false};
+  s.status = {"Imported " + source_.path.string() + " for " + source_.camera + ": " + summary_,
+              false};
 }
 
 void AddDetectionSourceCommand::Undo(AppState& s) {
@@ -136,13 +146,15 @@ void AddDetectionSourceCommand::Undo(AppState& s) {
     }
 }
 
-std::vector<fs::path> ExportResults(const Project& project, const ProjectSegments* segments, const TrackResult* tracks,
-                                    const FitResults* fits, const fs::path& dir, const ExportSelection& what) {
+std::vector<fs::path> ExportResults(const Project& project, const ProjectSegments* segments,
+                                    const TrackResult* tracks, const FitResults* fits,
+                                    const fs::path& dir, const ExportSelection& what) {
   if (dir.empty()) throw Error("Export results: choose a folder");
   if ((what.tracks_json || what.tracks_mot) && (!segments || !tracks))
     throw Error("Export results: there are no tracks yet (the project needs detections)");
   if (what.skeletons && (!fits || fits->people.empty()))
-    throw Error("Export results: there are no fitted skeletons yet (Tools \xE2\x80\xBA Fit skeletons)");
+    throw Error(
+        "Export results: there are no fitted skeletons yet (Tools \xE2\x80\xBA Fit skeletons)");
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw Error(dir.string() + ": cannot create the folder (" + ec.message() + ")");
@@ -174,17 +186,20 @@ int SubmitImportDetections(TaskRunner& tasks, const Project& project, const Dete
   });
 }
 
-int SubmitExportResults(TaskRunner& tasks, const AppState& s, const fs::path& dir, const ExportSelection& what) {
+int SubmitExportResults(TaskRunner& tasks, const AppState& s, const fs::path& dir,
+                        const ExportSelection& what) {
   const TrackingData& t = s.tracking;
   const fs::path target = s.project->Resolve(dir);
-  return tasks.Submit("Exporting results", [project = *s.project, segs = t.segments, tracks = t.result,
-                                            fits = t.fits, target, what](TaskContext& tc) -> CommandPtr {
-    tc.SetProgress(0.1f, target.string());
-    const auto files = ExportResults(project, segs.get(), tracks.get(), fits.get(), target, what);
-    return std::make_unique<SetStatusCommand>("Exported " + std::to_string(files.size()) + " files to " +
-                                                  target.string(),
-                                              false);
-  });
+  return tasks.Submit(
+      "Exporting results",
+      [project = *s.project, segs = t.segments, tracks = t.result, fits = t.fits, target,
+       what](TaskContext& tc) -> CommandPtr {
+        tc.SetProgress(0.1f, target.string());
+        const auto files =
+            ExportResults(project, segs.get(), tracks.get(), fits.get(), target, what);
+        return std::make_unique<SetStatusCommand>(
+            "Exported " + std::to_string(files.size()) + " files to " + target.string(), false);
+      });
 }
 
 }  // namespace panopose::ui

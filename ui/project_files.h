@@ -24,7 +24,7 @@ struct NewProjectForm {
   std::string video_a, video_b;  // one per input camera
   std::string rig_file;          // empty: a stereo 360 rig from baseline/height
   double baseline_m = 3.6, height_m = 1.4;
-  std::string project_file;      // where to save it (required)
+  std::string project_file;  // where to save it (required)
 };
 
 // A project on the two videos (frame count: the shorter one; fps: the first's) and
@@ -38,7 +38,8 @@ Project ProjectFromForm(const NewProjectForm& form);
 // open project has unsaved changes (unless `force`). Not undoable.
 class CreateProjectCommand : public Command {
  public:
-  explicit CreateProjectCommand(NewProjectForm form, bool force = false) : form_(std::move(form)), force_(force) {}
+  explicit CreateProjectCommand(NewProjectForm form, bool force = false)
+      : form_(std::move(form)), force_(force) {}
   std::string Name() const override { return "New project from videos"; }
   void Do(AppState& s) override;
   bool Undoable() const override { return false; }
@@ -76,14 +77,17 @@ struct ExportSelection {
 
 // Writes the chosen result files into `dir` (created; each file atomic). Throws
 // Error when a chosen result is not available (no tracks, no fitted skeletons).
-std::vector<std::filesystem::path> ExportResults(const Project& project, const ProjectSegments* segments,
+std::vector<std::filesystem::path> ExportResults(const Project& project,
+                                                 const ProjectSegments* segments,
                                                  const TrackResult* tracks, const FitResults* fits,
-                                                 const std::filesystem::path& dir, const ExportSelection& what);
+                                                 const std::filesystem::path& dir,
+                                                 const ExportSelection& what);
 
 // The dialogs' buttons: background tasks whose results are the commands above
 // (an AddDetectionSourceCommand; a status naming what was written). Errors become an
 // error status naming the file. Return the task id.
-int SubmitImportDetections(TaskRunner& tasks, const Project& project, const DetectionSource& source);
+int SubmitImportDetections(TaskRunner& tasks, const Project& project,
+                           const DetectionSource& source);
 int SubmitExportResults(TaskRunner& tasks, const AppState& state, const std::filesystem::path& dir,
                         const ExportSelection& what);
 

@@ -6,12 +6,13 @@ namespace panopose {
 
 namespace {
 bool Matches(const Edit& e, int person, const std::string& camera, int frame) {
-  return e.kind == EditKind::kJointFix && e.person == person && e.camera == camera && e.frame == frame &&
-         e.joint >= 0 && e.joint < kNumJoints;
+  return e.kind == EditKind::kJointFix && e.person == person && e.camera == camera &&
+         e.frame == frame && e.joint >= 0 && e.joint < kNumJoints;
 }
 }  // namespace
 
-int ApplyJointFixes(const std::vector<Edit>& edits, int person, const std::string& camera, int frame, Pose2D* pose) {
+int ApplyJointFixes(const std::vector<Edit>& edits, int person, const std::string& camera,
+                    int frame, Pose2D* pose) {
   int n = 0;
   for (const Edit& e : edits) {
     if (!Matches(e, person, camera, frame)) continue;
@@ -34,7 +35,8 @@ std::vector<Edit> JointFixEdits(const std::vector<Edit>& edits) {
   return out;
 }
 
-Edit MakeJointFix(int person, const std::string& camera, int frame, int joint, double x, double y, int image_width) {
+Edit MakeJointFix(int person, const std::string& camera, int frame, int joint, double x, double y,
+                  int image_width) {
   Edit e;
   e.kind = EditKind::kJointFix;
   e.person = person;

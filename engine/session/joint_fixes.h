@@ -15,7 +15,8 @@ namespace panopose {
 
 // Sets every joint of `pose` that a kJointFix edit of (person, camera, frame) names
 // to the edit's position, confidence 1, in list order. Returns how many edits matched.
-int ApplyJointFixes(const std::vector<Edit>& edits, int person, const std::string& camera, int frame, Pose2D* pose);
+int ApplyJointFixes(const std::vector<Edit>& edits, int person, const std::string& camera,
+                    int frame, Pose2D* pose);
 
 // Whether any kJointFix edit names (person, camera, frame).
 bool HasJointFix(const std::vector<Edit>& edits, int person, const std::string& camera, int frame);

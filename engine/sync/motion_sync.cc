@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-
 #include <opencv2/imgproc.hpp>
 
 #include "engine/core/error.h"
@@ -41,8 +40,10 @@ std::vector<double> MotionEnergy(const std::filesystem::path& video, const Motio
 
 std::string SyncEstimate::Describe() const {
   char buf[160];
-  std::snprintf(buf, sizeof buf, "offset %+d frames (correlation %.2f, peak ratio %.2f, %d frames compared)%s",
-                offset_frames, correlation, peak_ratio, overlap, confident() ? "" : " \xE2\x80\x94 low confidence");
+  std::snprintf(buf, sizeof buf,
+                "offset %+d frames (correlation %.2f, peak ratio %.2f, %d frames compared)%s",
+                offset_frames, correlation, peak_ratio, overlap,
+                confident() ? "" : " \xE2\x80\x94 low confidence");
   return buf;
 }
 
@@ -58,8 +59,10 @@ double StdDev(const std::vector<double>& v, size_t from) {
 
 // Pearson correlation of a[i] and b[i + lag] over the common frames (frame 0, which
 // has no previous frame, is left out of both).
-double Correlation(const std::vector<double>& a, const std::vector<double>& b, int lag, int* overlap) {
-  const int i0 = std::max(1, 1 - lag), i1 = std::min<int>(a.size(), static_cast<int>(b.size()) - lag);
+double Correlation(const std::vector<double>& a, const std::vector<double>& b, int lag,
+                   int* overlap) {
+  const int i0 = std::max(1, 1 - lag),
+            i1 = std::min<int>(a.size(), static_cast<int>(b.size()) - lag);
   *overlap = std::max(0, i1 - i0);
   if (*overlap < 3) return 0;
   double sa = 0, sb = 0;
@@ -75,15 +78,19 @@ double Correlation(const std::vector<double>& a, const std::vector<double>& b, i
 
 }  // namespace
 
-SyncEstimate EstimateOffset(const std::vector<double>& a, const std::vector<double>& b, const SyncOptions& o,
-                            const std::string& name_a, const std::string& name_b) {
+SyncEstimate EstimateOffset(const std::vector<double>& a, const std::vector<double>& b,
+                            const SyncOptions& o, const std::string& name_a,
+                            const std::string& name_b) {
   for (const auto* v : {&a, &b}) {
     const std::string& name = v == &a ? name_a : name_b;
     if (static_cast<int>(v->size()) < o.min_overlap + 1)
-      throw Error(name + ": " + std::to_string(v->size()) + " frames are too few to estimate the sync (need " +
+      throw Error(name + ": " + std::to_string(v->size()) +
+                  " frames are too few to estimate the sync (need " +
                   std::to_string(o.min_overlap + 1) + ")");
     if (StdDev(*v, 1) < o.flat_std)
-      throw Error(name + ": no motion to sync on (the frame-difference signal is flat); set the offset by hand");
+      throw Error(
+          name +
+          ": no motion to sync on (the frame-difference signal is flat); set the offset by hand");
   }
   std::vector<std::pair<int, double>> corr;  // (lag, correlation)
   SyncEstimate best;
@@ -93,11 +100,13 @@ SyncEstimate EstimateOffset(const std::vector<double>& a, const std::vector<doub
     const double c = Correlation(a, b, lag, &overlap);
     if (overlap < o.min_overlap) continue;
     corr.emplace_back(lag, c);
-    if (c > best.correlation) best.offset_frames = lag, best.correlation = c, best.overlap = overlap;
+    if (c > best.correlation)
+      best.offset_frames = lag, best.correlation = c, best.overlap = overlap;
   }
   if (corr.empty())
-    throw Error(name_a + " and " + name_b + ": no lag within \xC2\xB1" + std::to_string(o.max_offset) +
-                " frames leaves " + std::to_string(o.min_overlap) + " common frames");
+    throw Error(name_a + " and " + name_b + ": no lag within \xC2\xB1" +
+                std::to_string(o.max_offset) + " frames leaves " + std::to_string(o.min_overlap) +
+                " common frames");
   double second = 0;
   for (const auto& [lag, c] : corr)
     if (std::abs(lag - best.offset_frames) > 2) second = std::max(second, c);
@@ -105,9 +114,9 @@ SyncEstimate EstimateOffset(const std::vector<double>& a, const std::vector<doub
   return best;
 }
 
-ProjectSyncEstimate EstimateProjectSync(const Project& project, const SyncOptions& options,
-                                        const MotionEnergyOptions& energy,
-                                        const std::function<bool(double, const std::string&)>& progress) {
+ProjectSyncEstimate EstimateProjectSync(
+    const Project& project, const SyncOptions& options, const MotionEnergyOptions& energy,
+    const std::function<bool(double, const std::string&)>& progress) {
   if (project.videos.size() < 2)
     throw Error(project.file.string() + ": the project needs two videos to estimate their sync");
   const VideoSource& va = project.videos[0];
@@ -119,7 +128,8 @@ ProjectSyncEstimate EstimateProjectSync(const Project& project, const SyncOption
     bool stopped = false;
     sig[k] = MotionEnergy(file, energy, [&](int done, int total) {
       const double f = 0.5 * k + 0.5 * (total > 0 ? double(done) / total : 0.0);
-      if (progress && !progress(f, v[k]->camera + ": frame " + std::to_string(done))) stopped = true;
+      if (progress && !progress(f, v[k]->camera + ": frame " + std::to_string(done)))
+        stopped = true;
       return !stopped;
     });
     if (stopped) throw Error("sync estimate cancelled");

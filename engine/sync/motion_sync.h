@@ -16,14 +16,15 @@
 namespace panopose {
 
 struct MotionEnergyOptions {
-  int width = 160;      // frames are downscaled to this width (aspect kept)
-  int max_frames = 0;   // read at most this many frames (0: all)
+  int width = 160;     // frames are downscaled to this width (aspect kept)
+  int max_frames = 0;  // read at most this many frames (0: all)
 };
 
 // Per-frame motion energy of a video: e[0] = 0, e[n] = mean |grey(n) - grey(n - 1)|
 // (0..255). `progress(done, total)` may return false to stop (returns what was read).
 // Throws Error naming the file when it cannot be read.
-std::vector<double> MotionEnergy(const std::filesystem::path& video, const MotionEnergyOptions& options = {},
+std::vector<double> MotionEnergy(const std::filesystem::path& video,
+                                 const MotionEnergyOptions& options = {},
                                  const std::function<bool(int, int)>& progress = {});
 
 struct SyncEstimate {
@@ -39,15 +40,16 @@ struct SyncEstimate {
 };
 
 struct SyncOptions {
-  int max_offset = 150;   // search lags in [-max_offset, max_offset]
-  int min_overlap = 20;   // lags leaving fewer common frames are skipped
-  double flat_std = 0.05; // a signal whose standard deviation is below this is flat
+  int max_offset = 150;    // search lags in [-max_offset, max_offset]
+  int min_overlap = 20;    // lags leaving fewer common frames are skipped
+  double flat_std = 0.05;  // a signal whose standard deviation is below this is flat
 };
 
 // Cross-correlates two motion-energy signals. `name_a`/`name_b` name them in errors
 // (flat signal, too short). Throws Error.
-SyncEstimate EstimateOffset(const std::vector<double>& a, const std::vector<double>& b, const SyncOptions& options,
-                            const std::string& name_a = "video A", const std::string& name_b = "video B");
+SyncEstimate EstimateOffset(const std::vector<double>& a, const std::vector<double>& b,
+                            const SyncOptions& options, const std::string& name_a = "video A",
+                            const std::string& name_b = "video B");
 
 struct ProjectSyncEstimate {
   std::string camera_a, camera_b;  // the first two videos of the project
@@ -58,8 +60,8 @@ struct ProjectSyncEstimate {
 
 // Motion energy of the project's first two videos, cross-correlated. `progress`
 // gets (fraction, detail) and may return false to cancel (throws Error "cancelled").
-ProjectSyncEstimate EstimateProjectSync(const Project& project, const SyncOptions& options = {},
-                                        const MotionEnergyOptions& energy = {},
-                                        const std::function<bool(double, const std::string&)>& progress = {});
+ProjectSyncEstimate EstimateProjectSync(
+    const Project& project, const SyncOptions& options = {}, const MotionEnergyOptions& energy = {},
+    const std::function<bool(double, const std::string&)>& progress = {});
 
 }  // namespace panopose

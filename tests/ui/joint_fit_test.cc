@@ -36,7 +36,8 @@ ui::ViewMapping Mapping(ui::GuiApp& app, int view) {
   const auto& pl = app.central().player();
   const Project& p = *app.state().project;
   const auto& model = p.rig.cameras[p.rig.Find(pl.cameras()[view])].model;
-  return ui::ViewMapping(model->width(), model->height(), pl.view_rect(view), app.view().player.views[view]);
+  return ui::ViewMapping(model->width(), model->height(), pl.view_rect(view),
+                         app.view().player.views[view]);
 }
 
 JointTarget FindJoint(ui::GuiApp& app, int view, int skip_person = -1) {
@@ -58,7 +59,8 @@ JointTarget FindJoint(ui::GuiApp& app, int view, int skip_person = -1) {
       if (shifts.empty()) continue;
       const ImVec2 sp(m.ScreenX(k.px.x(), shifts[0]), m.ScreenY(k.px.y()));
       // Away from the view's edges, so that a 20 px drag stays inside.
-      if (sp.x < r.x + 30 || sp.x > r.x + r.w - 30 || sp.y < r.y + 30 || sp.y > r.y + r.h - 30) continue;
+      if (sp.x < r.x + 30 || sp.x > r.x + r.w - 30 || sp.y < r.y + 30 || sp.y > r.y + r.h - 30)
+        continue;
       // And no other joint on top of it (the grab takes the nearest).
       bool crowded = false;
       for (size_t i2 = 0; i2 < frame.segments.size() && !crowded; ++i2)
@@ -67,7 +69,8 @@ JointTarget FindJoint(ui::GuiApp& app, int view, int skip_person = -1) {
             if ((i2 == i && j2 == j) || !frame.segments[i2].pose->joints[j2].present()) continue;
             const Eigen::Vector2d q = frame.segments[i2].pose->joints[j2].px;
             for (int k2 : m.Shifts(q.x(), q.x()))
-              crowded = crowded || std::hypot(m.ScreenX(q.x(), k2) - sp.x, m.ScreenY(q.y()) - sp.y) < 3.f;
+              crowded =
+                  crowded || std::hypot(m.ScreenX(q.x(), k2) - sp.x, m.ScreenY(q.y()) - sp.y) < 3.f;
           }
       if (crowded) continue;
       t.segment = static_cast<int>(i);
@@ -177,7 +180,9 @@ double MaxJointDifference(const FitResults& a, const FitResults& b) {
     for (size_t f = 0; f < std::min(a.people[i].frames.size(), b.people[i].frames.size()); ++f)
       for (int j = 0; j < kNumJoints; ++j)
         if (a.people[i].frames[f].pose.valid[j] && b.people[i].frames[f].pose.valid[j])
-          worst = std::max(worst, (a.people[i].frames[f].pose.joints[j] - b.people[i].frames[f].pose.joints[j]).norm());
+          worst = std::max(
+              worst,
+              (a.people[i].frames[f].pose.joints[j] - b.people[i].frames[f].pose.joints[j]).norm());
   }
   return worst;
 }
@@ -209,7 +214,8 @@ TEST(FitFromGui, FitSkeletonsThenRefitAfterAJointFix) {
     const fs::path copy = CopySmallProject(other.path());
     const std::string cmd = std::string(PANOPOSE_BINARY) + " run " + copy.string() + " --quiet";
     ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
-    EXPECT_LT(MaxJointDifference(LoadFitResults(other.path() / "results/skeletons.json"), first), 1e-6);
+    EXPECT_LT(MaxJointDifference(LoadFitResults(other.path() / "results/skeletons.json"), first),
+              1e-6);
   }
 
   // Drag a joint: the edit re-fits in the background (fits are shown), with the fix.

@@ -3,6 +3,8 @@
 // the project the wizard writes opens in the CLI; importing the small project's
 // detection sources into a bare project gives it tracking (undo removes them); the
 // exported tracks and skeletons are the GUI's; bad input is an error naming the file.
+#include "ui/project_files.h"
+
 #include <cstdlib>
 #include <fstream>
 
@@ -14,7 +16,6 @@
 #include "tests/ui/ui_test_util.h"
 #include "ui/app_commands.h"
 #include "ui/fitting.h"
-#include "ui/project_files.h"
 
 namespace panopose::test {
 namespace {
@@ -62,7 +63,8 @@ TEST(ProjectFiles, NewProjectFromTwoVideosAndARig) {
   EXPECT_NEAR(p.rig.cameras[in[0]].position.z(), 1.2, 1e-9);
   EXPECT_FALSE(app.state().Dirty());
   // The CLI opens it.
-  const std::string cmd = std::string(PANOPOSE_BINARY) + " info " + form.project_file + " > /dev/null";
+  const std::string cmd =
+      std::string(PANOPOSE_BINARY) + " info " + form.project_file + " > /dev/null";
   EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
   EXPECT_EQ(app.view().tab, ui::CentralTab::kPlayer);  // its videos exist
 
@@ -78,7 +80,8 @@ TEST(ProjectFiles, NewProjectFromTwoVideosAndARig) {
   f2.project_file = (dir.path() / "second.panopose.json").string();
   const Project p2 = ui::ProjectFromForm(f2);
   const auto in2 = p2.rig.InputCameras();
-  EXPECT_NEAR((p2.rig.cameras[in2[0]].position - p2.rig.cameras[in2[1]].position).norm(), 4.0, 1e-9);
+  EXPECT_NEAR((p2.rig.cameras[in2[0]].position - p2.rig.cameras[in2[1]].position).norm(), 4.0,
+              1e-9);
 
   // A missing video: an error naming the file, the open project stays.
   ui::NewProjectForm bad = form;
@@ -110,7 +113,7 @@ TEST(ProjectFiles, ImportDetectionsGivesTrackingAndUndoRemovesThem) {
   app.Capture(2);
   ASSERT_TRUE(app.state().HasProject());
   EXPECT_FALSE(app.state().tracking.result);  // no detections yet
-  app.view().show_import = true;  // File › Import detections…
+  app.view().show_import = true;              // File › Import detections…
   app.Capture(1);
   // The small project's sources (COCO segments, OpenPose joints per camera), mapped to
   // the new rig's camera names (the same: both are MakeStereo360Rig).
@@ -145,8 +148,9 @@ TEST(ProjectFiles, ImportDetectionsGivesTrackingAndUndoRemovesThem) {
 
   // Bad input: named in the error status, nothing added.
   const size_t n = app.state().project->detections.size();
-  ui::SubmitImportDetections(app.tasks(), *app.state().project,
-                             {small.detections[0].camera, DetectionFormat::kOpenPoseJson, dir.path() / "missing"});
+  ui::SubmitImportDetections(
+      app.tasks(), *app.state().project,
+      {small.detections[0].camera, DetectionFormat::kOpenPoseJson, dir.path() / "missing"});
   Settle(app);
   EXPECT_TRUE(app.state().status.is_error);
   EXPECT_NE(app.state().status.text.find("missing"), std::string::npos) << app.state().status.text;
@@ -156,7 +160,8 @@ TEST(ProjectFiles, ImportDetectionsGivesTrackingAndUndoRemovesThem) {
                              {small.detections[0].camera, DetectionFormat::kCocoJson, broken});
   Settle(app);
   EXPECT_TRUE(app.state().status.is_error);
-  EXPECT_NE(app.state().status.text.find("broken_coco.json"), std::string::npos) << app.state().status.text;
+  EXPECT_NE(app.state().status.text.find("broken_coco.json"), std::string::npos)
+      << app.state().status.text;
   EXPECT_EQ(app.state().project->detections.size(), n);
 }
 
@@ -174,7 +179,8 @@ TEST(ProjectFiles, ExportTracksAndSkeletons) {
   ui::SubmitExportResults(app.tasks(), app.state(), "out", {});
   Settle(app);
   EXPECT_TRUE(app.state().status.is_error);
-  EXPECT_NE(app.state().status.text.find("no fitted skeletons"), std::string::npos) << app.state().status.text;
+  EXPECT_NE(app.state().status.text.find("no fitted skeletons"), std::string::npos)
+      << app.state().status.text;
   app.commands().Emplace<ui::RequestFitCommand>();
   app.Capture(2);
   ASSERT_TRUE(app.state().tracking.fits);
@@ -182,13 +188,15 @@ TEST(ProjectFiles, ExportTracksAndSkeletons) {
   Settle(app);
   ASSERT_FALSE(app.state().status.is_error) << app.state().status.text;
   const fs::path out = dir.path() / "out";
-  EXPECT_NE(app.state().status.text.find(out.string()), std::string::npos) << app.state().status.text;
+  EXPECT_NE(app.state().status.text.find(out.string()), std::string::npos)
+      << app.state().status.text;
   // Tracks: the GUI's result; MOT CSV per camera.
   const TracksFile tracks = ReadTracks(out / "tracks.json");
   ASSERT_EQ(tracks.result.frames.size(), app.state().tracking.result->frames.size());
   for (size_t n = 0; n < tracks.result.frames.size(); ++n)
     for (int c = 0; c < 2; ++c)
-      EXPECT_EQ(tracks.result.frames[n].segment_person[c], app.state().tracking.result->frames[n].segment_person[c]);
+      EXPECT_EQ(tracks.result.frames[n].segment_person[c],
+                app.state().tracking.result->frames[n].segment_person[c]);
   for (const auto& cam : app.state().tracking.segments->cameras) {
     EXPECT_TRUE(fs::exists(out / (cam + ".mot.txt")));
     EXPECT_GT(fs::file_size(out / (cam + ".mot.txt")), 0u);

@@ -1,11 +1,12 @@
 // The Project tab's sync estimate: on two synthetic videos with a known offset the
 // task proposes the second video's offset; Apply sets it through the undoable
 // offset command; a still video gives an error status naming it.
+#include "ui/sync_estimate.h"
+
 #include "engine/session/project.h"
 #include "tests/engine/sync/sync_test_videos.h"
 #include "tests/ui/ui_test_util.h"
 #include "ui/app_commands.h"
-#include "ui/sync_estimate.h"
 
 namespace panopose::test {
 namespace {
@@ -47,7 +48,8 @@ TEST(SyncEstimate, ProposesTheOffsetAndApplyIsUndoable) {
   app.tasks().WaitIdle();
   app.Capture(2);
   ASSERT_TRUE(app.state().confirm) << app.state().status.text;
-  EXPECT_NE(app.state().confirm->text.find("offset -4 frames"), std::string::npos) << app.state().confirm->text;
+  EXPECT_NE(app.state().confirm->text.find("offset -4 frames"), std::string::npos)
+      << app.state().confirm->text;
   EXPECT_EQ(app.state().confirm->accept_label, "Apply");
   const std::string cam_b = app.state().project->videos[1].camera;
   // "Apply" (the dialog's button pushes on_discard()).

@@ -82,8 +82,9 @@ TEST(JointFixes, ObservationsFromTracksUseTheFixedJoint) {
     tp.segment = {0, 0};
     tracks.frames[f].people.push_back(tp);
   }
-  std::vector<Edit> edits = {MakeJointFix(5, segs.cameras[1], 1, kLAnkle, 321, 123),
-                             MakeJointFix(8, segs.cameras[0], 2, kNose, 10, 20)};  // an untracked id
+  std::vector<Edit> edits = {
+      MakeJointFix(5, segs.cameras[1], 1, kLAnkle, 321, 123),
+      MakeJointFix(8, segs.cameras[0], 2, kNose, 10, 20)};  // an untracked id
 
   const LoadedObservations plain = ObservationsFromTracks(rig, segs, tracks);
   ASSERT_EQ(plain.people.size(), 1u);

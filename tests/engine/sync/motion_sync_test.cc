@@ -3,10 +3,10 @@
 // refused with a message naming it.
 #include "engine/sync/motion_sync.h"
 
-#include <random>
-
 #include <gtest/gtest.h>
+
 #include <opencv2/imgproc.hpp>
+#include <random>
 
 #include "engine/core/error.h"
 #include "engine/io/video_writer.h"
@@ -23,7 +23,8 @@ TEST(MotionSync, SignalsWithAKnownLag) {
   std::vector<double> scene(300);
   for (double& v : scene) v = std::abs(g(rng)) + (g(rng) > 1.5 ? 5 : 0);
   for (int d : {0, 9, -13}) {
-    std::vector<double> a(scene.begin() + 40, scene.begin() + 240), b(scene.begin() + 40 - d, scene.begin() + 240 - d);
+    std::vector<double> a(scene.begin() + 40, scene.begin() + 240),
+        b(scene.begin() + 40 - d, scene.begin() + 240 - d);
     SyncOptions o;
     o.max_offset = 30;
     const SyncEstimate e = EstimateOffset(a, b, o);
@@ -88,7 +89,8 @@ TEST(MotionSync, AStillVideoIsRefusedByName) {
     EXPECT_NE(std::string(e.what()).find("no motion"), std::string::npos) << e.what();
   }
   // Cancel through the progress callback.
-  EXPECT_THROW(EstimateProjectSync(p, {}, {}, [](double, const std::string&) { return false; }), Error);
+  EXPECT_THROW(EstimateProjectSync(p, {}, {}, [](double, const std::string&) { return false; }),
+               Error);
   // A missing video is named.
   p.videos[1].path = dir.path() / "gone.mp4";
   try {

@@ -4,9 +4,8 @@
 #pragma once
 
 #include <filesystem>
-#include <random>
-
 #include <opencv2/imgproc.hpp>
+#include <random>
 
 #include "engine/io/video_writer.h"
 
