@@ -210,8 +210,10 @@ void PlayerPanel::DrawToolbar(PanelContext& ctx) {
     std::set<int> ids;
     for (const auto& f : t.result->frames)
       for (const auto& q : f.people) ids.insert(q.id);
-    ImGui::TextColored(kDim, "%zu identities%s", ids.size(),
-                       t.Current(ctx.state.edits_version) ? "" : "  (re-tracking\xE2\x80\xA6)");
+    const bool refitting = t.fits && ctx.view.auto_refit && t.fits_edits_version != ctx.state.edits_version;
+    ImGui::TextColored(kDim, "%zu identities%s%s", ids.size(),
+                       t.Current(ctx.state.edits_version) ? "" : "  (re-tracking\xE2\x80\xA6)",
+                       refitting ? "  (re-fitting\xE2\x80\xA6)" : "");
   }
 }
 
@@ -443,8 +445,9 @@ void PlayerPanel::HandleViewInput(PanelContext& ctx, int view, const ViewMapping
   // it; the drag moves it (wrap-aware: the image x under the mouse, through roll,
   // zoom and pan); the release adds one joint_fix edit.
   const bool joint_mode = ctx.view.player.move_joints || io.KeyCtrl;
+  // Only on the tracking of the current edit list: the edit names that result's id.
   if (hovered && joint_mode && !io.KeyShift && ImGui::IsMouseClicked(ImGuiMouseButton_Left) &&
-      ctx.view.player.overlays.joints) {
+      ctx.view.player.overlays.joints && ctx.state.tracking.Current(ctx.state.edits_version)) {
     const int tc = TrackerCamera(ctx, view);
     const FrameDetections* det = Detections(ctx.state, tc, ctx.state.frame);
     float best_d2 = 10.f * 10.f;
