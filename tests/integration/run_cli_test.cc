@@ -73,5 +73,51 @@ TEST(RunCli, ProjectWithoutDetectionsOrDetectorIsAClearError) {
   EXPECT_NE(out.find("no detections"), std::string::npos) << out;
 }
 
+// A joint_fix edit in the project (as the GUI's joint drag adds it) moves that
+// person's fitted skeleton at that frame towards the fix; other frames far away stay.
+TEST(RunCli, TheFitUsesJointFixEdits) {
+  test::TempDir dir;
+  std::string out;
+  ASSERT_EQ(test::RunPanopose("synth --preset random-walk --frames 20 --no-videos --out " + (dir / "rw").string(), &out),
+            0)
+      << out;
+  fs::path project;
+  for (const auto& e : fs::directory_iterator(dir / "rw"))
+    if (e.path().string().find(".panopose.json") != std::string::npos) project = e.path();
+  ASSERT_FALSE(project.empty());
+  ASSERT_EQ(test::RunPanopose("run " + project.string() + " --quiet", &out), 0) << out;
+  Project p = LoadProject(project);
+  const fs::path skel = p.Resolve("results/skeletons.json");
+  const FitResults before = LoadFitResults(skel);
+  ASSERT_FALSE(before.people.empty());
+  // Move the fitted neck of the first person at frame 10, as seen by the first
+  // camera, 25 px to the right.
+  const PersonFit& pf = before.people[0];
+  const RigCamera& cam = p.rig.cameras[p.rig.InputCameras()[0]];
+  const auto px = cam.ProjectWorld(pf.frames[10].pose.joints[kNeck]);
+  ASSERT_TRUE(px);
+  Edit e;
+  e.kind = EditKind::kJointFix;
+  e.person = pf.person_id;
+  e.camera = cam.name;
+  e.frame = 10;
+  e.joint = kNeck;
+  e.position = *px + Eigen::Vector2d(25, 0);
+  p.edits.push_back(e);
+  SaveProject(&p, project);
+  ASSERT_EQ(test::RunPanopose("run " + project.string() + " --quiet", &out), 0) << out;
+  const FitResults after = LoadFitResults(skel);
+  const PersonFit* fixed = nullptr;
+  for (const PersonFit& f : after.people)
+    if (f.person_id == pf.person_id) fixed = &f;
+  ASSERT_TRUE(fixed);
+  const auto px_after = cam.ProjectWorld(fixed->frames[10].pose.joints[kNeck]);
+  ASSERT_TRUE(px_after);
+  EXPECT_LT(cam.model->PixelDifference(*px_after, e.position).norm(),
+            cam.model->PixelDifference(*px, e.position).norm() - 2.0)
+      << "the fitted neck did not move towards the fix";
+  EXPECT_LT((fixed->frames[0].pose.joints[kNeck] - pf.frames[0].pose.joints[kNeck]).norm(), 0.05);
+}
+
 }  // namespace
 }  // namespace panopose
