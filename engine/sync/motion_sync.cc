@@ -51,6 +51,7 @@ namespace {
 
 double StdDev(const std::vector<double>& v, size_t from) {
   double s = 0, s2 = 0;
+  if (v.size() <= from) return 0;
   const size_t n = v.size() - from;
   for (size_t i = from; i < v.size(); ++i) s += v[i], s2 += v[i] * v[i];
   const double m = s / n;
