@@ -89,7 +89,9 @@ struct OrbitView {  // turntable camera of the 3D view (ui/orbit_camera.h)
   double target[3] = {0.0, 1.5, 0.8};
 };
 
-enum class FileBrowserMode { kClosed, kOpen, kSaveAs };
+// kPick: choose any file or folder for a dialog's path field (ViewSettings::pick_field);
+// the choice lands in ViewSettings::picked.
+enum class FileBrowserMode { kClosed, kOpen, kSaveAs, kPick };
 
 // One equirect view of the player: roll moves the seam, zoom/pan a window onto it.
 struct PlayerViewState {
@@ -145,6 +147,8 @@ struct ViewSettings {
   bool auto_refit = true;
   // File › New project from videos / Import detections / Export results dialogs.
   bool show_new_project = false, show_import = false, show_export = false;
+  int pick_field = -1;                // which dialog field the file browser fills
+  std::optional<std::string> picked;  // its choice, taken by that dialog next frame
 };
 
 }  // namespace panopose::ui

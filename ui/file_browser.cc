@@ -56,6 +56,7 @@ void FileBrowserPanel::Open(const PanelContext& ctx) {
   std::error_code ec;
   fs::path start = (p && !p->file.empty()) ? fs::absolute(p->file, ec).parent_path()
                                            : fs::current_path(ec);
+  if (mode_ == FileBrowserMode::kPick) projects_only_ = false;  // videos, rigs, folders
   Navigate(start);
   name_buf_.clear();
   if (mode_ == FileBrowserMode::kSaveAs && p)
@@ -63,7 +64,9 @@ void FileBrowserPanel::Open(const PanelContext& ctx) {
 }
 
 void FileBrowserPanel::Accept(PanelContext& ctx, const fs::path& file) {
-  if (mode_ == FileBrowserMode::kOpen) {
+  if (mode_ == FileBrowserMode::kPick) {
+    ctx.view.picked = file.string();
+  } else if (mode_ == FileBrowserMode::kOpen) {
     ctx.commands.Emplace<OpenProjectCommand>(file);
   } else {
     fs::path f = file;
@@ -85,7 +88,10 @@ void FileBrowserPanel::Draw(PanelContext& ctx) {
   ImGui::SetNextWindowPos(c, ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
   ImGui::SetNextWindowSize(ImVec2(680, 460), ImGuiCond_Appearing);
   bool open = true;
-  const char* title = saving ? "Save project as###filebrowser" : "Open project###filebrowser";
+  const bool picking = mode_ == FileBrowserMode::kPick;
+  const char* title = saving    ? "Save project as###filebrowser"
+                      : picking ? "Choose a file or folder###filebrowser"
+                                : "Open project###filebrowser";
   if (ImGui::Begin(title, &open, ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings)) {
     if (ImGui::Button("Up")) Navigate(dir_.parent_path());
     ImGui::SameLine();
@@ -144,7 +150,11 @@ void FileBrowserPanel::Draw(PanelContext& ctx) {
     }
     const float bw = 96.f;
     ImGui::SameLine(ImGui::GetWindowContentRegionMax().x - 2 * bw - ImGui::GetStyle().ItemSpacing.x);
-    const bool ok = ImGui::Button(saving ? "Save" : "Open", ImVec2(bw, 0));
+    if (picking) {
+      ImGui::SameLine();
+      if (ImGui::Button("Use this folder")) chosen = dir_;
+    }
+    const bool ok = ImGui::Button(saving ? "Save" : picking ? "Choose" : "Open", ImVec2(bw, 0));
     ImGui::SameLine();
     if (ImGui::Button("Cancel", ImVec2(bw, 0)) ||
         ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape)))

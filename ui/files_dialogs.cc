@@ -11,12 +11,20 @@
 namespace panopose::ui {
 namespace {
 
-void PathField(const char* label, std::string* value, const char* hint) {
+// A typed path with a "Browse…" button that opens the file browser to fill it.
+void PathField(PanelContext& ctx, int field, const char* label, std::string* value, const char* hint) {
   char buf[1024];
   std::strncpy(buf, value->c_str(), sizeof buf - 1);
   buf[sizeof buf - 1] = 0;
   ImGui::SetNextItemWidth(420);
   if (ImGui::InputTextWithHint(label, hint, buf, sizeof buf)) *value = buf;
+  ImGui::SameLine();
+  ImGui::PushID(field);
+  if (ImGui::SmallButton("Browse\xE2\x80\xA6")) {
+    ctx.view.pick_field = field;
+    ctx.view.file_browser = FileBrowserMode::kPick;
+  }
+  ImGui::PopID();
 }
 
 const char* kFormatLabels[] = {"OpenPose JSON folder", "COCO JSON file", "Instance PNG folder"};
@@ -33,11 +41,31 @@ struct FilesDialogsPanel::Forms {
   ExportSelection export_what;
 };
 
+std::string* FilesDialogsPanel::Field(int field) {
+  Forms& f = *forms_;
+  switch (field) {
+    case kVideoA: return &f.project.video_a;
+    case kVideoB: return &f.project.video_b;
+    case kRigFile: return &f.project.rig_file;
+    case kProjectFile: return &f.project.project_file;
+    case kImportPath: return &f.import_path;
+    case kExportDir: return &f.export_dir;
+    default: return nullptr;
+  }
+}
+
+const NewProjectForm& FilesDialogsPanel::new_project_form() const { return forms_->project; }
+
 FilesDialogsPanel::FilesDialogsPanel() : forms_(std::make_unique<Forms>()) {}
 FilesDialogsPanel::~FilesDialogsPanel() = default;
 
 void FilesDialogsPanel::Draw(PanelContext& ctx) {
   Forms& f = *forms_;
+  if (ctx.view.picked) {  // the file browser's choice for one of our fields
+    if (std::string* field = Field(ctx.view.pick_field)) *field = *ctx.view.picked;
+    ctx.view.picked.reset();
+    ctx.view.pick_field = -1;
+  }
   const ImVec2 c(ctx.layout.display_size.x * 0.5f, ctx.layout.display_size.y * 0.5f);
   const ImGuiWindowFlags flags = ImGuiWindowFlags_AlwaysAutoResize |
                                  ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoCollapse;
@@ -50,9 +78,9 @@ void FilesDialogsPanel::Draw(PanelContext& ctx) {
       name[sizeof name - 1] = 0;
       ImGui::SetNextItemWidth(420);
       if (ImGui::InputText("Name", name, sizeof name)) p.name = name;
-      PathField("Video, camera 1", &p.video_a, "/path/to/left.mp4");
-      PathField("Video, camera 2", &p.video_b, "/path/to/right.mp4");
-      PathField("Rig file (optional)", &p.rig_file,
+      PathField(ctx, kVideoA, "Video, camera 1", &p.video_a, "/path/to/left.mp4");
+      PathField(ctx, kVideoB, "Video, camera 2", &p.video_b, "/path/to/right.mp4");
+      PathField(ctx, kRigFile, "Rig file (optional)", &p.rig_file,
                 "empty: a stereo 360 rig from the fields below");
       ImGui::BeginDisabled(!p.rig_file.empty());
       ImGui::SetNextItemWidth(120);
@@ -61,7 +89,7 @@ void FilesDialogsPanel::Draw(PanelContext& ctx) {
       ImGui::SetNextItemWidth(120);
       ImGui::InputDouble("Camera height (m)", &p.height_m, 0.1, 1.0, "%.2f");
       ImGui::EndDisabled();
-      PathField("Project file", &p.project_file, "/path/to/new.panopose.json");
+      PathField(ctx, kProjectFile, "Project file", &p.project_file, "/path/to/new.panopose.json");
       ImGui::Spacing();
       if (ImGui::Button("Create and open", ImVec2(160, 0))) {
         ctx.commands.Emplace<CreateProjectCommand>(p);
@@ -87,7 +115,7 @@ void FilesDialogsPanel::Draw(PanelContext& ctx) {
       }
       ImGui::SetNextItemWidth(200);
       ImGui::Combo("Format", &f.import_format, kFormatLabels, 3);
-      PathField("Path", &f.import_path, "a folder, or the COCO file");
+      PathField(ctx, kImportPath, "Path", &f.import_path, "a folder, or the COCO file");
       if (ImGui::Button("Import", ImVec2(120, 0)) && !rig.cameras.empty()) {
         SubmitImportDetections(
             ctx.tasks, *ctx.state.project,
@@ -102,7 +130,7 @@ void FilesDialogsPanel::Draw(PanelContext& ctx) {
   if (ctx.view.show_export && ctx.state.project) {
     ImGui::SetNextWindowPos(c, ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
     if (ImGui::Begin("Export results", &ctx.view.show_export, flags)) {
-      PathField("Folder", &f.export_dir, "relative to the project's folder");
+      PathField(ctx, kExportDir, "Folder", &f.export_dir, "relative to the project's folder");
       ImGui::Checkbox("Tracks JSON", &f.export_what.tracks_json);
       ImGui::SameLine();
       ImGui::Checkbox("Tracks MOTChallenge CSV", &f.export_what.tracks_mot);

@@ -53,7 +53,9 @@ GuiApp::GuiApp(const GuiOptions& options) : options_(options) {
   panels_.push_back(std::make_unique<HistoryPanel>());
   panels_.push_back(std::make_unique<InspectorPanel>());
   panels_.push_back(std::make_unique<FileBrowserPanel>());
-  panels_.push_back(std::make_unique<FilesDialogsPanel>());
+  auto files = std::make_unique<FilesDialogsPanel>();
+  files_ = files.get();
+  panels_.push_back(std::move(files));
   panels_.push_back(std::make_unique<HelpPanel>());
   panels_.push_back(std::make_unique<ConfirmPanel>());
 

@@ -56,6 +56,7 @@ class GuiApp {
   FitController& fitting() { return fitting_; }
   // The central panel (its Player), for tests.
   const CentralPanel& central() const { return *central_; }
+  const FilesDialogsPanel& files_dialogs() const { return *files_; }
 
  private:
   void DrawPanels(const Layout& layout);
@@ -76,6 +77,7 @@ class GuiApp {
   FitController fitting_;
   std::unique_ptr<Autosaver> autosave_;  // null: no autosave
   CentralPanel* central_ = nullptr;
+  FilesDialogsPanel* files_ = nullptr;
   long tab_generation_ = 0;  // project generation whose default tab was chosen
 };
 

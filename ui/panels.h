@@ -9,6 +9,7 @@
 
 #include "ui/panel.h"
 #include "ui/player_panel.h"
+#include "ui/project_files.h"
 
 namespace panopose::ui {
 
@@ -104,7 +105,12 @@ class FilesDialogsPanel : public Panel {
   const char* Name() const override { return "Files"; }
   void Draw(PanelContext& ctx) override;
 
+  // The dialogs' path fields the file browser can fill (ViewSettings::pick_field).
+  enum PathFieldId { kVideoA = 1, kVideoB, kRigFile, kProjectFile, kImportPath, kExportDir };
+  const NewProjectForm& new_project_form() const;  // for tests
+
  private:
+  std::string* Field(int field);
   struct Forms;
   std::unique_ptr<Forms> forms_;
 };

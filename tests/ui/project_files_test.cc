@@ -209,5 +209,30 @@ TEST(ProjectFiles, ExportTracksAndSkeletons) {
     }
 }
 
+TEST(ProjectFiles, BrowseFillsTheDialogsPathFields) {
+  ChdirToSourceRoot();
+  TempDir dir;
+  ui::GuiApp app(DeterministicOptions());
+  app.view().show_new_project = true;
+  app.Capture(1);
+  // "Browse…" beside a field opens the file browser in pick mode (any file, folders
+  // too); its choice fills that field.
+  using Panel = ui::FilesDialogsPanel;
+  app.view().pick_field = Panel::kVideoA;
+  app.view().file_browser = ui::FileBrowserMode::kPick;
+  app.Capture(2);
+  EXPECT_EQ(app.view().file_browser, ui::FileBrowserMode::kPick);
+  app.view().picked = (dir.path() / "left.mp4").string();  // what "Choose" sets
+  app.view().file_browser = ui::FileBrowserMode::kClosed;
+  app.Capture(1);
+  EXPECT_EQ(app.files_dialogs().new_project_form().video_a, (dir.path() / "left.mp4").string());
+  EXPECT_FALSE(app.view().picked);
+  app.view().pick_field = Panel::kRigFile;
+  app.view().picked = (dir.path() / "rig.json").string();
+  app.Capture(1);
+  EXPECT_EQ(app.files_dialogs().new_project_form().rig_file, (dir.path() / "rig.json").string());
+  EXPECT_EQ(app.files_dialogs().new_project_form().video_a, (dir.path() / "left.mp4").string());
+}
+
 }  // namespace
 }  // namespace panopose::test
