@@ -61,6 +61,10 @@ void ApplyOverride(const std::string& kv, FitOptions* o) {
   else if (k == "damping_translation") o->damping_translation = num();
   else if (k == "damping_rotation") o->damping_rotation = num();
   else if (k == "swap_check") o->swap_check = num() != 0;
+  else if (k == "branch_check") o->branch_check = num() != 0;
+  else if (k == "mirror_skeleton") o->mirror_skeleton = num() != 0;
+  else if (k == "knee_limit_weight") o->knee_limit_weight = num();
+  else if (k == "unobserved_limb_relax") o->unobserved_limb_relax = num();
   else if (k == "constant_velocity_init") o->constant_velocity_init = num() != 0;
   else throw Error("--set: unknown fit option '" + k + "'");
 }

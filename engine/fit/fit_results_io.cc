@@ -71,6 +71,8 @@ Json FitResultsToJson(const FitResults& r) {
       fj["iterations"] = ff.iterations;
       fj["eq7"] = {{"cv", ff.terms.cv}, {"mv", ff.terms.mv}, {"ac", ff.terms.ac}, {"objective", ff.objective}};
       if (ff.swapped_groups) fj["swapped_groups"] = ff.swapped_groups;
+      if (ff.branch_flips) fj["branch_flips"] = ff.branch_flips;
+      if (ff.mirrored_groups) fj["mirrored_groups"] = ff.mirrored_groups;
       if (ff.restarted) fj["restarted"] = true;
       if (f < p.naive.size()) fj["naive"] = PoseToJson(p.naive[f]);
       frames.push_back(fj);
@@ -140,6 +142,8 @@ FitResults FitResultsFromJson(const JsonCursor& root) {
       ff.num_views = fj.GetInt("num_views", 0);
       ff.iterations = fj.GetInt("iterations", 0);
       ff.swapped_groups = fj.GetInt("swapped_groups", 0);
+      ff.branch_flips = fj.GetInt("branch_flips", 0);
+      ff.mirrored_groups = fj.GetInt("mirrored_groups", 0);
       ff.restarted = fj.GetBool("restarted", false);
       if (fj.Has("eq7")) {
         const JsonCursor e = fj["eq7"];

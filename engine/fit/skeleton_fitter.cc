@@ -221,26 +221,36 @@ class PersonFitter {
     return views;
   }
 
+  // Whether the detection `obs` of swap group g fits the predicted projections
+  // `pred` much better mirrored (2), as labelled (1), or cannot tell (0).
+  int SwapVote(const Pose2D& obs, const std::array<Eigen::Vector2d, kNumJoints>& pred, const CameraProjector& cam,
+               const std::array<int, 3>& g) const {
+    const double cap = opt_.robust_loss_px > 0 ? 5 * opt_.robust_loss_px : 1e9;
+    double direct = 0, mirrored = 0;
+    int n = 0;
+    for (int j : g) {
+      if (j < 0) continue;
+      const int m = kJointMirror[j];
+      const Keypoint2D &kj = obs.joints[j], &km = obs.joints[m];
+      if (!Usable(kj, opt_.min_confidence) || !Usable(km, opt_.min_confidence)) continue;
+      direct += std::min(cap, cam.Difference(kj.px, pred[j]).norm()) +
+                std::min(cap, cam.Difference(km.px, pred[m]).norm());
+      mirrored += std::min(cap, cam.Difference(km.px, pred[j]).norm()) +
+                  std::min(cap, cam.Difference(kj.px, pred[m]).norm());
+      ++n;
+    }
+    if (n == 0) return 0;
+    return mirrored < opt_.swap_ratio * direct ? 2 : 1;
+  }
+
   // Un-swaps left/right limb groups that fit the predicted skeleton much better mirrored.
   Pose2D FixSwaps(const Pose2D& obs, const std::array<Eigen::Vector2d, kNumJoints>& pred,
-                  const CameraProjector& cam, int* swapped) const {
+                  const CameraProjector& cam, int* swapped, int* group_mask) const {
     Pose2D out = obs;
-    const double cap = opt_.robust_loss_px > 0 ? 5 * opt_.robust_loss_px : 1e9;
-    for (const auto& g : kSwapGroups) {
-      double direct = 0, mirrored = 0;
-      int n = 0;
-      for (int j : g) {
-        if (j < 0) continue;
-        const int m = kJointMirror[j];
-        const Keypoint2D &kj = obs.joints[j], &km = obs.joints[m];
-        if (!Usable(kj, opt_.min_confidence) || !Usable(km, opt_.min_confidence)) continue;
-        direct += std::min(cap, cam.Difference(kj.px, pred[j]).norm()) +
-                  std::min(cap, cam.Difference(km.px, pred[m]).norm());
-        mirrored += std::min(cap, cam.Difference(km.px, pred[j]).norm()) +
-                    std::min(cap, cam.Difference(kj.px, pred[m]).norm());
-        ++n;
-      }
-      if (n == 0 || mirrored >= opt_.swap_ratio * direct) continue;
+    for (size_t gi = 0; gi < kSwapGroups.size(); ++gi) {
+      const auto& g = kSwapGroups[gi];
+      if (SwapVote(obs, pred, cam, g) != 2) continue;
+      *group_mask |= 1 << gi;
       for (int j : g) {
         if (j < 0) continue;
         std::swap(out.joints[j], out.joints[kJointMirror[j]]);
@@ -248,6 +258,17 @@ class PersonFitter {
       ++*swapped;
     }
     return out;
+  }
+
+  // Mirrors group g of the skeleton itself (FitOptions::mirror_skeleton): the bones
+  // ending at the group's right joints exchange global rotations with their left
+  // mirrors (the neck -> shoulder / hip bones included for the arm and leg groups),
+  // so the right limb takes the left limb's place and vice versa.
+  static void MirrorSkeletonGroup(SkeletonState* state, const std::array<int, 3>& g) {
+    for (int j : g) {
+      if (j < 0) continue;
+      std::swap(state->bone_rotation[BoneOfJoint(j)], state->bone_rotation[BoneOfJoint(kJointMirror[j])]);
+    }
   }
 
   // One LM solve of the increments from `start`; never returns a non-finite state.
@@ -322,6 +343,218 @@ class PersonFitter {
     return target;
   }
 
+  // For s = 2 the plain (non-robust) lambda_mv and lambda_ac entries of one
+  // (camera, joint) are one quadratic: w1 |r - t1|^2 + w2 |r - t2|^2 =
+  // (w1 + w2) |r - (w1 t1 + w2 t2) / (w1 + w2)|^2 + const, so they are merged into
+  // one residual (same minimiser, same Jacobian of the cost; fewer rows to solve).
+  std::vector<ProjectionEntry> MergeTemporal(const std::vector<ProjectionEntry>& entries,
+                                             const std::vector<int>& kind) const {
+    if (opt_.s != 2.0 || !opt_.merge_temporal) return entries;
+    std::vector<ProjectionEntry> solve_entries;
+    std::vector<int> slot(cams_.size() * kNumJoints, -1);
+    for (size_t i = 0; i < entries.size(); ++i) {
+      const ProjectionEntry& e = entries[i];
+      if (kind[i] == 0) {
+        solve_entries.push_back(e);
+        continue;
+      }
+      int& k = slot[static_cast<size_t>(e.camera) * kNumJoints + e.joint];
+      if (k < 0) {
+        k = static_cast<int>(solve_entries.size());
+        solve_entries.push_back(e);
+        continue;
+      }
+      ProjectionEntry& m = solve_entries[k];
+      // Unwrap the second target next to the first (360 seam) before averaging.
+      const Eigen::Vector2d t = m.target + cams_[e.camera].Difference(e.target, m.target);
+      m.target = (m.weight * m.target + e.weight * t) / (m.weight + e.weight);
+      m.weight += e.weight;
+    }
+    return solve_entries;
+  }
+
+  // Eq. 7's entries of a frame: lambda_cv of `used`, lambda_mv / lambda_ac of the
+  // previous projections; `mirror_mask` (swap groups) takes each temporal target of
+  // a group joint from its mirror joint (the skeleton's group was mirrored).
+  void BuildEntries(const std::vector<const Pose2D*>& views, const std::vector<Pose2D>& used, bool fresh,
+                    int mirror_mask, std::vector<ProjectionEntry>* entries, std::vector<int>* kind) const {
+    std::array<int, kNumJoints> src;
+    for (int j = 0; j < kNumJoints; ++j) src[j] = j;
+    for (size_t gi = 0; gi < kSwapGroups.size(); ++gi)
+      if (mirror_mask >> gi & 1)
+        for (int j : kSwapGroups[gi])
+          if (j >= 0) src[j] = kJointMirror[j], src[kJointMirror[j]] = j;
+    for (int c : inputs_) {
+      if (!views[c] || opt_.weight_cv <= 0) continue;
+      for (int j = 0; j < kNumJoints; ++j) {
+        const Keypoint2D& k = used[c].joints[j];
+        if (!Usable(k, opt_.min_confidence)) continue;
+        entries->push_back({c, j, k.px, opt_.weight_cv * k.confidence, true});
+        kind->push_back(0);
+      }
+    }
+    if (fresh) return;
+    for (int c : inputs_)
+      for (int j = 0; j < kNumJoints; ++j) {
+        const int o = src[j];
+        const bool observed = views[c] && Usable(used[c].joints[j], opt_.min_confidence);
+        const bool mv_here = observed || opt_.unobserved_temporal == UnobservedTemporal::kBoth;
+        const bool ac_here = observed || opt_.unobserved_temporal != UnobservedTemporal::kNone;
+        if (prev_.valid && opt_.weight_mv > 0 && mv_here) {
+          entries->push_back({c, j, MotionTarget(prev_.proj[c][o], psi_[c][o]), opt_.weight_mv, false});
+          kind->push_back(1);
+        }
+        if (prev_.valid && prev2_.valid && opt_.weight_ac > 0 && ac_here) {
+          entries->push_back(
+              {c, j, AccelerationTarget(cams_[c], prev2_.proj[c][o], prev_.proj[c][o]), opt_.weight_ac, false});
+          kind->push_back(2);
+        }
+      }
+  }
+
+  // Eq. 7's literal sums (cost units of the solve) at `pose` over `score` entries.
+  double ScoreCost(const std::vector<ProjectionEntry>& score, const Pose3D& pose) const {
+    double total = 0;
+    for (const ProjectionEntry& e : score) {
+      Eigen::Vector2d px;
+      cams_[e.camera].ProjectPoint(pose.joints[e.joint], &px);
+      const Eigen::Vector2d d = cams_[e.camera].Difference(e.target, px);
+      double r[2] = {d.x(), d.y()};
+      ResidualShaping sh = shaping_;
+      if (!e.robust) sh.robust_px = 0;
+      sh.Apply(e.weight, r);
+      total += r[0] * r[0] + r[1] * r[1];
+    }
+    return total + KneeLimitCost(pose);
+  }
+
+  // Knee joint limit (ours, FitOptions::knee_limit_weight): the knee is a hinge
+  // about the body's left-right axis that flexes backwards only, i.e.
+  // ((hip -> knee) x (knee -> ankle)) . left >= 0 with left the unit right->left hip
+  // axis; a violation v < 0 costs weight * v^2 (unit vectors, so |v| <= 1).
+  double KneeLimitCost(const Pose3D& pose) const {
+    if (opt_.knee_limit_weight <= 0) return 0;
+    const Eigen::Vector3d left = (pose.joints[kLHip] - pose.joints[kRHip]).normalized();
+    double cost = 0;
+    for (const auto& [hip, knee, ankle] : {std::array<int, 3>{kRHip, kRKnee, kRAnkle}, {kLHip, kLKnee, kLAnkle}}) {
+      const Eigen::Vector3d thigh = (pose.joints[knee] - pose.joints[hip]).normalized();
+      const Eigen::Vector3d shin = (pose.joints[ankle] - pose.joints[knee]).normalized();
+      const double v = thigh.cross(shin).dot(left);
+      if (v < 0) cost += opt_.knee_limit_weight * v * v;
+    }
+    return cost;
+  }
+
+  // Points bone b of `state` along `dir` (unit, world); its descendants keep their
+  // global rotations and move with it.
+  static void PointBone(SkeletonState* state, int b, const Eigen::Vector3d& dir) {
+    const Eigen::Vector3d cur = state->bone_rotation[b].col(0);
+    const Eigen::Matrix3d r = Eigen::Quaterniond::FromTwoVectors(cur, dir).toRotationMatrix();
+    state->bone_rotation[b] = r * state->bone_rotation[b];
+  }
+
+  // Directions from `from` to the intersections of the ray of camera c through
+  // `through` with the sphere of radius `length` about `from` (both roots; the
+  // closest point twice when the ray misses the sphere).
+  std::array<Eigen::Vector3d, 2> RayBranches(int c, const Eigen::Vector3d& through, const Eigen::Vector3d& from,
+                                             double length) const {
+    const Eigen::Vector3d o = cams_[c].position;
+    const Eigen::Vector3d u = (through - o).normalized();
+    const Eigen::Vector3d q = from - o;
+    const double m = u.dot(q);
+    const double disc = m * m - (q.squaredNorm() - length * length);
+    const double h = disc > 0 ? std::sqrt(disc) : 0.0;
+    std::array<Eigen::Vector3d, 2> out;
+    for (int i = 0; i < 2; ++i) {
+      const Eigen::Vector3d p = o + (m + (i == 0 ? -h : h)) * u;
+      const Eigen::Vector3d d = p - from;
+      out[i] = d.norm() > 1e-9 ? Eigen::Vector3d(d.normalized()) : Eigen::Vector3d(-Eigen::Vector3d::UnitZ());
+    }
+    return out;
+  }
+
+  // The branch check (FitOptions::branch_check). `observers[j]`: the input cameras
+  // observing joint j in this frame. Per limb chain (neck -> shoulder/hip -> elbow/
+  // knee -> wrist/ankle), every bone whose child is seen by exactly one camera takes
+  // either intersection of that camera's ray through the child with the bone's
+  // sphere about its (possibly moved) parent: up to 2^3 candidates per chain, each
+  // keeping every single-view joint on its ray. Returns the number of chains changed.
+  int ResolveBranches(const std::vector<std::vector<int>>& observers, const std::vector<ProjectionEntry>& score,
+                      const std::vector<ProjectionEntry>& solve_entries,
+                      const std::optional<Eigen::Vector3d>& root_target, SkeletonState* solved, int* iterations) {
+    static constexpr std::array<std::array<int, 3>, 4> kChains = {{{-1, kRElbow, kRWrist},
+                                                                  {-1, kLElbow, kLWrist},
+                                                                  {-1, kRKnee, kRAnkle},
+                                                                  {-1, kLKnee, kLAnkle}}};
+    SkeletonState best = *solved;
+    double best_cost = ScoreCost(score, StatePose(best, lengths_));
+    const double start_cost = best_cost;
+    int flips = 0;
+    for (const auto& chain : kChains) {
+      std::array<int, 3> free{};
+      int n = 0;
+      for (int k = 0; k < 3; ++k) n += free[k] = chain[k] >= 0 && observers[chain[k]].size() == 1;
+      if (n == 0) continue;
+      const Pose3D pose = StatePose(best, lengths_);  // the rays pass through these joints
+      SkeletonState chain_best = best;
+      double chain_cost = best_cost;
+      for (int mask = 0; mask < 8; ++mask) {
+        bool skip = false;
+        for (int k = 0; k < 3; ++k) skip = skip || (!free[k] && (mask >> k & 1));
+        if (skip) continue;
+        SkeletonState cand = best;
+        for (int k = 0; k < 3; ++k) {
+          if (!free[k]) continue;
+          const int b = BoneOfJoint(chain[k]);
+          const Pose3D cp = StatePose(cand, lengths_);
+          const auto br = RayBranches(observers[chain[k]][0], pose.joints[chain[k]], cp.joints[kBones[b].parent],
+                                      lengths_[b]);
+          // Bit k set: the root farther from the bone's current direction (the mirror).
+          const Eigen::Vector3d cur = best.bone_rotation[b].col(0);
+          const bool first_near = (br[0] - cur).norm() <= (br[1] - cur).norm();
+          PointBone(&cand, b, (mask >> k & 1) == first_near ? br[1] : br[0]);
+        }
+        const double cost = ScoreCost(score, StatePose(cand, lengths_));
+        if (cost < chain_cost) chain_cost = cost, chain_best = cand;
+      }
+      if (chain_cost < best_cost) {
+        best = chain_best;
+        best_cost = chain_cost;
+        ++flips;
+      }
+    }
+    if (flips == 0) return 0;
+    int it = 0;
+    const SkeletonState polished = Solve(best, solve_entries, &it, root_target);
+    *iterations += it;
+    const double polished_cost = ScoreCost(score, StatePose(polished, lengths_));
+    if (polished_cost >= start_cost) return 0;
+    *solved = polished;
+    return flips;
+  }
+
+  // FitOptions::unobserved_limb_relax. Exact as a prior: such a bone moves no
+  // residual of this frame's solve.
+  void RelaxUnobservedLimbs(const std::vector<const Pose2D*>& views, const std::vector<Pose2D>& used,
+                            SkeletonState* state) const {
+    std::array<bool, kNumJoints> seen{};
+    for (int c : inputs_)
+      if (views[c])
+        for (int j = 0; j < kNumJoints; ++j) seen[j] = seen[j] || Usable(used[c].joints[j], opt_.min_confidence);
+    static constexpr std::array<std::array<int, 2>, 4> kLimbs = {
+        {{kRElbow, kRWrist}, {kLElbow, kLWrist}, {kRKnee, kRAnkle}, {kLKnee, kLAnkle}}};
+    const double a = std::min(1.0, opt_.unobserved_limb_relax);
+    for (const auto& limb : kLimbs)
+      for (int k = 0; k < 2; ++k) {
+        if (seen[limb[k]] || seen[limb[1]]) continue;  // the child or the limb's end is observed
+        const int b = BoneOfJoint(limb[k]);
+        const Eigen::Vector3d cur = state->bone_rotation[b].col(0);
+        const Eigen::Vector3d neutral = state->root_rotation * NeutralDirection(b);
+        const Eigen::Vector3d d = (1 - a) * cur + a * neutral;
+        if (d.norm() > 1e-6) PointBone(state, b, d.normalized());
+      }
+  }
+
   // Median pixel distance of the lambda_cv entries at `pose` (0 when none).
   double MedianCvResidual(const std::vector<ProjectionEntry>& entries, const std::vector<int>& kind,
                           const Pose3D& pose) const {
@@ -370,75 +603,74 @@ class PersonFitter {
     if (!fresh && opt_.constant_velocity_init && prev_.valid && prev2_.valid)
       start.root += prev_.root - prev2_.root;
 
-    const Pose3D start_pose = StatePose(start, lengths_);
-    const Projections pred = ProjectPose(cams_, start_pose);
+    const Projections pred = ProjectPose(cams_, StatePose(start, lengths_));
 
     std::vector<ProjectionEntry> entries;
     std::vector<int> kind;  // 0 cv, 1 mv, 2 ac (parallel to entries)
     std::vector<Pose2D> used(cams_.size());
+    int swap_mask = 0;  // swap groups un-swapped in some camera
     for (int c : inputs_) {
       if (!views[c]) continue;
-      used[c] = opt_.swap_check && !fresh ? FixSwaps(*views[c], pred[c], cams_[c], &ff->swapped_groups)
+      used[c] = opt_.swap_check && !fresh ? FixSwaps(*views[c], pred[c], cams_[c], &ff->swapped_groups, &swap_mask)
                                           : *views[c];
-      if (opt_.weight_cv <= 0) continue;
-      for (int j = 0; j < kNumJoints; ++j) {
-        const Keypoint2D& k = used[c].joints[j];
-        if (!Usable(k, opt_.min_confidence)) continue;
-        entries.push_back({c, j, k.px, opt_.weight_cv * k.confidence, true});
-        kind.push_back(0);
-      }
     }
-    if (!fresh) {
-      for (int c : inputs_)
-        for (int j = 0; j < kNumJoints; ++j) {
-          const bool observed = views[c] && Usable(used[c].joints[j], opt_.min_confidence);
-          const bool mv_here = observed || opt_.unobserved_temporal == UnobservedTemporal::kBoth;
-          const bool ac_here = observed || opt_.unobserved_temporal != UnobservedTemporal::kNone;
-          if (prev_.valid && opt_.weight_mv > 0 && mv_here) {
-            entries.push_back({c, j, MotionTarget(prev_.proj[c][j], psi_[c][j]), opt_.weight_mv, false});
-            kind.push_back(1);
-          }
-          if (prev_.valid && prev2_.valid && opt_.weight_ac > 0 && ac_here) {
-            entries.push_back(
-                {c, j, AccelerationTarget(cams_[c], prev2_.proj[c][j], prev_.proj[c][j]), opt_.weight_ac, false});
-            kind.push_back(2);
-          }
-        }
-    }
-
-    // For s = 2 the plain (non-robust) lambda_mv and lambda_ac entries of one
-    // (camera, joint) are one quadratic: w1 |r - t1|^2 + w2 |r - t2|^2 =
-    // (w1 + w2) |r - (w1 t1 + w2 t2) / (w1 + w2)|^2 + const, so they are merged into
-    // one residual (same minimiser, same Jacobian of the cost; fewer rows to solve).
-    std::vector<ProjectionEntry> solve_entries;
-    if (opt_.s == 2.0 && opt_.merge_temporal) {
-      std::vector<int> slot(cams_.size() * kNumJoints, -1);
-      for (size_t i = 0; i < entries.size(); ++i) {
-        const ProjectionEntry& e = entries[i];
-        if (kind[i] == 0) {
-          solve_entries.push_back(e);
-          continue;
-        }
-        int& k = slot[static_cast<size_t>(e.camera) * kNumJoints + e.joint];
-        if (k < 0) {
-          k = static_cast<int>(solve_entries.size());
-          solve_entries.push_back(e);
-          continue;
-        }
-        ProjectionEntry& m = solve_entries[k];
-        // Unwrap the second target next to the first (360 seam) before averaging.
-        const Eigen::Vector2d t = m.target + cams_[e.camera].Difference(e.target, m.target);
-        m.target = (m.weight * m.target + e.weight * t) / (m.weight + e.weight);
-        m.weight += e.weight;
-      }
-    } else {
-      solve_entries = entries;
-    }
+    BuildEntries(views, used, fresh, 0, &entries, &kind);
+    std::vector<ProjectionEntry> solve_entries = MergeTemporal(entries, kind);
 
     int iterations = 0;
     const std::optional<Eigen::Vector3d> root_target =
         num_views == 1 && !fresh ? AnchorTarget(frame_index) : std::nullopt;
     SkeletonState solved = Solve(start, solve_entries, &iterations, root_target);
+    // Mirrored-skeleton hypothesis (FitOptions::mirror_skeleton): when the swap
+    // check un-swapped a group in some camera, the skeleton may be the one that is
+    // mirrored (a fast turn); solve again with the skeleton's groups mirrored and
+    // the detections as labelled, and keep whichever has the lower eq. 7 cost.
+    if (opt_.mirror_skeleton && swap_mask != 0 && !fresh) {
+      SkeletonState start_b = start;
+      for (size_t gi = 0; gi < kSwapGroups.size(); ++gi)
+        if (swap_mask >> gi & 1) MirrorSkeletonGroup(&start_b, kSwapGroups[gi]);
+      std::vector<Pose2D> used_b(cams_.size());
+      for (int c : inputs_)
+        if (views[c]) used_b[c] = *views[c];
+      std::vector<ProjectionEntry> entries_b;
+      std::vector<int> kind_b;
+      BuildEntries(views, used_b, fresh, swap_mask, &entries_b, &kind_b);
+      int it_b = 0;
+      const std::vector<ProjectionEntry> solve_b = MergeTemporal(entries_b, kind_b);
+      const SkeletonState solved_b = Solve(start_b, solve_b, &it_b, root_target);
+      iterations += it_b;
+      if (ScoreCost(entries_b, StatePose(solved_b, lengths_)) < ScoreCost(entries, StatePose(solved, lengths_))) {
+        solved = solved_b;
+        entries = std::move(entries_b);
+        kind = std::move(kind_b);
+        solve_entries = solve_b;
+        used = std::move(used_b);
+        for (int g = 0; g < 3; ++g) ff->mirrored_groups += swap_mask >> g & 1;
+        ff->swapped_groups = 0;
+      }
+    }
+    if (opt_.branch_check && !fresh) {
+      std::vector<std::vector<int>> observers(kNumJoints);
+      for (int c : inputs_)
+        if (views[c])
+          for (int j = 0; j < kNumJoints; ++j)
+            if (Usable(used[c].joints[j], opt_.min_confidence)) observers[j].push_back(c);
+      // Scored with eq. 7's sums over every input camera and joint (the paper's
+      // literal lambda_mv / lambda_ac), whatever `unobserved_temporal` solves with.
+      std::vector<ProjectionEntry> score;
+      for (size_t i = 0; i < entries.size(); ++i)
+        if (kind[i] == 0) score.push_back(entries[i]);
+      for (int c : inputs_)
+        for (int j = 0; j < kNumJoints; ++j) {
+          if (prev_.valid && opt_.weight_mv > 0)
+            score.push_back({c, j, MotionTarget(prev_.proj[c][j], psi_[c][j]), opt_.weight_mv, false});
+          if (prev_.valid && prev2_.valid && opt_.weight_ac > 0)
+            score.push_back(
+                {c, j, AccelerationTarget(cams_[c], prev2_.proj[c][j], prev_.proj[c][j]), opt_.weight_ac, false});
+        }
+      ff->branch_flips = ResolveBranches(observers, score, solve_entries, root_target, &solved, &iterations);
+    }
+    if (opt_.unobserved_limb_relax > 0) RelaxUnobservedLimbs(views, used, &solved);
     ff->iterations = iterations;
     Pose3D pose = StatePose(solved, lengths_);
 
