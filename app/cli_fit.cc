@@ -63,8 +63,6 @@ void ApplyOverride(const std::string& kv, FitOptions* o) {
   else if (k == "swap_check") o->swap_check = num() != 0;
   else if (k == "branch_check") o->branch_check = num() != 0;
   else if (k == "mirror_skeleton") o->mirror_skeleton = num() != 0;
-  else if (k == "knee_limit_weight") o->knee_limit_weight = num();
-  else if (k == "unobserved_limb_relax") o->unobserved_limb_relax = num();
   else if (k == "constant_velocity_init") o->constant_velocity_init = num() != 0;
   else throw Error("--set: unknown fit option '" + k + "'");
 }
@@ -338,6 +336,9 @@ int RunBench(const BenchArgs& a) {
       {"lambda_cv only", [](FitOptions* o) { o->weight_mv = o->weight_ac = 0; }},
       {"no robust loss", [](FitOptions* o) { o->robust_loss_px = 0; }},
       {"no L/R swap check", [](FitOptions* o) { o->swap_check = false; }},
+      {"no mirrored-skeleton hypothesis", [](FitOptions* o) { o->mirror_skeleton = false; }},
+      {"branch check", [](FitOptions* o) { o->branch_check = true; }},
+      {"branch check, no mirrored skeleton", [](FitOptions* o) { o->branch_check = true, o->mirror_skeleton = false; }},
       {"symmetric bones", [](FitOptions* o) { o->symmetric_bones = true; }},
       {"autodiff Jacobian", [](FitOptions* o) { o->analytic_jacobian = false; }},
       {"no mv/ac merge", [](FitOptions* o) { o->merge_temporal = false; }},

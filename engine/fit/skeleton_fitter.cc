@@ -425,24 +425,7 @@ class PersonFitter {
       sh.Apply(e.weight, r);
       total += r[0] * r[0] + r[1] * r[1];
     }
-    return total + KneeLimitCost(pose);
-  }
-
-  // Knee joint limit (ours, FitOptions::knee_limit_weight): the knee is a hinge
-  // about the body's left-right axis that flexes backwards only, i.e.
-  // ((hip -> knee) x (knee -> ankle)) . left >= 0 with left the unit right->left hip
-  // axis; a violation v < 0 costs weight * v^2 (unit vectors, so |v| <= 1).
-  double KneeLimitCost(const Pose3D& pose) const {
-    if (opt_.knee_limit_weight <= 0) return 0;
-    const Eigen::Vector3d left = (pose.joints[kLHip] - pose.joints[kRHip]).normalized();
-    double cost = 0;
-    for (const auto& [hip, knee, ankle] : {std::array<int, 3>{kRHip, kRKnee, kRAnkle}, {kLHip, kLKnee, kLAnkle}}) {
-      const Eigen::Vector3d thigh = (pose.joints[knee] - pose.joints[hip]).normalized();
-      const Eigen::Vector3d shin = (pose.joints[ankle] - pose.joints[knee]).normalized();
-      const double v = thigh.cross(shin).dot(left);
-      if (v < 0) cost += opt_.knee_limit_weight * v * v;
-    }
-    return cost;
+    return total;
   }
 
   // Points bone b of `state` along `dir` (unit, world); its descendants keep their
@@ -474,18 +457,18 @@ class PersonFitter {
   }
 
   // The branch check (FitOptions::branch_check). `observers[j]`: the input cameras
-  // observing joint j in this frame. Per limb chain (neck -> shoulder/hip -> elbow/
-  // knee -> wrist/ankle), every bone whose child is seen by exactly one camera takes
-  // either intersection of that camera's ray through the child with the bone's
-  // sphere about its (possibly moved) parent: up to 2^3 candidates per chain, each
-  // keeping every single-view joint on its ray. Returns the number of chains changed.
+  // observing joint j in this frame. Per limb (upper arm + forearm, thigh + shin),
+  // every bone whose child is seen by exactly one camera takes either intersection
+  // of that camera's ray through the child with the bone's sphere about its
+  // (possibly moved) parent: up to 4 candidates per limb, each keeping its
+  // single-view joints on their rays. (Chains from the neck, with the shoulder /
+  // hip bones free too, measured worse: docs/fitting.md.) Returns the number of
+  // limbs changed.
   int ResolveBranches(const std::vector<std::vector<int>>& observers, const std::vector<ProjectionEntry>& score,
                       const std::vector<ProjectionEntry>& solve_entries,
                       const std::optional<Eigen::Vector3d>& root_target, SkeletonState* solved, int* iterations) {
-    static constexpr std::array<std::array<int, 3>, 4> kChains = {{{-1, kRElbow, kRWrist},
-                                                                  {-1, kLElbow, kLWrist},
-                                                                  {-1, kRKnee, kRAnkle},
-                                                                  {-1, kLKnee, kLAnkle}}};
+    static constexpr std::array<std::array<int, 3>, 4> kChains = {
+        {{-1, kRElbow, kRWrist}, {-1, kLElbow, kLWrist}, {-1, kRKnee, kRAnkle}, {-1, kLKnee, kLAnkle}}};
     SkeletonState best = *solved;
     double best_cost = ScoreCost(score, StatePose(best, lengths_));
     const double start_cost = best_cost;
@@ -531,28 +514,6 @@ class PersonFitter {
     if (polished_cost >= start_cost) return 0;
     *solved = polished;
     return flips;
-  }
-
-  // FitOptions::unobserved_limb_relax. Exact as a prior: such a bone moves no
-  // residual of this frame's solve.
-  void RelaxUnobservedLimbs(const std::vector<const Pose2D*>& views, const std::vector<Pose2D>& used,
-                            SkeletonState* state) const {
-    std::array<bool, kNumJoints> seen{};
-    for (int c : inputs_)
-      if (views[c])
-        for (int j = 0; j < kNumJoints; ++j) seen[j] = seen[j] || Usable(used[c].joints[j], opt_.min_confidence);
-    static constexpr std::array<std::array<int, 2>, 4> kLimbs = {
-        {{kRElbow, kRWrist}, {kLElbow, kLWrist}, {kRKnee, kRAnkle}, {kLKnee, kLAnkle}}};
-    const double a = std::min(1.0, opt_.unobserved_limb_relax);
-    for (const auto& limb : kLimbs)
-      for (int k = 0; k < 2; ++k) {
-        if (seen[limb[k]] || seen[limb[1]]) continue;  // the child or the limb's end is observed
-        const int b = BoneOfJoint(limb[k]);
-        const Eigen::Vector3d cur = state->bone_rotation[b].col(0);
-        const Eigen::Vector3d neutral = state->root_rotation * NeutralDirection(b);
-        const Eigen::Vector3d d = (1 - a) * cur + a * neutral;
-        if (d.norm() > 1e-6) PointBone(state, b, d.normalized());
-      }
   }
 
   // Median pixel distance of the lambda_cv entries at `pose` (0 when none).
@@ -670,7 +631,6 @@ class PersonFitter {
         }
       ff->branch_flips = ResolveBranches(observers, score, solve_entries, root_target, &solved, &iterations);
     }
-    if (opt_.unobserved_limb_relax > 0) RelaxUnobservedLimbs(views, used, &solved);
     ff->iterations = iterations;
     Pose3D pose = StatePose(solved, lengths_);
 

@@ -116,9 +116,10 @@ struct FitOptions {
   double single_view_velocity_decay = 1.0;
   int anchor_window = 10;
   double swap_ratio = 0.5;
-  // When every camera (>= 2) that sees a left/right group votes "mirrored", mirror
-  // the predicted skeleton's group instead of un-swapping the detections (ours).
-  bool mirror_skeleton = false;
+  // Mirrored-skeleton hypothesis (ours; docs/fitting.md): when the swap check
+  // un-swaps a group in some camera, also solve with the skeleton's group mirrored
+  // and the detections as labelled; keep the lower eq. 7 cost. Follows fast turns.
+  bool mirror_skeleton = true;
   // Branch check (ours, docs/fitting.md "Limbs seen by one camera"): after each
   // solve, every arm/leg bone whose child joint is observed by exactly one input
   // camera is also tried mirrored about that camera's ray through the child (the
@@ -127,15 +128,6 @@ struct FitOptions {
   // (lambda_cv + lambda_mv + lambda_ac over every input camera and joint); the
   // best is polished by a second solve and kept when its score is lower.
   bool branch_check = false;
-  // Added to the branch check's score only (not to the solve): see KneeLimitCost
-  // in skeleton_fitter.cc; cost units per unit violation squared; 0: off.
-  double knee_limit_weight = 0.0;
-  // Unobserved limbs (ours): an arm/leg bone whose child joint and its descendants
-  // are observed by no input camera in a solved frame has no eq. 7 term (with
-  // unobserved_temporal = none) and would keep its last direction indefinitely; it
-  // is instead relaxed by this fraction per frame towards its neutral direction
-  // (standing, arms down; NeutralDirection) in the root's frame. 0: off.
-  double unobserved_limb_relax = 0.0;
 
   static FitOptions FromSettings(const Settings& settings);
   void Check() const;  // throws Error on an unusable option

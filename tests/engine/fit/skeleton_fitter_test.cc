@@ -224,6 +224,39 @@ TEST(FitPerson, PersonCrossingTheBaseline) {
   EXPECT_LT(e.mpjpe_mm, 40);
 }
 
+// A line walker turns round on the spot (its heading flips in one frame). Without
+// the mirrored-skeleton hypothesis the swap check can "un-swap" the detections of a
+// camera to fit the old facing and the skeleton stays mirrored; with it, the turn
+// is followed.
+TEST(FitPerson, MirroredSkeletonHypothesisFollowsATurn) {
+  const Rig rig = StereoRig();
+  SyntheticSceneSpec spec = OneWalker(120, Noise2DSpec::OpenPoseLike(), 5);
+  spec.people[0].radius_m = 0;
+  spec.people[0].from = Eigen::Vector2d(-1.5, 2.5);
+  spec.people[0].to = Eigen::Vector2d(1.5, 2.5);
+  const SyntheticScene scene = MakeSyntheticScene(rig, spec);
+  auto after_turn = [&](bool mirror) {
+    FitOptions o;
+    o.mirror_skeleton = mirror;
+    const PersonFit fit = FitPerson(rig, scene.observed[0], o);
+    int mirrored = 0;
+    for (const FitFrame& f : fit.frames) mirrored += f.mirrored_groups;
+    const std::vector<Pose3D> p = FittedPoses(fit);
+    return std::make_pair(ComputePoseErrors(std::vector<Pose3D>(p.begin() + 60, p.end()),
+                                            std::vector<Pose3D>(scene.gt[0].begin() + 60, scene.gt[0].end()))
+                              .mpjpe_mm,
+                          mirrored);
+  };
+  const auto [off, off_count] = after_turn(false);
+  const auto [on, on_count] = after_turn(true);
+  // Measured: off 121.0 mm, on 43.6 mm (one group mirrored, at the turn).
+  EXPECT_EQ(off_count, 0);
+  EXPECT_GE(on_count, 1);
+  EXPECT_LT(on, 0.6 * off) << on << " vs " << off;
+  EXPECT_LT(on, 60) << on;
+  std::printf("turn: mirrored hypothesis off %.1f mm, on %.1f mm (%d groups mirrored)\n", off, on, on_count);
+}
+
 TEST(FitPeople, DeterministicAcrossThreadCounts) {
   const Rig rig = StereoRig();
   SyntheticSceneSpec spec = OneWalker(40, Noise2DSpec::OpenPoseLike());
