@@ -586,7 +586,7 @@ class PersonFitter {
     // check un-swapped a group in some camera, the skeleton may be the one that is
     // mirrored (a fast turn); solve again with the skeleton's groups mirrored and
     // the detections as labelled, and keep whichever has the lower eq. 7 cost.
-    if (opt_.mirror_skeleton && swap_mask != 0 && !fresh) {
+    if (opt_.mirror_skeleton && swap_mask != 0 && !fresh && num_views >= opt_.mirror_min_views) {
       SkeletonState start_b = start;
       for (size_t gi = 0; gi < kSwapGroups.size(); ++gi)
         if (swap_mask >> gi & 1) MirrorSkeletonGroup(&start_b, kSwapGroups[gi]);
@@ -600,7 +600,8 @@ class PersonFitter {
       const std::vector<ProjectionEntry> solve_b = MergeTemporal(entries_b, kind_b);
       const SkeletonState solved_b = Solve(start_b, solve_b, &it_b, root_target);
       iterations += it_b;
-      if (ScoreCost(entries_b, StatePose(solved_b, lengths_)) < ScoreCost(entries, StatePose(solved, lengths_))) {
+      if (ScoreCost(entries_b, StatePose(solved_b, lengths_)) <
+          opt_.mirror_cost_ratio * ScoreCost(entries, StatePose(solved, lengths_))) {
         solved = solved_b;
         entries = std::move(entries_b);
         kind = std::move(kind_b);

@@ -120,6 +120,8 @@ struct FitOptions {
   // un-swaps a group in some camera, also solve with the skeleton's group mirrored
   // and the detections as labelled; keep the lower eq. 7 cost. Follows fast turns.
   bool mirror_skeleton = true;
+  int mirror_min_views = 1;         // only in frames with at least this many cameras
+  double mirror_cost_ratio = 1.0;   // kept when its cost < this x the un-swapped one's
   // Branch check (ours, docs/fitting.md "Limbs seen by one camera"): after each
   // solve, every arm/leg bone whose child joint is observed by exactly one input
   // camera is also tried mirrored about that camera's ray through the child (the
