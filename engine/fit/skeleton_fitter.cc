@@ -394,12 +394,22 @@ class PersonFitter {
       }
     }
     if (fresh) return;
+    std::array<bool, kNumJoints> seen_somewhere{};
+    int num_views = 0;
+    for (int c : inputs_) num_views += views[c] != nullptr;
+    for (int c : inputs_)
+      if (views[c] && num_views >= 2)
+        for (int j = 0; j < kNumJoints; ++j)
+          seen_somewhere[j] = seen_somewhere[j] || Usable(used[c].joints[j], opt_.min_confidence);
     for (int c : inputs_)
       for (int j = 0; j < kNumJoints; ++j) {
         const int o = src[j];
         const bool observed = views[c] && Usable(used[c].joints[j], opt_.min_confidence);
+        const bool limb = j == kRElbow || j == kLElbow || j == kRWrist || j == kLWrist || j == kRKnee ||
+                          j == kLKnee || j == kRAnkle || j == kLAnkle;
+        const bool limb_ac = opt_.limb_ac_other_cameras && limb && seen_somewhere[j];
         const bool mv_here = observed || opt_.unobserved_temporal == UnobservedTemporal::kBoth;
-        const bool ac_here = observed || opt_.unobserved_temporal != UnobservedTemporal::kNone;
+        const bool ac_here = observed || limb_ac || opt_.unobserved_temporal != UnobservedTemporal::kNone;
         if (prev_.valid && opt_.weight_mv > 0 && mv_here) {
           entries->push_back({c, j, MotionTarget(prev_.proj[c][o], psi_[c][o]), opt_.weight_mv, false});
           kind->push_back(1);

@@ -67,6 +67,10 @@ struct FitOptions {
   // defaults to 1, 1, 1 (see docs/fitting.md, "Defaults").
   double weight_cv = 1.0, weight_mv = 0.3, weight_ac = 0.1;
   UnobservedTemporal unobserved_temporal = UnobservedTemporal::kNone;
+  // Ours: an elbow / wrist / knee / ankle seen by some input camera also gets
+  // lambda_ac in the cameras that do not see it (its ray / sphere branch is then
+  // held by constant velocity there); the torso and head keep `unobserved_temporal`.
+  bool limb_ac_other_cameras = false;
   double robust_loss_px = 20.0;  // Cauchy knee for lambda_cv (<= 0: none)
   double min_confidence = 0.1;
   int max_iterations = 50;

@@ -208,6 +208,32 @@ TEST(FitPerson, JointSeenByOneCameraStaysClose) {
   EXPECT_LT(with_prior, 400) << with_prior;
 }
 
+// The branch check (off by default, docs/fitting.md): camera 1 never sees the right
+// arm, so elbow and wrist each have two ray / sphere solutions; with clean joints the
+// true branch also fits the temporal terms best, so the check must not leave it and
+// must stay as close as the plain fit.
+TEST(FitPerson, BranchCheckKeepsTheTrueBranchOnCleanData) {
+  const Rig rig = StereoRig();
+  SyntheticScene scene = MakeSyntheticScene(rig, OneWalker(60, Noise2DSpec::Clean()));
+  for (auto& v : scene.observed[0].frames)
+    if (v[1]) v[1]->joints[kRWrist] = v[1]->joints[kRElbow] = Keypoint2D{};
+  auto worst_arm = [&](const FitOptions& o) {
+    const PersonFit fit = FitPerson(rig, scene.observed[0], o);
+    ExpectFinite(fit);
+    double worst = 0;
+    for (int f = 0; f < 60; ++f)
+      for (int j : {kRElbow, kRWrist})
+        worst = std::max(worst, (fit.frames[f].pose.joints[j] - scene.gt[0][f].joints[j]).norm());
+    return worst;
+  };
+  FitOptions with;
+  with.branch_check = true;
+  const double plain = worst_arm(FitOptions{}), checked = worst_arm(with);
+  EXPECT_LT(checked, 0.05) << checked;  // measured 0.009 m, as without the check
+  EXPECT_LT(checked, plain + 0.02) << checked << " vs " << plain;
+  std::printf("one-camera arm: worst joint %.3f m plain, %.3f m with the branch check\n", plain, checked);
+}
+
 TEST(FitPerson, PersonCrossingTheBaseline) {
   // Walks from in front of the pair to behind it, straight through the midpoint of
   // the baseline, where the two cameras' rays are collinear.
