@@ -64,6 +64,8 @@ void ApplyOverride(const std::string& kv, FitOptions* o) {
   else if (k == "branch_check") o->branch_check = num() != 0;
   else if (k == "mirror_skeleton") o->mirror_skeleton = num() != 0;
   else if (k == "limb_ac_other_cameras") o->limb_ac_other_cameras = num() != 0;
+  else if (k == "limb_ac_scale") o->limb_ac_scale = num();
+  else if (k == "limb_ac_min_views") o->limb_ac_min_views = static_cast<int>(num());
   else if (k == "mirror_min_views") o->mirror_min_views = static_cast<int>(num());
   else if (k == "mirror_cost_ratio") o->mirror_cost_ratio = num();
   else if (k == "constant_velocity_init") o->constant_velocity_init = num() != 0;

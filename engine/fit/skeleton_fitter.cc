@@ -398,7 +398,7 @@ class PersonFitter {
     int num_views = 0;
     for (int c : inputs_) num_views += views[c] != nullptr;
     for (int c : inputs_)
-      if (views[c] && num_views >= 2)
+      if (views[c] && num_views >= opt_.limb_ac_min_views)
         for (int j = 0; j < kNumJoints; ++j)
           seen_somewhere[j] = seen_somewhere[j] || Usable(used[c].joints[j], opt_.min_confidence);
     for (int c : inputs_)
@@ -416,7 +416,8 @@ class PersonFitter {
         }
         if (prev_.valid && prev2_.valid && opt_.weight_ac > 0 && ac_here) {
           entries->push_back(
-              {c, j, AccelerationTarget(cams_[c], prev2_.proj[c][o], prev_.proj[c][o]), opt_.weight_ac, false});
+              {c, j, AccelerationTarget(cams_[c], prev2_.proj[c][o], prev_.proj[c][o]),
+               observed ? opt_.weight_ac : opt_.weight_ac * opt_.limb_ac_scale, false});
           kind->push_back(2);
         }
       }

@@ -71,6 +71,8 @@ struct FitOptions {
   // lambda_ac in the cameras that do not see it (its ray / sphere branch is then
   // held by constant velocity there); the torso and head keep `unobserved_temporal`.
   bool limb_ac_other_cameras = false;
+  double limb_ac_scale = 1.0;   // their weight: weight_ac x this
+  int limb_ac_min_views = 2;    // only in frames with at least this many cameras
   double robust_loss_px = 20.0;  // Cauchy knee for lambda_cv (<= 0: none)
   double min_confidence = 0.1;
   int max_iterations = 50;
