@@ -46,7 +46,7 @@ struct FitFrame {
   double objective = 0;  // Eq7Objective(terms, s)
   int swapped_groups = 0;  // left/right groups un-swapped before the solve
   bool restarted = false;  // the divergence guard re-solved from the triangulation
-  int mirrored_groups = 0;  // skeleton groups mirrored because all cameras disagreed
+  int mirrored_groups = 0;  // skeleton groups mirrored (the mirrored-skeleton solve won)
   int branch_flips = 0;    // limbs moved to their mirrored branch by the branch check
 };
 
