@@ -46,6 +46,8 @@ struct FitFrame {
   double objective = 0;  // Eq7Objective(terms, s)
   int swapped_groups = 0;  // left/right groups un-swapped before the solve
   bool restarted = false;  // the divergence guard re-solved from the triangulation
+  int mirrored_groups = 0;  // skeleton groups mirrored (the mirrored-skeleton solve won)
+  int branch_flips = 0;    // limbs moved to their mirrored branch by the branch check
 };
 
 // Which lambda_mv / lambda_ac entries a (camera, joint) gets when that camera has no
@@ -65,6 +67,12 @@ struct FitOptions {
   // defaults to 1, 1, 1 (see docs/fitting.md, "Defaults").
   double weight_cv = 1.0, weight_mv = 0.3, weight_ac = 0.1;
   UnobservedTemporal unobserved_temporal = UnobservedTemporal::kNone;
+  // Ours: an elbow / wrist / knee / ankle seen by some input camera also gets
+  // lambda_ac in the cameras that do not see it (its ray / sphere branch is then
+  // held by constant velocity there); the torso and head keep `unobserved_temporal`.
+  bool limb_ac_other_cameras = false;
+  double limb_ac_scale = 1.0;   // their weight: weight_ac x this
+  int limb_ac_min_views = 2;    // only in frames with at least this many cameras
   double robust_loss_px = 20.0;  // Cauchy knee for lambda_cv (<= 0: none)
   double min_confidence = 0.1;
   int max_iterations = 50;
@@ -114,6 +122,20 @@ struct FitOptions {
   double single_view_velocity_decay = 1.0;
   int anchor_window = 10;
   double swap_ratio = 0.5;
+  // Mirrored-skeleton hypothesis (ours; docs/fitting.md): when the swap check
+  // un-swaps a group in some camera, also solve with the skeleton's group mirrored
+  // and the detections as labelled; keep the lower eq. 7 cost. Follows fast turns.
+  bool mirror_skeleton = true;
+  int mirror_min_views = 1;         // only in frames with at least this many cameras
+  double mirror_cost_ratio = 1.0;   // kept when its cost < this x the un-swapped one's
+  // Branch check (ours, docs/fitting.md "Limbs seen by one camera"): after each
+  // solve, every arm/leg bone whose child joint is observed by exactly one input
+  // camera is also tried mirrored about that camera's ray through the child (the
+  // other intersection of the ray with the bone's sphere), the lower bone of the
+  // limb re-placed on its own ray; candidates are scored with eq. 7's literal sums
+  // (lambda_cv + lambda_mv + lambda_ac over every input camera and joint); the
+  // best is polished by a second solve and kept when its score is lower.
+  bool branch_check = false;
 
   static FitOptions FromSettings(const Settings& settings);
   void Check() const;  // throws Error on an unusable option

@@ -208,6 +208,32 @@ TEST(FitPerson, JointSeenByOneCameraStaysClose) {
   EXPECT_LT(with_prior, 400) << with_prior;
 }
 
+// The branch check (off by default, docs/fitting.md): camera 1 never sees the right
+// arm, so elbow and wrist each have two ray / sphere solutions; with clean joints the
+// true branch also fits the temporal terms best, so the check must not leave it and
+// must stay as close as the plain fit.
+TEST(FitPerson, BranchCheckKeepsTheTrueBranchOnCleanData) {
+  const Rig rig = StereoRig();
+  SyntheticScene scene = MakeSyntheticScene(rig, OneWalker(60, Noise2DSpec::Clean()));
+  for (auto& v : scene.observed[0].frames)
+    if (v[1]) v[1]->joints[kRWrist] = v[1]->joints[kRElbow] = Keypoint2D{};
+  auto worst_arm = [&](const FitOptions& o) {
+    const PersonFit fit = FitPerson(rig, scene.observed[0], o);
+    ExpectFinite(fit);
+    double worst = 0;
+    for (int f = 0; f < 60; ++f)
+      for (int j : {kRElbow, kRWrist})
+        worst = std::max(worst, (fit.frames[f].pose.joints[j] - scene.gt[0][f].joints[j]).norm());
+    return worst;
+  };
+  FitOptions with;
+  with.branch_check = true;
+  const double plain = worst_arm(FitOptions{}), checked = worst_arm(with);
+  EXPECT_LT(checked, 0.05) << checked;  // measured 0.009 m, as without the check
+  EXPECT_LT(checked, plain + 0.02) << checked << " vs " << plain;
+  std::printf("one-camera arm: worst joint %.3f m plain, %.3f m with the branch check\n", plain, checked);
+}
+
 TEST(FitPerson, PersonCrossingTheBaseline) {
   // Walks from in front of the pair to behind it, straight through the midpoint of
   // the baseline, where the two cameras' rays are collinear.
@@ -222,6 +248,39 @@ TEST(FitPerson, PersonCrossingTheBaseline) {
   EXPECT_LT(BoneError(fit, scene.gt_bones[0]), 0.03);
   const PoseErrors e = ComputePoseErrors(FittedPoses(fit), scene.gt[0]);
   EXPECT_LT(e.mpjpe_mm, 40);
+}
+
+// A line walker turns round on the spot (its heading flips in one frame). Without
+// the mirrored-skeleton hypothesis the swap check can "un-swap" the detections of a
+// camera to fit the old facing and the skeleton stays mirrored; with it, the turn
+// is followed.
+TEST(FitPerson, MirroredSkeletonHypothesisFollowsATurn) {
+  const Rig rig = StereoRig();
+  SyntheticSceneSpec spec = OneWalker(120, Noise2DSpec::OpenPoseLike(), 5);
+  spec.people[0].radius_m = 0;
+  spec.people[0].from = Eigen::Vector2d(-1.5, 2.5);
+  spec.people[0].to = Eigen::Vector2d(1.5, 2.5);
+  const SyntheticScene scene = MakeSyntheticScene(rig, spec);
+  auto after_turn = [&](bool mirror) {
+    FitOptions o;
+    o.mirror_skeleton = mirror;
+    const PersonFit fit = FitPerson(rig, scene.observed[0], o);
+    int mirrored = 0;
+    for (const FitFrame& f : fit.frames) mirrored += f.mirrored_groups;
+    const std::vector<Pose3D> p = FittedPoses(fit);
+    return std::make_pair(ComputePoseErrors(std::vector<Pose3D>(p.begin() + 60, p.end()),
+                                            std::vector<Pose3D>(scene.gt[0].begin() + 60, scene.gt[0].end()))
+                              .mpjpe_mm,
+                          mirrored);
+  };
+  const auto [off, off_count] = after_turn(false);
+  const auto [on, on_count] = after_turn(true);
+  // Measured: off 121.0 mm, on 43.6 mm (one group mirrored, at the turn).
+  EXPECT_EQ(off_count, 0);
+  EXPECT_GE(on_count, 1);
+  EXPECT_LT(on, 0.6 * off) << on << " vs " << off;
+  EXPECT_LT(on, 60) << on;
+  std::printf("turn: mirrored hypothesis off %.1f mm, on %.1f mm (%d groups mirrored)\n", off, on, on_count);
 }
 
 TEST(FitPeople, DeterministicAcrossThreadCounts) {
