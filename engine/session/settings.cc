@@ -59,7 +59,8 @@ using D = DetectSettings;
 #define TRACK_FIELDS                                                                        \
   {PP_D(T, phi_p), PP_D(T, phi_o), PP_D(T, phi_d), PP_D(T, phi_a), PP_D(T, reject_threshold), \
    PP_I(T, jump_min_frames), PP_I(T, max_lost_frames), PP_D(T, lost_gate_growth),                \
-   PP_D(T, max_speed_mps), PP_D(T, triangulation_slack_m), PP_D(T, position_gate)}
+   PP_D(T, max_speed_mps), PP_D(T, triangulation_slack_m), PP_D(T, position_gate), \
+   PP_D(T, reid_gate), PP_D(T, reid_margin)}
 #define SKELETON_FIELDS {PP_D(K, trim_fraction)}
 #define FIT_FIELDS                                                                      \
   {PP_D(F, s), PP_D(F, weight_cv), PP_D(F, weight_mv), PP_D(F, weight_ac),              \

@@ -39,6 +39,9 @@ struct TrackSettings {  // eq. 6
   double max_speed_mps = 3.0;         // fastest plausible walk (triangulation validity)
   double triangulation_slack_m = 1.0;  // allowed floor-point jump beyond max_speed
   double position_gate = 0.6;  // recovery pass: max Phi_D D + Phi_A A (0 = no recovery pass)
+  // Re-identification: eq. 3's colour cost col against a track's first appearance.
+  double reid_gate = 6.0;    // at most this to recover, adopt or re-identify a lost track
+  double reid_margin = 0.5;  // ... and no other track's first appearance closer by this
 };
 
 struct SkeletonSettings {  // section 3.3, bone lengths

@@ -13,23 +13,26 @@ std::vector<std::string> TrackerVariantNames() {
           "no-height",     "no-azimuth",                "no-agreement",      "no-triangulation-check",
           "no-world-prediction", "no-recovery",         "literal-col-loc",   "literal-scale",
           "literal-height-prediction", "literal-azimuth-prediction", "literal-reject",
-          "occlusion-aware-height"};
+          "occlusion-aware-height", "no-reid", "single-camera-births"};
 }
 
 void ApplyTrackerVariant(const std::string& v, TrackerOptions* o) {
   if (v == "ours") return;
-  // Weight sweeps for the ablation tables: phi_d=<x> sets eq. 6's Phi_D.
-  if (v.rfind("phi_d=", 0) == 0) {
+  // Weight sweeps: phi_d=<x> sets eq. 6's Phi_D, reid_gate=<x> the re-identification gate.
+  for (const auto& [key, target] : {std::pair<std::string, double*>{"phi_d=", &o->track.phi_d},
+                                    std::pair<std::string, double*>{"reid_gate=", &o->track.reid_gate},
+                                    std::pair<std::string, double*>{"reid_margin=", &o->track.reid_margin}}) {
+    if (v.rfind(key, 0) != 0) continue;
     try {
       size_t used = 0;
-      const double x = std::stod(v.substr(6), &used);
-      if (used == v.size() - 6 && x >= 0) {
-        o->track.phi_d = x;
+      const double x = std::stod(v.substr(key.size()), &used);
+      if (used == v.size() - key.size() && x >= 0) {
+        *target = x;
         return;
       }
     } catch (const std::exception&) {
     }
-    throw Error("tracker variant '" + v + "': expected phi_d=<non-negative number>");
+    throw Error("tracker variant '" + v + "': expected " + key + "<non-negative number>");
   }
   if (v == "baseline-nearest-centroid") o->nearest_centroid_baseline = true;
   else if (v == "no-col-glo") o->appearance.phi_glo = 0;
@@ -50,10 +53,12 @@ void ApplyTrackerVariant(const std::string& v, TrackerOptions* o) {
   else if (v == "literal-azimuth-prediction") o->track_interp.literal_azimuth_prediction = true;
   else if (v == "literal-reject") o->track_interp.literal_reject = true;
   else if (v == "occlusion-aware-height") o->track_interp.occlusion_aware_height = true;
+  else if (v == "no-reid") o->reid = false;
+  else if (v == "single-camera-births") o->single_camera_births = true;
   else {
     std::string known;
     for (const auto& n : TrackerVariantNames()) known += (known.empty() ? "" : ", ") + n;
-    throw Error("unknown tracker variant '" + v + "' (known: " + known + ", phi_d=<x>)");
+    throw Error("unknown tracker variant '" + v + "' (known: " + known + ", phi_d=<x>, reid_gate=<x>, reid_margin=<x>)");
   }
 }
 

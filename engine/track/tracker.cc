@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <climits>
 #include <cmath>
+#include <limits>
 
+#include "engine/appearance/appearance.h"
 #include "engine/core/angles.h"
 #include "engine/core/error.h"
 
@@ -51,6 +53,66 @@ int EarliestEditDifference(const std::vector<Edit>& a, const std::vector<Edit>& 
   return earliest;
 }
 
+ReidCalibration CalibrateReid(const SequenceFeatures& f, const AppearanceSettings& appearance,
+                              double min_separation) {
+  ReidCalibration cal;
+  const int width = f.image_width > 0 ? f.image_width : 1;
+  auto usable = [](const SegmentFeatures& s) { return s.stats.valid && !s.app.empty() && s.stats.iota > 0; };
+  // Distance between two segments in units of their height (azimuth and height change).
+  auto apart = [&](const SegmentFeatures& a, const SegmentFeatures& b) {
+    const double dx = CircularDistRad(a.stats.theta, b.stats.theta) * width / kTwoPi;
+    const double h = 0.5 * (a.stats.iota + b.stats.iota);
+    return dx / h + std::fabs(a.stats.iota - b.stats.iota) / h;
+  };
+  std::vector<double> same, diff;
+  constexpr int kLag = 30;  // re-identification compares with a first appearance: look a second ahead
+  for (int c = 0; c < 2; ++c) {
+    const auto& frames = f.cam[c];
+    // link[n][i]: the unambiguous nearest segment of frame n + 1, or -1.
+    std::vector<std::vector<int>> link(frames.size());
+    for (size_t n = 0; n < frames.size(); ++n) {
+      const auto& now = frames[n];
+      link[n].assign(now.size(), -1);
+      for (size_t i = 0; i < now.size(); ++i) {
+        if (!usable(now[i])) continue;
+        for (size_t j = i + 1; j < now.size(); ++j)
+          if (usable(now[j]) && apart(now[i], now[j]) > 1.0) diff.push_back(Col(now[i].app, now[j].app, appearance).total());
+        if (n + 1 >= frames.size()) continue;
+        const auto& next = frames[n + 1];
+        double best = 1e9, second = 1e9;
+        int k_best = -1;
+        for (size_t k = 0; k < next.size(); ++k) {
+          if (!usable(next[k])) continue;
+          const double d = apart(now[i], next[k]);
+          if (d < best) second = best, best = d, k_best = static_cast<int>(k);
+          else if (d < second) second = d;
+        }
+        // ... and nothing else of this frame is close to it either.
+        bool crowded = false;
+        for (size_t j = 0; j < now.size() && k_best >= 0; ++j)
+          if (j != i && usable(now[j]) && apart(now[j], next[k_best]) < 1.0) crowded = true;
+        if (k_best >= 0 && best < 0.1 && second > 1.0 && !crowded) link[n][i] = k_best;
+      }
+    }
+    // "Same": the ends of unbroken chains of kLag links.
+    for (size_t n = 0; n + kLag < frames.size(); ++n)
+      for (size_t i = 0; i < frames[n].size(); ++i) {
+        int k = static_cast<int>(i);
+        for (int l = 0; l < kLag && k >= 0; ++l) k = link[n + l][k];
+        if (k >= 0) same.push_back(Col(frames[n][i].app, frames[n + kLag][k].app, appearance).total());
+      }
+  }
+  cal.same_pairs = static_cast<int>(same.size());
+  cal.different_pairs = static_cast<int>(diff.size());
+  if (same.size() < 20 || diff.size() < 20) return cal;  // too little to tell: leave it on
+  std::sort(diff.begin(), diff.end());
+  const double p5 = diff[diff.size() / 20];
+  const auto below = std::count_if(same.begin(), same.end(), [&](double v) { return v < p5; });
+  cal.separation = static_cast<double>(below) / static_cast<double>(same.size());
+  cal.informative = cal.separation >= min_separation;
+  return cal;
+}
+
 Tracker::Tracker(const RigCamera& camera_a, const RigCamera& camera_b,
                  const SequenceFeatures* features, TrackerOptions options)
     : cams_{camera_a, camera_b}, features_(features), options_(std::move(options)) {
@@ -59,6 +121,10 @@ Tracker::Tracker(const RigCamera& camera_a, const RigCamera& camera_b,
     throw Error("tracker: camera '" + cams_[0].name + "' has " +
                 std::to_string(features_->cam[0].size()) + " frames but camera '" + cams_[1].name +
                 "' has " + std::to_string(features_->cam[1].size()));
+  if (options_.reid && !options_.nearest_centroid_baseline) {
+    reid_calibration_ = CalibrateReid(*features_, options_.appearance);
+    reid_on_ = reid_calibration_.informative;
+  }
   if (options_.nearest_centroid_baseline) {
     options_.appearance.phi_glo = options_.appearance.phi_reg = options_.appearance.phi_loc = 0;
     options_.track.phi_p = options_.track.phi_o = 0;
@@ -192,7 +258,10 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
     } else if (e->kind == EditKind::kMerge && q >= 0) {
       if (p >= 0) {
         for (int c = 0; c < 2; ++c)
-          if (!tracks[p].cam[c].first.empty()) tracks[q].cam[c].first = tracks[p].cam[c].first;
+          if (!tracks[p].cam[c].first.empty()) {
+            tracks[q].cam[c].first = tracks[p].cam[c].first;
+            tracks[q].cam[c].first_app = tracks[p].cam[c].first_app;
+          }
         tracks[q].id = e->person;
         tracks.erase(tracks.begin() + p);
       } else {
@@ -201,6 +270,29 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
     }
     state->next_id = std::max({state->next_id, e->person + 1, e->other_person + 1});
   }
+  // Re-identification (ours): eq. 3's full colour cost of segment s of camera c
+  // against track t's first appearance (this camera's, else the other camera's);
+  // NaN when either has no colour model.
+  auto reid_cost = [&](int t, int c, int s) {
+    const CameraTrackState& cs = tracks[t].cam[c];
+    const Appearance* model = cs.first_app ? cs.first_app.get() : tracks[t].cam[1 - c].first_app.get();
+    const Appearance& a = (*segs[c])[s].app;
+    if (!model || a.empty()) return std::numeric_limits<double>::quiet_NaN();
+    return Col(a, *model, options_.appearance).total();
+  };
+  // The segment does not look clearly more like another track than like t.
+  auto reid_ok = [&](int t, int c, int s) {
+    if (!reid_on_) return true;
+    const double mine = reid_cost(t, c, s);
+    if (std::isnan(mine)) return true;
+    if (mine > ts.reid_gate) return false;
+    for (int u = 0; u < static_cast<int>(tracks.size()); ++u) {
+      if (u == t) continue;
+      const double other = reid_cost(u, c, s);
+      if (!std::isnan(other) && other + ts.reid_margin < mine) return false;
+    }
+    return true;
+  };
   auto occluded = [&](int t, int c) {
     for (const auto& [p, cc] : fc.occluded)
       if (p == tracks[t].id && cc == c) return true;
@@ -344,7 +436,7 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
           const BandModel& first = cs.first.empty() ? tr.cam[1 - c].first : cs.first;
           const TemporalCost tc = TemporalAssociationCost(sf, prev, first, pred, width, ts, options_.track_interp);
           const double pos = tc.total - tc.app_prev - tc.app_first;
-          if (pos <= ts.position_gate) P(r, k) = tc.total;
+          if (pos <= ts.position_gate && reid_ok(rows[r], c, cols[k])) P(r, k) = tc.total;
         }
       }
       (void)forced_col;
@@ -411,6 +503,7 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
         if (mine < 0 || asg[1 - c][t] >= 0 || occluded(t, 1 - c)) continue;
         const int partner = c == 0 ? M.a_to_b[mine] : M.b_to_a[mine];
         if (partner < 0 || owner[1 - c][partner] >= 0) continue;
+        if (!reid_ok(t, 1 - c, partner)) continue;
         asg[1 - c][t] = partner;
         owner[1 - c][partner] = t;
         adopted[1 - c][t] = 1;
@@ -450,6 +543,56 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
     asg[drop][t] = -1;
   }
 
+  // 7a. Re-identification (ours): an inter-camera pair no track took goes to a lost
+  // track (seen in neither camera this frame) that it looks like and that could have
+  // walked to the pair's floor point since it was last placed; lowest total colour
+  // cost first (optimal assignment).
+  if (reid_on_) {
+    std::vector<std::pair<int, int>> pairs;
+    for (int i = 0; i < static_cast<int>(segs[0]->size()); ++i) {
+      const int j = M.a_to_b[i];
+      if (j < 0 || owner[0][i] >= 0 || owner[1][j] >= 0) continue;
+      if (!(*segs[0])[i].stats.valid || !(*segs[1])[j].stats.valid) continue;
+      pairs.push_back({i, j});
+    }
+    std::vector<int> lost;
+    for (int t = 0; t < nt; ++t) {
+      if (asg[0][t] >= 0 || asg[1][t] >= 0 || locked[0][t] || locked[1][t]) continue;
+      if (occluded(t, 0) && occluded(t, 1)) continue;
+      lost.push_back(t);
+    }
+    if (!pairs.empty() && !lost.empty()) {
+      CostMatrix R(static_cast<int>(lost.size()), static_cast<int>(pairs.size()));
+      for (size_t r = 0; r < lost.size(); ++r) {
+        const int t = lost[r];
+        const TrackState& tr = tracks[t];
+        for (size_t k = 0; k < pairs.size(); ++k) {
+          const auto [i, j] = pairs[k];
+          const PairCost& pc = M.pair(i, j);
+          if (tr.floor_frame >= 0 && pc.tri.status == TriangulationStatus::kOk) {
+            const double reach = ts.triangulation_slack_m + ts.max_speed_mps * (n - tr.floor_frame) / options_.fps;
+            if ((pc.tri.point - tr.floor).norm() > reach) continue;
+          }
+          const double ca = reid_cost(t, 0, i), cb = reid_cost(t, 1, j);
+          if (std::isnan(ca) || std::isnan(cb)) continue;  // no colour: nothing to re-identify by
+          const double cost = 0.5 * (ca + cb);
+          if (cost > ts.reid_gate || !reid_ok(t, 0, i) || !reid_ok(t, 1, j)) continue;
+          R(static_cast<int>(r), static_cast<int>(k)) = cost;
+        }
+      }
+      const std::vector<int> a = SolveAssignment(R, 1e6);
+      for (size_t r = 0; r < lost.size(); ++r) {
+        if (a[r] < 0) continue;
+        const int t = lost[r];
+        const auto [i, j] = pairs[a[r]];
+        asg[0][t] = i;
+        asg[1][t] = j;
+        owner[0][i] = owner[1][j] = t;
+        tri[t] = &M.pair(i, j);
+      }
+    }
+  }
+
   // 7. New people: inter-camera pairs of segments no track took.
   for (int i = 0; i < static_cast<int>(segs[0]->size()); ++i) {
     const int j = M.a_to_b[i];
@@ -463,6 +606,82 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
     asg[1].push_back(j);
     owner[0][i] = owner[1][j] = static_cast<int>(tracks.size()) - 1;
     tri.push_back(&M.pair(i, j));
+  }
+
+  // 7b. One-camera segments no track took (ours): first re-identify them with a
+  // track this camera does not see now, that looks like them and could be there
+  // (its floor point near the segment's ray, or a valid pair with the track's
+  // segment in the other camera); the rest start tentative tracks.
+  if (options_.single_camera_births && !options_.nearest_centroid_baseline) {
+    for (int c = 0; c < 2; ++c) {
+      std::vector<int> free_segs;
+      for (int s = 0; s < static_cast<int>(segs[c]->size()); ++s)
+        if (owner[c][s] < 0 && (*segs[c])[s].stats.valid) free_segs.push_back(s);
+      if (free_segs.empty()) continue;
+      std::vector<int> cand;
+      for (int t = 0; t < nt; ++t)
+        if (asg[c][t] < 0 && !locked[c][t] && !occluded(t, c)) cand.push_back(t);
+      if (reid_on_ && !cand.empty()) {
+        CostMatrix R(static_cast<int>(cand.size()), static_cast<int>(free_segs.size()));
+        for (size_t r = 0; r < cand.size(); ++r) {
+          const int t = cand[r];
+          const TrackState& tr = tracks[t];
+          for (size_t k = 0; k < free_segs.size(); ++k) {
+            const int s = free_segs[k];
+            const double cost = reid_cost(t, c, s);
+            if (std::isnan(cost) || cost > ts.reid_gate || !reid_ok(t, c, s)) continue;
+            const int other = asg[1 - c][t];
+            if (other >= 0) {
+              const PairCost& pc = c == 0 ? M.pair(s, other) : M.pair(other, s);
+              if (!std::isfinite(pc.total)) continue;
+              if (tr.floor_frame >= 0 && pc.tri.status == TriangulationStatus::kOk) {
+                const int unsure = n - (tr.tri_frame >= 0 ? tr.tri_frame : tr.floor_frame);
+                const double slack = ts.triangulation_slack_m + ts.max_speed_mps * unsure / options_.fps;
+                const Eigen::Vector2d pred = tr.floor + tr.velocity * std::min(n - tr.floor_frame, 30);
+                if ((pc.tri.point - pred).norm() > slack) continue;
+              }
+            } else if (tr.floor_frame >= 0) {
+              const Eigen::Vector2d origin = cams_[c].position.head<2>();
+              Eigen::Vector2d dir = cams_[c].AzimuthToWorldDirection((*segs[c])[s].stats.theta).head<2>();
+              if (dir.norm() < 1e-9) continue;
+              dir.normalize();
+              const Eigen::Vector2d rel = tr.floor - origin;
+              const double along = std::max(0.0, rel.dot(dir));
+              const double off = (rel - along * dir).norm();
+              const double reach = ts.triangulation_slack_m + ts.max_speed_mps * (n - tr.floor_frame) / options_.fps;
+              if (off > reach) continue;
+            } else if (tr.cam[c].frame1 < 0) {
+              continue;  // never placed and never seen here: nothing says it could be there
+            }
+            R(static_cast<int>(r), static_cast<int>(k)) = cost;
+          }
+        }
+        const std::vector<int> a = SolveAssignment(R, 1e6);
+        for (size_t r = 0; r < cand.size(); ++r) {
+          if (a[r] < 0) continue;
+          const int t = cand[r], s = free_segs[a[r]];
+          asg[c][t] = s;
+          owner[c][s] = t;
+          const int other = asg[1 - c][t];
+          if (other >= 0) {
+            const PairCost& pc = c == 0 ? M.pair(s, other) : M.pair(other, s);
+            if (std::isfinite(pc.total)) tri[t] = &pc;
+          }
+        }
+      }
+      for (int s : free_segs) {
+        if (owner[c][s] >= 0) continue;
+        TrackState t;
+        t.id = state->next_id++;
+        t.created = n;
+        t.confirmed = false;
+        tracks.push_back(t);
+        asg[c].push_back(s);
+        asg[1 - c].push_back(-1);
+        owner[c][s] = static_cast<int>(tracks.size()) - 1;
+        tri.push_back(nullptr);
+      }
+    }
   }
 
   // 8. State update and output.
@@ -532,13 +751,17 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
       cs.dist1 = 0;
       if (!sf.app.empty()) {
         cs.last = BandModel::From(sf.app);
-        if (cs.first.empty() || reset_first_any) cs.first = cs.last;
+        if (cs.first.empty() || reset_first_any) {
+          cs.first = cs.last;
+          cs.first_app = std::make_shared<const Appearance>(sf.app);
+        }
       }
       out->segment_person[c][s] = tr.id;
       seen = true;
     }
     if (!seen) continue;
     tr.last_seen = n;
+    ++tr.sightings;
     // Floor position: triangulated when both cameras see the person, else the
     // predicted point moved onto the one observed ray.
     bool floor_valid = false;
@@ -554,6 +777,7 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
       tr.floor_frame = n;
       tr.tri_frame = n;
       floor_valid = true;
+      tr.confirmed = true;
     } else if (tr.floor_frame >= 0) {
       const int c = asg[0][t] >= 0 ? 0 : 1;
       if (asg[c][t] >= 0) {
@@ -571,6 +795,7 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
     for (int c = 0; c < 2; ++c)
       if (asg[c][t] >= 0 && tr.floor_frame == n)
         tr.cam[c].dist1 = (tr.floor - cams_[c].position.head<2>()).norm();
+    if (tr.sightings >= options_.confirm_frames) tr.confirmed = true;
     TrackedPerson person;
     person.id = tr.id;
     person.segment = {asg[0][t], asg[1][t]};
@@ -587,6 +812,7 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
                                 const int since = n - std::max(tr.last_seen, tr.created);
                                 const bool prot = std::find(fc.protected_people.begin(), fc.protected_people.end(),
                                                             tr.id) != fc.protected_people.end();
+                                if (!tr.confirmed && !prot && since > options_.confirm_frames) return true;
                                 return !prot && since > ts.max_lost_frames;
                               }),
                tracks.end());

@@ -10,6 +10,7 @@
 
 #include <array>
 #include <functional>
+#include <memory>
 #include <vector>
 
 #include <Eigen/Core>
@@ -32,12 +33,43 @@ struct TrackerOptions {
   bool agreement = true;            // the agreement step between the matching sets
   bool triangulation_check = true;  // reject pairs whose floor point is impossible
   bool world_prediction = true;     // predict an unseen camera's azimuth from the floor track
+  // Re-identification (ours, docs/tracking.md): the full colour model of eq. 3
+  // (col_glo + col_reg + col_loc) against each track's first appearance, used where
+  // eq. 6 has only position to go on: a recovered or adopted segment must look like
+  // this track (col <= track.reid_gate, and no other track's first appearance closer
+  // by track.reid_margin), and a pair that would start a new person first goes to a
+  // lost track that it looks like and that could have walked there.
+  bool reid = true;
+  // Births from one camera (ours, tried, OFF: it lost 35 points on the synth
+  // outdoor-6 preset, docs/tracking.md): a segment that no track took and that pairs
+  // with nothing in the other camera starts a tentative track (a person only one
+  // camera sees); it is confirmed after confirm_frames sightings or a two-camera
+  // pair, and dropped when it misses more than confirm_frames frames before that.
+  bool single_camera_births = false;
+  int confirm_frames = 3;
   MatchInterpretation match_interp;
   TrackInterpretation track_interp;
   // Baseline (a): nearest centroid per camera, no appearance, no wraparound
   // (what a perspective tracker does at the seam).
   bool nearest_centroid_baseline = false;
 };
+
+// Re-identification calibration (ours, docs/tracking.md): how well eq. 3's colour
+// cost col separates people in this sequence, measured before tracking from pairs
+// that need no identities: "same" = the two ends of an unbroken 30-frame chain of
+// unambiguous nearest segments in consecutive frames of one camera (a second apart,
+// as re-identification compares with a first appearance); "different" = two
+// segments of one frame that stand clearly apart. separation = share of "same" costs below the 5th percentile
+// of the "different" ones. Re-identification runs only where colour is informative
+// (separation >= min_separation, 0.8): in crowds of similar clothes it would veto right
+// matches.
+struct ReidCalibration {
+  int same_pairs = 0, different_pairs = 0;
+  double separation = 1.0;
+  bool informative = true;  // also when there are too few pairs to tell
+};
+ReidCalibration CalibrateReid(const SequenceFeatures& features, const AppearanceSettings& appearance,
+                              double min_separation = 0.8);
 
 // Names of the two input cameras, in the order the tracker indexes them.
 // The cost terms behind one frame's association of a person (what the GUI's
@@ -78,11 +110,14 @@ struct CameraTrackState {
   // full height is carried over frames where the bottom was cut short.
   double top1 = 0, top2 = 0, full1 = 0, full2 = 0;
   BandModel last, first;
+  std::shared_ptr<const Appearance> first_app;  // full colour model of `first` (re-identification)
 };
 
 struct TrackState {
   int id = -1;
   int created = 0;
+  bool confirmed = true;  // false: a one-camera birth not yet seen confirm_frames times
+  int sightings = 0;
   int last_seen = -1;
   std::array<CameraTrackState, 2> cam;
   Eigen::Vector2d floor = Eigen::Vector2d::Zero(), velocity = Eigen::Vector2d::Zero();
@@ -110,6 +145,7 @@ class Tracker {
   int Update(const std::vector<Edit>& edits);
 
   const TrackResult& result() const { return result_; }
+  const ReidCalibration& reid_calibration() const { return reid_calibration_; }
   int frames_processed_last() const { return frames_processed_last_; }
 
   // Per-frame progress and cancel for Run/Update: called after each processed frame
@@ -136,6 +172,8 @@ class Tracker {
   TrackResult result_;
   int frames_processed_last_ = 0;
   ProgressFn progress_;
+  ReidCalibration reid_calibration_;
+  bool reid_on_ = false;
   int stopped_at_ = -1;  // first frame not re-tracked by a stopped run; -1: complete
 };
 

@@ -30,7 +30,8 @@ TEST(TrackVariants, EveryListedNameAppliesAndChangesSomething) {
         o.track_interp.literal_height_prediction != defaults.track_interp.literal_height_prediction ||
         o.track_interp.literal_azimuth_prediction != defaults.track_interp.literal_azimuth_prediction ||
         o.track_interp.literal_reject != defaults.track_interp.literal_reject ||
-        o.track_interp.occlusion_aware_height != defaults.track_interp.occlusion_aware_height;
+        o.track_interp.occlusion_aware_height != defaults.track_interp.occlusion_aware_height ||
+        o.reid != defaults.reid || o.single_camera_births != defaults.single_camera_births;
     EXPECT_TRUE(changed) << name;
   }
 }
@@ -39,6 +40,14 @@ TEST(TrackVariants, PhiDSweepAndBadNames) {
   TrackerOptions o;
   ApplyTrackerVariant("phi_d=0.5", &o);
   EXPECT_DOUBLE_EQ(o.track.phi_d, 0.5);
+  ApplyTrackerVariant("reid_gate=5.5", &o);
+  EXPECT_DOUBLE_EQ(o.track.reid_gate, 5.5);
+  try {
+    ApplyTrackerVariant("reid_gate=-2", &o);
+    ADD_FAILURE();
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("expected reid_gate="));
+  }
   for (const char* bad : {"phi_d=", "phi_d=x", "phi_d=-1", "phi_d=0.5x"}) {
     try {
       ApplyTrackerVariant(bad, &o);
