@@ -170,6 +170,11 @@ void RegisterTrack(CLI::App& app, Registry& reg) {
       std::printf("tracked %zu people over %d frames (%s); features %.1f ms/frame, tracking %.3f ms/frame\n",
                   ids.size(), segs.frame_count(), a->variant.c_str(), Ms(t0, t1) / std::max(1, segs.frame_count()),
                   Ms(t1, t2) / std::max(1, segs.frame_count()));
+      const ReidCalibration& rc = tracker.reid_calibration();
+      if (o.reid && !o.nearest_centroid_baseline)
+        std::printf("re-identification by colour: %s (separation %.2f over %d same / %d different pairs; on at >= 0.8)\n",
+                    rc.informative ? "on" : "off, colour does not separate these people", rc.separation,
+                    rc.same_pairs, rc.different_pairs);
       std::printf("wrote %s and %s/<camera>.mot.txt\n", out.string().c_str(), mot.string().c_str());
     }
     return 0;

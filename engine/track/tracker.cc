@@ -104,7 +104,11 @@ ReidCalibration CalibrateReid(const SequenceFeatures& f, const AppearanceSetting
   }
   cal.same_pairs = static_cast<int>(same.size());
   cal.different_pairs = static_cast<int>(diff.size());
-  if (same.size() < 20 || diff.size() < 20) return cal;  // too little to tell: leave it on
+  if (same.size() < 20 || diff.size() < 20) {  // too little to tell: no evidence, stay off
+    cal.separation = 0;
+    cal.informative = diff.size() < 20 && same.size() >= 20;  // one person at a time: nobody to confuse
+    return cal;
+  }
   std::sort(diff.begin(), diff.end());
   const double p5 = diff[diff.size() / 20];
   const auto below = std::count_if(same.begin(), same.end(), [&](double v) { return v < p5; });

@@ -61,12 +61,14 @@ struct TrackerOptions {
 // as re-identification compares with a first appearance); "different" = two
 // segments of one frame that stand clearly apart. separation = share of "same" costs below the 5th percentile
 // of the "different" ones. Re-identification runs only where colour is informative
-// (separation >= min_separation, 0.8): in crowds of similar clothes it would veto right
-// matches.
+// (separation >= min_separation, 0.8; at least 20 pairs of each kind): in crowds of
+// similar clothes it would veto right matches.
 struct ReidCalibration {
   int same_pairs = 0, different_pairs = 0;
-  double separation = 1.0;
-  bool informative = true;  // also when there are too few pairs to tell
+  double separation = 0;
+  // Also true with enough "same" but too few "different" pairs (never two people
+  // apart at once); false with too few "same" pairs (no evidence colour is stable).
+  bool informative = false;
 };
 ReidCalibration CalibrateReid(const SequenceFeatures& features, const AppearanceSettings& appearance,
                               double min_separation = 0.8);

@@ -61,6 +61,7 @@ TEST(TrackCli, TrackThenEvalOnASyntheticProject) {
   std::string out;
   ASSERT_EQ(test::RunPanopose("track " + (tmp / "p.panopose.json").string(), &out), 0) << out;
   EXPECT_THAT(out, HasSubstr("tracked"));
+  EXPECT_THAT(out, HasSubstr("re-identification by colour: "));
   ASSERT_TRUE(std::filesystem::exists(tmp / "results" / "tracks.json"));
   ASSERT_TRUE(std::filesystem::exists(tmp / "results" / (seq.detections[0].camera + ".mot.txt")));
   ASSERT_EQ(test::RunPanopose("eval " + (tmp / "p.panopose.json").string(), &out), 0) << out;
