@@ -562,7 +562,7 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
     std::vector<int> lost;
     for (int t = 0; t < nt; ++t) {
       if (asg[0][t] >= 0 || asg[1][t] >= 0 || locked[0][t] || locked[1][t]) continue;
-      if (occluded(t, 0) && occluded(t, 1)) continue;
+      if (occluded(t, 0) || occluded(t, 1)) continue;  // the user says it is not there
       lost.push_back(t);
     }
     if (!pairs.empty() && !lost.empty()) {
