@@ -1,6 +1,9 @@
 #include "ui/gl_window.h"
 
+#include <chrono>
+#include <cstdio>
 #include <filesystem>
+#include <thread>
 
 #include "ui/gl.h"
 #define GLFW_INCLUDE_NONE
@@ -29,7 +32,17 @@ void GlWindow::NoteInput(GLFWwindow* w) {
 
 GlWindow::GlWindow(const WindowOptions& o) : title_(o.title) {
   glfwSetErrorCallback(OnGlfwError);
-  if (!glfwInit())
+  // An X server can refuse a connection for a moment (seen with Xvfb while parallel
+  // headless tests open and close windows): try a few times before giving up.
+  bool ok = false;
+  for (int attempt = 0; attempt < 5 && !ok; ++attempt) {
+    if (attempt > 0) {
+      std::fprintf(stderr, "panopose: opening the display failed (%s); retrying\n", g_glfw_error.c_str());
+      std::this_thread::sleep_for(std::chrono::milliseconds(300 * attempt));
+    }
+    ok = glfwInit() == GLFW_TRUE;
+  }
+  if (!ok)
     throw Error("cannot open a window: " + g_glfw_error +
                 ". Is there a display? (set DISPLAY, or run under xvfb-run -a)");
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
