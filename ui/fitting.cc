@@ -56,17 +56,9 @@ void SetFitsCommand::Do(AppState& s) {
   if (!status_.empty()) s.status = {status_, false};
 }
 
-namespace {
-bool Live(const TaskRunner& tasks, int id) {
-  if (id == 0) return false;
-  for (const TaskInfo& t : tasks.Snapshot())
-    if (t.id == id) return true;
-  return false;
-}
-}  // namespace
 
 void FitController::Sync(const AppState& s, bool auto_refit, TaskRunner& tasks) {
-  if (!Live(tasks, task_)) task_ = 0;
+  if (!tasks.Live(task_)) task_ = 0;
   if (!s.project) return;
   if (s.project_generation != generation_) {
     if (task_) tasks.Cancel(task_);
@@ -111,7 +103,7 @@ void FitController::Sync(const AppState& s, bool auto_refit, TaskRunner& tasks) 
 }
 
 void FitController::WaitForJobs(TaskRunner& tasks) {
-  while (Live(tasks, task_)) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  while (tasks.Live(task_)) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   task_ = 0;
 }
 

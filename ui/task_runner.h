@@ -61,6 +61,13 @@ class TaskRunner {
   void CancelAll();
 
   std::vector<TaskInfo> Snapshot() const;  // queued and running tasks, oldest first
+  // Whether task `id` is still queued or running (false for 0, "no task").
+  bool Live(int id) const {
+    if (id == 0) return false;
+    for (const TaskInfo& t : Snapshot())
+      if (t.id == id) return true;
+    return false;
+  }
   bool Busy() const;                       // anything queued, running or undrained
   // UI thread: moves finished results into `out`; returns how many tasks finished.
   int Drain(CommandQueue& out);

@@ -173,16 +173,6 @@ void AddEditCommand::Undo(AppState& s) {
   ++s.edits_version;
 }
 
-namespace {
-
-bool Live(const TaskRunner& tasks, int id) {
-  if (id == 0) return false;
-  for (const TaskInfo& t : tasks.Snapshot())
-    if (t.id == id) return true;
-  return false;
-}
-
-}  // namespace
 
 // What the features depend on besides the edits: a change (e.g. a video's sync offset)
 // reloads the tracking.
@@ -194,8 +184,8 @@ std::string InputsKey(const Project& p) {
 }
 
 void TrackingController::Sync(const AppState& state, TaskRunner& tasks) {
-  if (!Live(tasks, load_task_)) load_task_ = 0;
-  if (!Live(tasks, track_task_)) track_task_ = 0;
+  if (!tasks.Live(load_task_)) load_task_ = 0;
+  if (!tasks.Live(track_task_)) track_task_ = 0;
   if (!state.project) return;
   const std::string key = InputsKey(*state.project);
   if (state.project_generation != generation_ || key != inputs_key_) {
@@ -246,7 +236,7 @@ void TrackingController::Sync(const AppState& state, TaskRunner& tasks) {
 }
 
 void TrackingController::WaitForJobs(TaskRunner& tasks) {
-  while (Live(tasks, load_task_) || Live(tasks, track_task_))
+  while (tasks.Live(load_task_) || tasks.Live(track_task_))
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   load_task_ = track_task_ = 0;
 }
