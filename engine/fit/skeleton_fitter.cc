@@ -5,6 +5,7 @@
 #include <chrono>
 #include <mutex>
 #include <optional>
+#include <sstream>
 #include <thread>
 
 #include <ceres/ceres.h>
@@ -70,11 +71,11 @@ bool InitialState(const Pose3D& tri, int min_joints, SkeletonState* state) {
   return true;
 }
 
-struct FrameHistory {
-  bool valid = false;  // the frame was solved (fitted or single view)
-  Projections proj;
-  Eigen::Vector3d root = Eigen::Vector3d::Zero();
-};
+using FrameHistory = FitLoopState::History;
+
+// Thrown inside PersonFitter when the progress callback cancels; caught by the
+// entry points (never leaves this file).
+struct FitCancelled {};
 
 class PersonFitter {
  public:
@@ -86,9 +87,10 @@ class PersonFitter {
     shaping_.robust_px = opt_.robust_loss_px;
   }
 
-  PersonFit Run() {
-    const auto t0 = std::chrono::steady_clock::now();
-    PersonFit out;
+  // The sequence-wide quantities of `person_` (naive triangulation, bone lengths,
+  // psi), as a full fit computes them, into `out` and the fitter.
+  void Prepare(PersonFit* po) {
+    PersonFit& out = *po;
     out.person_id = person_.person_id;
     const size_t nf = person_.frames.size();
 
@@ -117,12 +119,83 @@ class PersonFitter {
           seq[f] = &*person_.frames[f][c];
       psi_[c] = MeanJointMotion(cams_[c], seq, opt_.min_confidence);
     }
+    out.psi = psi_;
+  }
 
-    RunPass(out.naive, &out.frames);
+  // A full fit.
+  PersonFit Run() {
+    const auto t0 = std::chrono::steady_clock::now();
+    PersonFit out;
+    Prepare(&out);
+    RunPass(out.naive, &out.frames, 0, &out);
     if (opt_.refine_bone_lengths && RefineLengths(&out.bones)) {
       lengths_ = out.bones.Lengths();
-      RunPass(out.naive, &out.frames);
+      RunPass(out.naive, &out.frames, 0, &out);
     }
+    Finish(t0, &out);
+    return out;
+  }
+
+  // A resume from frame `from` (RefitPersonFrom); nullopt with `why` when it cannot.
+  std::optional<PersonFit> Resume(const PersonFit& previous, int from, std::string* why, bool* exact) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const int nf = static_cast<int>(person_.frames.size());
+    if (from <= 0) return Fail(why, "the edit starts at frame 0");
+    if (opt_.refine_bone_lengths) return Fail(why, "refine_bone_lengths is on");
+    if (!previous.loop_states || previous.loop_states->size() != previous.frames.size())
+      return Fail(why, "the previous fit kept no loop states");
+    if (previous.person_id != person_.person_id) return Fail(why, "another person");
+    if (previous.resume_key != ResumeKey(rig_, opt_)) return Fail(why, "the rig or the fit options changed");
+    if (from > nf || from > static_cast<int>(previous.frames.size()))
+      return Fail(why, "the edit starts after the previous fit's frames");
+    PersonFit out;
+    Prepare(&out);
+    const auto& pl = previous.bones.Lengths();
+    double bone_change = 0, psi_change = 0;
+    for (int b = 0; b < kNumBones; ++b) bone_change = std::max(bone_change, std::fabs(lengths_[b] - pl[b]));
+    if (previous.psi.size() != psi_.size()) return Fail(why, "the previous fit has another camera count");
+    for (size_t c = 0; c < psi_.size(); ++c)
+      for (int j = 0; j < kNumJoints; ++j)
+        psi_change = std::max(psi_change, (psi_[c][j] - previous.psi[c][j]).cwiseAbs().maxCoeff());
+    char buf[160];
+    if (bone_change > opt_.resume_bone_tolerance_m) {
+      std::snprintf(buf, sizeof buf, "the bone lengths changed (by up to %.3g mm)", 1e3 * bone_change);
+      return Fail(why, buf);
+    }
+    if (psi_change > opt_.resume_psi_tolerance_px) {
+      std::snprintf(buf, sizeof buf, "the mean joint motion psi changed (by up to %.3g px)", psi_change);
+      return Fail(why, buf);
+    }
+    *exact = bone_change == 0 && psi_change == 0;
+    if (!*exact) {  // within tolerance: the whole sequence keeps the previous constants
+      out.bones = previous.bones;
+      lengths_ = out.bones.Lengths();
+      psi_ = out.psi = previous.psi;
+    }
+    out.frames.assign(previous.frames.begin(), previous.frames.begin() + from);
+    auto states = std::make_shared<std::vector<FitLoopState>>(previous.loop_states->begin(),
+                                                              previous.loop_states->begin() + from);
+    Restore((*states)[from - 1]);
+    out.loop_states = states;
+    RunPass(out.naive, &out.frames, from, &out);
+    Finish(t0, &out);
+    return out;
+  }
+
+  // Called after every solved frame; returning false cancels (throws FitCancelled).
+  void SetTick(std::function<bool()> tick) { tick_ = std::move(tick); }
+
+ private:
+  static std::optional<PersonFit> Fail(std::string* why, const std::string& what) {
+    *why = what;
+    return std::nullopt;
+  }
+
+  void Finish(std::chrono::steady_clock::time_point t0, PersonFit* o) {
+    PersonFit& out = *o;
+    const size_t nf = person_.frames.size();
+    out.resume_key = ResumeKey(rig_, opt_);
+    out.summary = PersonFitSummary{};
     long total_iterations = 0;
     for (size_t f = 0; f < nf; ++f) {
       const FitFrame& ff = out.frames[f];
@@ -138,21 +211,63 @@ class PersonFitter {
     out.summary.mean_iterations = solved > 0 ? static_cast<double>(total_iterations) / solved : 0;
     out.summary.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return out;
   }
 
- private:
-  void RunPass(const std::vector<Pose3D>& naive, std::vector<FitFrame>* frames) {
-    initialised_ = false;
-    frames_unseen_ = 0;
-    velocity_.setZero();
-    prev_ = prev2_ = FrameHistory{};
-    two_view_roots_.clear();
+  FitLoopState Snapshot() const {
+    FitLoopState st;
+    st.initialised = initialised_;
+    st.frames_unseen = frames_unseen_;
+    st.state = state_;
+    st.velocity = velocity_;
+    st.prev = prev_;
+    st.prev2 = prev2_;
+    // Only the roots AnchorTarget can still use: within anchor_window of the newest
+    // (newer ones only move the window on), among the last 64 kept.
+    if (!two_view_roots_.empty()) {
+      const int newest = two_view_roots_.back().first;
+      for (const auto& r : two_view_roots_)
+        if (newest - r.first <= opt_.anchor_window) st.two_view_roots.push_back(r);
+    }
+    return st;
+  }
+
+  void Restore(const FitLoopState& st) {
+    initialised_ = st.initialised;
+    frames_unseen_ = st.frames_unseen;
+    state_ = st.state;
+    velocity_ = st.velocity;
+    prev_ = st.prev;
+    prev2_ = st.prev2;
+    two_view_roots_ = st.two_view_roots;
+  }
+
+  // Solves frames [from, end) into `frames` (resized to the sequence), continuing
+  // from the fitter's current loop state (reset when from = 0).
+  void RunPass(const std::vector<Pose3D>& naive, std::vector<FitFrame>* frames, int from, PersonFit* out) {
     const size_t nf = person_.frames.size();
-    frames->assign(nf, FitFrame{});
+    std::shared_ptr<std::vector<FitLoopState>> states;
+    if (opt_.keep_loop_states) {
+      states = std::make_shared<std::vector<FitLoopState>>();
+      if (from > 0 && out->loop_states) states->assign(out->loop_states->begin(), out->loop_states->begin() + from);
+      states->reserve(nf);
+    }
+    if (from == 0) {
+      initialised_ = false;
+      frames_unseen_ = 0;
+      velocity_.setZero();
+      prev_ = prev2_ = FrameHistory{};
+      two_view_roots_.clear();
+    }
+    frames->resize(nf, FitFrame{});
     solved_states_.assign(nf, std::nullopt);
     solved_cv_.assign(nf, {});
-    for (size_t f = 0; f < nf; ++f) FitOne(static_cast<int>(f), person_.frames[f], naive[f], &(*frames)[f]);
+    for (size_t f = from; f < nf; ++f) {
+      (*frames)[f] = FitFrame{};
+      FitOne(static_cast<int>(f), person_.frames[f], naive[f], &(*frames)[f]);
+      if (states) states->push_back(Snapshot());
+      if (tick_ && !tick_()) throw FitCancelled{};
+    }
+    out->loop_states = states;
   }
 
   // Bone lengths by maximum likelihood over a sample of frames (ours, not the
@@ -755,6 +870,7 @@ class PersonFitter {
   std::vector<std::pair<int, Eigen::Vector3d>> two_view_roots_;  // since the last (re)start
   std::vector<std::optional<SkeletonState>> solved_states_;  // two-view frames of this pass
   std::vector<std::vector<ProjectionEntry>> solved_cv_;       // their lambda_cv entries
+  std::function<bool()> tick_;
 };
 
 }  // namespace
@@ -817,10 +933,182 @@ std::vector<Pose3D> FittedPoses(const PersonFit& fit) {
   return out;
 }
 
-PersonFit FitPerson(const Rig& rig, const PersonObservations& person, const FitOptions& options) {
+std::string ResumeKey(const Rig& rig, const FitOptions& o) {
+  std::ostringstream k;
+  k.precision(17);
+  k << RigToJson(rig).dump() << '|' << o.s << ' ' << o.weight_cv << ' ' << o.weight_mv << ' ' << o.weight_ac << ' '
+    << static_cast<int>(o.unobserved_temporal) << ' ' << o.limb_ac_other_cameras << ' ' << o.limb_ac_scale << ' '
+    << o.limb_ac_min_views << ' ' << o.robust_loss_px << ' ' << o.min_confidence << ' ' << o.max_iterations << ' '
+    << o.merge_temporal << ' ' << o.normal_cholesky << ' ' << o.analytic_jacobian << ' ' << o.function_tolerance
+    << ' ' << o.trim_fraction << ' ' << o.symmetric_bones << ' ' << o.debias_bone_lengths << ' '
+    << o.bone_prior_relative_sd << ' ' << o.refine_bone_lengths << ' ' << o.refine_frames << ' '
+    << o.refine_min_frames << ' ' << o.damping_translation << ' ' << o.damping_rotation << ' '
+    << o.min_joints_per_view << ' ' << o.min_init_joints << ' ' << o.reinit_after_frames << ' ' << o.coast_decay
+    << ' ' << o.constant_velocity_init << ' ' << o.swap_check << ' ' << o.restart_residual_px << ' '
+    << o.restart_distance_m << ' ' << o.single_view_root_weight << ' ' << o.single_view_velocity_decay << ' '
+    << o.anchor_window << ' ' << o.swap_ratio << ' ' << o.mirror_skeleton << ' ' << o.mirror_min_views << ' '
+    << o.mirror_cost_ratio << ' ' << o.branch_check;
+  return k.str();
+}
+
+int FirstDifferentFrame(const PersonObservations& a, const PersonObservations& b) {
+  const size_t n = std::min(a.frames.size(), b.frames.size());
+  auto same_pose = [](const Pose2D& p, const Pose2D& q) {
+    for (int j = 0; j < kNumJoints; ++j) {
+      const Keypoint2D &x = p.joints[j], &y = q.joints[j];
+      if (x.present() != y.present()) return false;
+      if (x.present() && (x.px != y.px || x.confidence != y.confidence)) return false;
+    }
+    return true;
+  };
+  for (size_t f = 0; f < n; ++f) {
+    const MultiViewPose2D &x = a.frames[f], &y = b.frames[f];
+    const size_t nc = std::max(x.size(), y.size());
+    for (size_t c = 0; c < nc; ++c) {
+      const bool hx = c < x.size() && x[c], hy = c < y.size() && y[c];
+      if (hx != hy || (hx && !same_pose(*x[c], *y[c]))) return static_cast<int>(f);
+    }
+  }
+  return static_cast<int>(n);
+}
+
+namespace {
+
+// Frames a full fit solves (progress).
+long FullFrames(const PersonObservations& person, const FitOptions& options) {
+  return static_cast<long>(person.frames.size()) * (options.refine_bone_lengths ? 2 : 1);
+}
+
+// Frames a refit request counts on before it knows whether it resumes.
+long ResumeFrames(const PersonObservations& person, const FitOptions& options, const PersonFit* previous,
+                  int from_frame) {
+  const long nf = static_cast<long>(person.frames.size());
+  return previous && from_frame > 0 ? std::max(0L, nf - from_frame) : FullFrames(person, options);
+}
+
+void CheckFitInputs(const Rig& rig, const FitOptions& options) {
   options.Check();
   if (rig.InputCameras().size() < 2) throw Error("fit: the rig needs at least two input cameras");
+}
+
+// One person's refit (no checks); throws FitCancelled. `tick` is called after every
+// solved frame; `grow(n)` when a requested resume falls back to a full fit that
+// solves n more frames than the resume would have.
+PersonFit RefitOne(const Rig& rig, const PersonObservations& person, const FitOptions& options,
+                   const PersonFit* previous, int from_frame, const std::function<bool()>& tick,
+                   const std::function<void(long)>& grow, RefitInfo* info) {
+  RefitInfo local;
+  RefitInfo& in = info ? *info : local;
+  in = RefitInfo{};
+  PersonFitter fitter(rig, person, options);
+  fitter.SetTick(tick);
+  std::string why = "no previous fit";
+  if (previous) {
+    bool exact = true;
+    if (std::optional<PersonFit> r = fitter.Resume(*previous, from_frame, &why, &exact)) {
+      in.resumed = true;
+      in.exact = exact;
+      in.from_frame = from_frame;
+      return std::move(*r);
+    }
+    if (grow) grow(FullFrames(person, options) - ResumeFrames(person, options, previous, from_frame));
+  }
+  in.why_full = why;
+  return fitter.Run();
+}
+
+}  // namespace
+
+PersonFit FitPerson(const Rig& rig, const PersonObservations& person, const FitOptions& options) {
+  CheckFitInputs(rig, options);
   return PersonFitter(rig, person, options).Run();
+}
+
+std::optional<PersonFit> FitPersonWithProgress(const Rig& rig, const PersonObservations& person,
+                                               const FitOptions& options, const FitProgressFn& progress) {
+  CheckFitInputs(rig, options);
+  PersonFitter fitter(rig, person, options);
+  const long total = FullFrames(person, options);
+  long done = 0;
+  if (progress) fitter.SetTick([&] { return progress(++done, total); });
+  try {
+    return fitter.Run();
+  } catch (const FitCancelled&) {
+    return std::nullopt;
+  }
+}
+
+std::optional<PersonFit> RefitPersonFrom(const Rig& rig, const PersonObservations& person,
+                                         const FitOptions& options, const PersonFit& previous, int from_frame,
+                                         const FitProgressFn& progress, RefitInfo* info) {
+  CheckFitInputs(rig, options);
+  if (from_frame < 0) throw Error("fit: resume frame " + std::to_string(from_frame) + " is negative");
+  long total = ResumeFrames(person, options, &previous, from_frame), done = 0;
+  std::function<bool()> tick;
+  if (progress) tick = [&] { return progress(++done, total); };
+  try {
+    return RefitOne(rig, person, options, &previous, from_frame, tick, [&](long more) { total += more; }, info);
+  } catch (const FitCancelled&) {
+    return std::nullopt;
+  }
+}
+
+RefitPeopleResult RefitPeople(const Rig& rig, const std::vector<PersonObservations>& people,
+                              const FitOptions& options, const std::vector<PersonRefitRequest>& requests,
+                              int num_threads, const FitProgressFn& progress) {
+  CheckFitInputs(rig, options);
+  if (!requests.empty() && requests.size() != people.size())
+    throw Error("fit: " + std::to_string(requests.size()) + " refit requests for " + std::to_string(people.size()) +
+                " people");
+  for (const PersonRefitRequest& r : requests)
+    if (r.from_frame < 0) throw Error("fit: resume frame " + std::to_string(r.from_frame) + " is negative");
+  const size_t np = people.size();
+  auto request = [&](size_t i) { return requests.empty() ? PersonRefitRequest{} : requests[i]; };
+  long total = 0;
+  for (size_t i = 0; i < np; ++i) total += ResumeFrames(people[i], options, request(i).previous, request(i).from_frame);
+  long done = 0;
+  std::mutex progress_mutex;  // guards done, total and the progress calls
+  std::atomic<bool> cancelled{false};
+  RefitPeopleResult out;
+  out.people.resize(np);
+  out.info.resize(np);
+  int n = num_threads > 0 ? num_threads : static_cast<int>(std::thread::hardware_concurrency());
+  n = std::max(1, std::min<int>(n, static_cast<int>(np)));
+  std::atomic<size_t> next{0};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  auto tick = [&]() {
+    if (cancelled) return false;
+    if (!progress) return true;
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    if (!progress(++done, total)) cancelled = true;
+    return !cancelled.load();
+  };
+  auto grow = [&](long more) {
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    total += more;
+  };
+  auto worker = [&]() {
+    for (size_t i; !cancelled && (i = next++) < np;) {
+      try {
+        const PersonRefitRequest r = request(i);
+        out.people[i] = RefitOne(rig, people[i], options, r.previous, r.from_frame, tick, grow, &out.info[i]);
+      } catch (const FitCancelled&) {
+        cancelled = true;
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error) error = std::current_exception();
+        cancelled = true;  // stop the others: the call fails anyway
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int t = 1; t < n; ++t) threads.emplace_back(worker);
+  worker();
+  for (auto& t : threads) t.join();
+  if (error) std::rethrow_exception(error);
+  if (cancelled) return RefitPeopleResult{true, {}, {}};
+  return out;
 }
 
 std::vector<PersonFit> FitPeople(const Rig& rig, const std::vector<PersonObservations>& people,

@@ -8,13 +8,17 @@
 
 #include <array>
 #include <functional>
+#include <memory>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/camera/rig.h"
 #include "engine/fit/eq7_terms.h"
 #include "engine/session/settings.h"
 #include "engine/skeleton/bone_lengths.h"
+#include "engine/skeleton/kinematics.h"
 #include "engine/skeleton/naive_triangulation.h"
 
 namespace panopose {
@@ -137,6 +141,18 @@ struct FitOptions {
   // best is polished by a second solve and kept when its score is lower.
   bool branch_check = false;
 
+  // Resume (RefitPersonFrom). Not part of the fit itself (ResumeKey ignores them).
+  // Keep the per-frame loop state in PersonFit::loop_states (~3 kB per frame and
+  // person, in memory only) so that a later refit can resume from any frame.
+  bool keep_loop_states = false;
+  // The sequence-wide quantities (bone lengths, eq. 7's psi) of the edited
+  // observations must equal the previous fit's for a resume; with these tolerances
+  // (> 0) a resume also goes ahead when they moved by at most this much (metres per
+  // bone, pixels per frame per joint), keeping the previous fit's lengths and psi.
+  // 0: exact (bit-identical to a full fit of the edited observations).
+  double resume_bone_tolerance_m = 0.0;
+  double resume_psi_tolerance_px = 0.0;
+
   static FitOptions FromSettings(const Settings& settings);
   void Check() const;  // throws Error on an unusable option
 };
@@ -147,15 +163,77 @@ struct PersonFitSummary {
   double seconds = 0;  // wall time of this person's fit
 };
 
+// Everything the per-frame loop carries from one frame to the next (the state after
+// a frame; frame n of a resume starts from the state after frame n - 1).
+struct FitLoopState {
+  struct History {
+    bool valid = false;  // the frame was solved (fitted or single view)
+    std::vector<std::array<Eigen::Vector2d, kNumJoints>> proj;  // [rig camera][joint]
+    Eigen::Vector3d root = Eigen::Vector3d::Zero();
+  };
+  bool initialised = false;
+  int frames_unseen = 0;
+  SkeletonState state;
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // coasting
+  History prev, prev2;                                  // frames n - 1 and n - 2
+  // Two-view roots since the last (re)start: the ones the single-view anchor can
+  // still use (within FitOptions::anchor_window of the newest).
+  std::vector<std::pair<int, Eigen::Vector3d>> two_view_roots;
+};
+
 struct PersonFit {
   int person_id = 0;
   BoneLengths bones;
   std::vector<FitFrame> frames;
   std::vector<Pose3D> naive;  // the naive triangulation per frame (the baseline)
   PersonFitSummary summary;
+  // For RefitPersonFrom (in memory only, not saved): eq. 7's psi per rig camera as
+  // used by this fit, the rig and options it was fitted with, and (with
+  // FitOptions::keep_loop_states) the loop state after every frame.
+  std::vector<std::array<Eigen::Vector2d, kNumJoints>> psi;
+  std::string resume_key;
+  std::shared_ptr<const std::vector<FitLoopState>> loop_states;
 };
 
 PersonFit FitPerson(const Rig& rig, const PersonObservations& person, const FitOptions& options);
+
+// Per-frame progress and cancel: called after every fitted frame with (frames done,
+// frames to do); returning false cancels within that frame. May be called from
+// worker threads (FitPeople serialises the calls).
+using FitProgressFn = std::function<bool(long done, long total)>;
+
+// FitPerson with per-frame progress; nullopt when cancelled (nothing partial).
+std::optional<PersonFit> FitPersonWithProgress(const Rig& rig, const PersonObservations& person,
+                                               const FitOptions& options, const FitProgressFn& progress);
+
+// What a refit did.
+struct RefitInfo {
+  bool resumed = false;   // frames < from_frame kept, the loop continued from there
+  bool exact = true;      // resumed with the new observations' own lengths and psi
+  int from_frame = 0;     // first frame solved again (0 for a full fit)
+  std::string why_full;   // why it fell back to a full fit (empty when resumed)
+};
+
+// Refits `person` after an edit whose effect starts at `from_frame`: the
+// observations of frames < from_frame must be those `previous` was fitted on (see
+// FirstDifferentFrame). When `previous` comes from the same rig and options, with
+// loop states, and the edited observations give the same bone lengths and psi
+// (within FitOptions::resume_*_tolerance), frames < from_frame are kept and the loop
+// continues from the state after frame from_frame - 1: bit-identical to a full fit
+// of the edited observations when exact. Otherwise a full fit (`info->why_full`).
+// nullopt when cancelled.
+std::optional<PersonFit> RefitPersonFrom(const Rig& rig, const PersonObservations& person,
+                                         const FitOptions& options, const PersonFit& previous, int from_frame,
+                                         const FitProgressFn& progress = {}, RefitInfo* info = nullptr);
+
+// The first frame where the two observation sequences differ (any camera, joint,
+// pixel or confidence); the shorter length when one is a prefix of the other; the
+// common length when equal.
+int FirstDifferentFrame(const PersonObservations& a, const PersonObservations& b);
+
+// The rig and the options that change a fit (not keep_loop_states / resume_*),
+// as a string: a resume needs the same key.
+std::string ResumeKey(const Rig& rig, const FitOptions& options);
 
 // Per-frame poses of a fit; kMissing frames are all-invalid.
 std::vector<Pose3D> FittedPoses(const PersonFit& fit);
@@ -166,5 +244,24 @@ std::vector<Pose3D> FittedPoses(const PersonFit& fit);
 std::vector<PersonFit> FitPeople(const Rig& rig, const std::vector<PersonObservations>& people,
                                  const FitOptions& options, int num_threads = 0,
                                  const std::function<void(int, int)>& progress = {});
+
+// One person's refit request for RefitPeople: `previous` null for a full fit.
+struct PersonRefitRequest {
+  const PersonFit* previous = nullptr;
+  int from_frame = 0;
+};
+
+struct RefitPeopleResult {
+  bool cancelled = false;        // then `people` and `info` are empty
+  std::vector<PersonFit> people;  // in the order of the observations
+  std::vector<RefitInfo> info;
+};
+
+// FitPeople with resume and per-frame progress over everyone: `requests` is empty
+// (full fits) or one per person; `progress` gets (frames done, frames to do) summed
+// over the people; cancelling stops every worker within a frame.
+RefitPeopleResult RefitPeople(const Rig& rig, const std::vector<PersonObservations>& people,
+                              const FitOptions& options, const std::vector<PersonRefitRequest>& requests,
+                              int num_threads = 0, const FitProgressFn& progress = {});
 
 }  // namespace panopose

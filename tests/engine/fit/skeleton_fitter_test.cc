@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <mutex>
+
 #include <Eigen/Geometry>
 
 #include "engine/camera/pinhole_camera.h"
@@ -299,6 +301,221 @@ TEST(FitPeople, DeterministicAcrossThreadCounts) {
     for (size_t f = 0; f < a[p].frames.size(); ++f)
       for (int j = 0; j < kNumJoints; ++j)
         ASSERT_EQ(a[p].frames[f].pose.joints[j], b[p].frames[f].pose.joints[j]);
+}
+
+// ---- Resume and per-frame progress / cancel ----
+
+FitOptions ResumableOptions() {
+  FitOptions o;
+  o.keep_loop_states = true;
+  return o;
+}
+
+void ExpectSameFrames(const PersonFit& a, const PersonFit& b, int from, int to, double tol) {
+  ASSERT_GE(static_cast<int>(a.frames.size()), to);
+  ASSERT_GE(static_cast<int>(b.frames.size()), to);
+  for (int f = from; f < to; ++f) {
+    ASSERT_EQ(a.frames[f].status, b.frames[f].status) << "frame " << f;
+    for (int j = 0; j < kNumJoints; ++j)
+      ASSERT_LE((a.frames[f].pose.joints[j] - b.frames[f].pose.joints[j]).norm(), tol)
+          << "frame " << f << " joint " << j;
+    ASSERT_EQ(a.frames[f].iterations, b.frames[f].iterations) << "frame " << f;
+  }
+}
+
+double MaxJointDifference(const PersonFit& a, const PersonFit& b, int from) {
+  double d = 0;
+  for (size_t f = from; f < a.frames.size(); ++f)
+    for (int j = 0; j < kNumJoints; ++j)
+      d = std::max(d, (a.frames[f].pose.joints[j] - b.frames[f].pose.joints[j]).norm());
+  return d;
+}
+
+// An edit of frames >= n that leaves the bone lengths and psi as they are: the
+// confidences of camera 1 (they weight lambda_cv; triangulation and psi only
+// threshold them).
+PersonObservations EditConfidences(PersonObservations obs, int n) {
+  for (size_t f = n; f < obs.frames.size(); ++f)
+    if (obs.frames[f].size() > 1 && obs.frames[f][1])
+      for (Keypoint2D& k : obs.frames[f][1]->joints)
+        if (k.present() && k.confidence >= 0.1) k.confidence = 0.1 + 0.5 * (k.confidence - 0.1);
+  return obs;
+}
+
+TEST(RefitPersonFrom, ResumeEqualsFullFitOfTheEditedObservations) {
+  const Rig rig = StereoRig();
+  SyntheticSceneSpec spec = OneWalker(60, Noise2DSpec::OpenPoseLike());
+  spec.hide_person = 0, spec.hide_from = 12, spec.hide_to = 16;  // coasting before n
+  const SyntheticScene scene = MakeSyntheticScene(rig, spec);
+  const FitOptions opt = ResumableOptions();
+  const PersonFit before = FitPerson(rig, scene.observed[0], opt);
+  ASSERT_TRUE(before.loop_states);
+  ASSERT_EQ(before.loop_states->size(), 60u);
+  for (int n : {17, 30, 59}) {
+    const PersonObservations edited = EditConfidences(scene.observed[0], n);
+    ASSERT_EQ(FirstDifferentFrame(scene.observed[0], edited), n);
+    const PersonFit full = FitPerson(rig, edited, opt);
+    // The edit matters from frame n on, and the bones did not change.
+    ASSERT_GT(MaxJointDifference(full, before, n), 1e-6) << n;
+    ASSERT_EQ(full.bones.Lengths(), before.bones.Lengths());
+    RefitInfo info;
+    long calls = 0, last_done = 0, last_total = 0;
+    const auto resumed = RefitPersonFrom(
+        rig, edited, opt, before, n,
+        [&](long done, long total) {
+          ++calls, last_done = done, last_total = total;
+          return true;
+        },
+        &info);
+    ASSERT_TRUE(resumed);
+    EXPECT_TRUE(info.resumed) << info.why_full;
+    EXPECT_TRUE(info.exact);
+    EXPECT_EQ(info.from_frame, n);
+    EXPECT_EQ(calls, 60 - n);  // only frames >= n were solved
+    EXPECT_EQ(last_done, 60 - n);
+    EXPECT_EQ(last_total, 60 - n);
+    ExpectSameFrames(*resumed, full, 0, 60, 1e-9);
+    EXPECT_EQ(resumed->summary.fitted, full.summary.fitted);
+    EXPECT_EQ(resumed->summary.coasting, full.summary.coasting);
+    // Resuming from a later frame than the edit's keeps stale frames: differs.
+    if (n + 5 < 60) {
+      const auto late = RefitPersonFrom(rig, edited, opt, before, n + 5);
+      ASSERT_TRUE(late);
+      EXPECT_GT(MaxJointDifference(*late, full, n), 1e-6);
+    }
+    // A resumed fit can be resumed again.
+    ASSERT_TRUE(resumed->loop_states);
+    const PersonObservations twice = EditConfidences(edited, std::min(n + 10, 59));
+    const auto again = RefitPersonFrom(rig, twice, opt, *resumed, std::min(n + 10, 59), {}, &info);
+    ASSERT_TRUE(again && info.resumed);
+    ExpectSameFrames(*again, FitPerson(rig, twice, opt), 0, 60, 1e-9);
+  }
+}
+
+TEST(RefitPersonFrom, BoneLengthChangeFallsBackToAFullFit) {
+  const Rig rig = StereoRig();
+  const SyntheticScene scene = MakeSyntheticScene(rig, OneWalker(50, Noise2DSpec::OpenPoseLike()));
+  const FitOptions opt = ResumableOptions();
+  const PersonFit before = FitPerson(rig, scene.observed[0], opt);
+  // A joint fix: camera 0's right wrist moved by 40 px in frames 30..49.
+  PersonObservations edited = scene.observed[0];
+  for (int f = 30; f < 50; ++f)
+    if (edited.frames[f][0] && edited.frames[f][0]->joints[kRWrist].present())
+      edited.frames[f][0]->joints[kRWrist].px.x() += 40;
+  ASSERT_EQ(FirstDifferentFrame(scene.observed[0], edited), 30);
+  const PersonFit full = FitPerson(rig, edited, opt);
+  ASSERT_NE(full.bones.Lengths(), before.bones.Lengths());
+  RefitInfo info;
+  long last_total = 0;
+  const auto refit = RefitPersonFrom(
+      rig, edited, opt, before, 30, [&](long, long total) { return last_total = total, true; }, &info);
+  ASSERT_TRUE(refit);
+  EXPECT_FALSE(info.resumed);
+  EXPECT_NE(info.why_full.find("bone lengths changed"), std::string::npos) << info.why_full;
+  EXPECT_EQ(last_total, 50);  // the progress total grew to the full fit's
+  ExpectSameFrames(*refit, full, 0, 50, 0.0);
+
+  // A small fix (3 px): with a tolerance the resume goes ahead and keeps the
+  // previous lengths and psi; without one it refits fully.
+  PersonObservations small = scene.observed[0];
+  for (int f = 30; f < 50; ++f)
+    if (small.frames[f][0] && small.frames[f][0]->joints[kRWrist].present())
+      small.frames[f][0]->joints[kRWrist].px.x() += 3;
+  const PersonFit small_full = FitPerson(rig, small, opt);
+  ASSERT_NE(small_full.bones.Lengths(), before.bones.Lengths());
+  ASSERT_TRUE(RefitPersonFrom(rig, small, opt, before, 30, {}, &info));
+  EXPECT_FALSE(info.resumed);
+  FitOptions tol = opt;
+  tol.resume_bone_tolerance_m = 0.01;
+  tol.resume_psi_tolerance_px = 1;
+  const auto loose = RefitPersonFrom(rig, small, tol, before, 30, {}, &info);
+  ASSERT_TRUE(loose);
+  EXPECT_TRUE(info.resumed) << info.why_full;
+  EXPECT_FALSE(info.exact);
+  EXPECT_EQ(loose->bones.Lengths(), before.bones.Lengths());
+  ExpectSameFrames(*loose, before, 0, 30, 0.0);
+  EXPECT_GT(MaxJointDifference(*loose, before, 30), 1e-6);
+  EXPECT_LT(ComputePoseErrors(FittedPoses(*loose), FittedPoses(small_full)).mpjpe_mm, 15.0);
+  // The 40 px fix is beyond that tolerance.
+  ASSERT_TRUE(RefitPersonFrom(rig, edited, tol, before, 30, {}, &info));
+  EXPECT_FALSE(info.resumed);
+
+  // Other reasons to refit fully.
+  FitOptions other = opt;
+  other.weight_mv = 0.5;
+  ASSERT_TRUE(RefitPersonFrom(rig, edited, other, before, 30, {}, &info));
+  EXPECT_FALSE(info.resumed);
+  EXPECT_NE(info.why_full.find("options changed"), std::string::npos) << info.why_full;
+  const PersonFit no_states = FitPerson(rig, scene.observed[0], FitOptions{});
+  EXPECT_FALSE(no_states.loop_states);
+  ASSERT_TRUE(RefitPersonFrom(rig, scene.observed[0], opt, no_states, 30, {}, &info));
+  EXPECT_FALSE(info.resumed);
+  EXPECT_THROW(RefitPersonFrom(rig, edited, opt, before, -1), Error);
+}
+
+TEST(FitPersonWithProgress, CancelStopsWithinAFrame) {
+  const Rig rig = StereoRig();
+  const SyntheticScene scene = MakeSyntheticScene(rig, OneWalker(40, Noise2DSpec::OpenPoseLike()));
+  long calls = 0, total_seen = 0;
+  const auto fit = FitPersonWithProgress(rig, scene.observed[0], FitOptions{}, [&](long done, long total) {
+    ++calls, total_seen = total;
+    return done < 7;
+  });
+  EXPECT_FALSE(fit);
+  EXPECT_EQ(calls, 7);
+  EXPECT_EQ(total_seen, 40);
+  const auto whole = FitPersonWithProgress(rig, scene.observed[0], FitOptions{}, [](long, long) { return true; });
+  ASSERT_TRUE(whole);
+  ExpectSameFrames(*whole, FitPerson(rig, scene.observed[0], FitOptions{}), 0, 40, 0.0);
+}
+
+TEST(RefitPeople, MatchesFitPeopleResumesAndCancels) {
+  const Rig rig = StereoRig();
+  SyntheticSceneSpec spec = OneWalker(40, Noise2DSpec::OpenPoseLike());
+  spec.people.push_back(WalkerSpec{});
+  spec.people[1].centre = Eigen::Vector2d(1, -3);
+  spec.people.push_back(WalkerSpec{});
+  spec.people[2].radius_m = 0;
+  const SyntheticScene scene = MakeSyntheticScene(rig, spec);
+  const FitOptions opt = ResumableOptions();
+  const auto plain = FitPeople(rig, scene.observed, opt, 1);
+  const RefitPeopleResult all = RefitPeople(rig, scene.observed, opt, {}, 2);
+  ASSERT_FALSE(all.cancelled);
+  ASSERT_EQ(all.people.size(), 3u);
+  for (size_t p = 0; p < 3; ++p) {
+    ExpectSameFrames(all.people[p], plain[p], 0, 40, 0.0);
+    EXPECT_FALSE(all.info[p].resumed);
+  }
+  // Person 1 edited from frame 25 (resumes), person 0 untouched (resumes at 40,
+  // nothing to solve), person 2 fully refitted.
+  std::vector<PersonObservations> edited = scene.observed;
+  edited[1] = EditConfidences(edited[1], 25);
+  std::vector<PersonRefitRequest> req = {{&plain[0], 40}, {&plain[1], 25}, {nullptr, 0}};
+  long last_done = 0, last_total = 0;
+  std::mutex m;
+  const RefitPeopleResult re = RefitPeople(rig, edited, opt, req, 2, [&](long done, long total) {
+    std::lock_guard<std::mutex> lock(m);
+    last_done = done, last_total = total;
+    return true;
+  });
+  ASSERT_FALSE(re.cancelled);
+  EXPECT_TRUE(re.info[0].resumed);
+  EXPECT_TRUE(re.info[1].resumed);
+  EXPECT_FALSE(re.info[2].resumed);
+  EXPECT_EQ(last_total, 0 + 15 + 40);
+  EXPECT_EQ(last_done, last_total);
+  for (size_t p = 0; p < 3; ++p) ExpectSameFrames(re.people[p], FitPerson(rig, edited[p], opt), 0, 40, 1e-9);
+
+  long calls = 0;
+  const RefitPeopleResult stopped = RefitPeople(rig, scene.observed, opt, {}, 2, [&](long done, long) {
+    std::lock_guard<std::mutex> lock(m);
+    ++calls;
+    return done < 15;
+  });
+  EXPECT_TRUE(stopped.cancelled);
+  EXPECT_TRUE(stopped.people.empty());
+  EXPECT_EQ(calls, 15);  // nobody reports (or starts) another frame after the cancel
+  EXPECT_THROW(RefitPeople(rig, scene.observed, opt, {{nullptr, 0}}), Error);
 }
 
 TEST(FitPerson, RejectsRigWithOneInputCamera) {
