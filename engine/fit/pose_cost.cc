@@ -1,5 +1,7 @@
 #include "engine/fit/pose_cost.h"
 
+#include <stdexcept>
+
 namespace panopose {
 namespace {
 
@@ -136,6 +138,84 @@ bool SkeletonProjectionAnalyticCost::Evaluate(double const* const* parameters, d
     const JointJac& J = joint_jac(e.joint);
     Eigen::Map<Eigen::Matrix<double, 2, kNumPoseParams, Eigen::RowMajor>> out(jacobians[0] + 2 * i * kNumPoseParams);
     out.noalias() = a * J;
+  }
+  return true;
+}
+
+TemporalSmoothingCost::TemporalSmoothingCost(std::vector<Slot> slots, std::vector<Entry> entries)
+    : slots_(std::move(slots)), entries_(std::move(entries)) {
+  if (slots_.size() < 2 || slots_.size() > 3 || !slots_.back().model)
+    throw std::invalid_argument("TemporalSmoothingCost: 2 or 3 slots, the last free");
+  ResidualShaping linear;  // s = 2, no robust part: residual = base px - px
+  int blocks = 0;
+  for (const Slot& sl : slots_) {
+    if (!sl.model) {
+      inner_.emplace_back();
+      block_of_slot_.push_back(-1);
+      continue;
+    }
+    std::vector<ProjectionEntry> pe;
+    for (const Entry& e : entries_) pe.push_back({e.camera, e.joint, sl.px[e.camera][e.joint], 1.0, false});
+    inner_.emplace_back(new SkeletonProjectionAnalyticCost(sl.model, std::move(pe), linear));
+    block_of_slot_.push_back(blocks++);
+    mutable_parameter_block_sizes()->push_back(kNumPoseParams);
+  }
+  set_num_residuals(4 * static_cast<int>(entries_.size()));
+}
+
+bool TemporalSmoothingCost::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+  const size_t ns = slots_.size(), ne = entries_.size();
+  const int rows = 2 * static_cast<int>(ne);
+  // Per slot: R = base px - px (2 per entry) and dR/dx (row-major rows x 51).
+  std::vector<std::vector<double>> r(ns, std::vector<double>(rows, 0.0));
+  std::vector<std::vector<double>> jac(ns);
+  for (size_t k = 0; k < ns; ++k) {
+    if (!inner_[k]) continue;
+    const bool want = jacobians && jacobians[block_of_slot_[k]];
+    if (want) jac[k].assign(static_cast<size_t>(rows) * kNumPoseParams, 0.0);
+    const double* p[1] = {parameters[block_of_slot_[k]]};
+    double* jp[1] = {want ? jac[k].data() : nullptr};
+    if (!inner_[k]->Evaluate(p, r[k].data(), want ? jp : nullptr)) return false;
+  }
+  const CameraProjector* cams = nullptr;
+  for (const Slot& sl : slots_)
+    if (sl.model) cams = sl.model->cameras.data();
+  // px_k = B_k - R_k; differences of the base projections wrap at the seam.
+  const size_t n = ns - 1;  // frame n's slot
+  std::vector<std::array<double, 3>> coef(ne);  // d residual / d R_k (before sqrt w), per slot
+  for (size_t i = 0; i < ne; ++i) {
+    const Entry& e = entries_[i];
+    const CameraProjector& cam = cams[e.camera];
+    const Eigen::Vector2d bn = slots_[n].px[e.camera][e.joint], bp = slots_[n - 1].px[e.camera][e.joint];
+    const Eigen::Vector2d dn = cam.Difference(bn, bp);  // B_n - B_{n-1}
+    const double wm = std::sqrt(e.weight_mv), wa = ns == 3 ? std::sqrt(e.weight_ac) : 0.0;
+    Eigen::Vector2d ac = Eigen::Vector2d::Zero();
+    if (ns == 3) ac = dn - cam.Difference(bp, slots_[0].px[e.camera][e.joint]);
+    for (int d = 0; d < 2; ++d) {
+      const int q = 2 * static_cast<int>(i) + d;
+      // mv: (px_n - px_{n-1}) - psi = dn - R_n + R_{n-1} - psi
+      residuals[q] = wm * (dn[d] - r[n][q] + r[n - 1][q] - e.psi[d]);
+      // ac: (px_n - px_{n-1}) - (px_{n-1} - px_{n-2}) = ac - R_n + 2 R_{n-1} - R_{n-2}
+      residuals[rows + q] = ns == 3 ? wa * (ac[d] - r[n][q] + 2 * r[n - 1][q] - r[0][q]) : 0.0;
+    }
+  }
+  if (!jacobians) return true;
+  for (size_t k = 0; k < ns; ++k) {
+    if (!inner_[k] || !jacobians[block_of_slot_[k]]) continue;
+    double* J = jacobians[block_of_slot_[k]];
+    const bool is_n = k == n, is_prev = k == n - 1;
+    for (size_t i = 0; i < ne; ++i) {
+      const double wm = std::sqrt(entries_[i].weight_mv), wa = ns == 3 ? std::sqrt(entries_[i].weight_ac) : 0.0;
+      const double cm = is_n ? -wm : is_prev ? wm : 0.0;
+      const double ca = ns == 3 ? (is_n ? -wa : is_prev ? 2 * wa : -wa) : 0.0;
+      for (int d = 0; d < 2; ++d) {
+        const int q = 2 * static_cast<int>(i) + d;
+        const double* src = jac[k].data() + static_cast<size_t>(q) * kNumPoseParams;
+        double* mv = J + static_cast<size_t>(q) * kNumPoseParams;
+        double* acr = J + static_cast<size_t>(rows + q) * kNumPoseParams;
+        for (int c = 0; c < kNumPoseParams; ++c) mv[c] = cm * src[c], acr[c] = ca * src[c];
+      }
+    }
   }
   return true;
 }

@@ -136,6 +136,39 @@ class RootPriorCost : public ceres::SizedCostFunction<3, kNumPoseParams> {
   double sqrt_w_;
 };
 
+// Eq. 7's temporal terms for the windowed smoother (FitOptions::smoother_window,
+// ours: the paper solves each frame given the previous ones) with the previous
+// frames' projections unknowns too: for frame n and every (camera, joint) entry,
+//   lambda_mv: sqrt(w_mv) (r_n - r_{n-1} - psi)                          (eq. 7)
+//   lambda_ac: sqrt(w_ac) (sigma(r_{n-1}, r_n) - sigma(r_{n-2}, r_{n-1})) (eq. 7, eq. 4)
+// Each of the up to three frames n-2, n-1, n is either free (a parameter block of
+// increments on its base skeleton; its projections px = base px - R with R the
+// analytic cost's residual against the base projections, exact) or fixed (constant
+// projections). Slots are ordered oldest first; the parameter blocks are the free
+// slots in that order. s = 2 (plain least squares) only.
+class TemporalSmoothingCost : public ceres::CostFunction {
+ public:
+  struct Slot {
+    std::shared_ptr<const PoseFitModel> model;  // null: fixed
+    // Projections [camera][joint]: the base skeleton's (free) or the constants (fixed).
+    std::vector<std::array<Eigen::Vector2d, kNumJoints>> px;
+  };
+  struct Entry {
+    int camera = 0, joint = 0;
+    Eigen::Vector2d psi = Eigen::Vector2d::Zero();
+    double weight_mv = 0, weight_ac = 0;  // weight_ac needs three slots
+  };
+  // `slots`: 2 or 3 (n-1, n or n-2, n-1, n); the last one (frame n) must be free.
+  TemporalSmoothingCost(std::vector<Slot> slots, std::vector<Entry> entries);
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+
+ private:
+  std::vector<Slot> slots_;
+  std::vector<Entry> entries_;
+  std::vector<std::unique_ptr<SkeletonProjectionAnalyticCost>> inner_;  // per slot (null: fixed)
+  std::vector<int> block_of_slot_;                                     // -1: fixed
+};
+
 // The right Jacobian of SO(3) at axis-angle w (row-major 3x3 into `out`).
 Eigen::Matrix3d RightJacobianSO3(const Eigen::Vector3d& w);
 

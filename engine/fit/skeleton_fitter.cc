@@ -142,6 +142,7 @@ class PersonFitter {
     const int nf = static_cast<int>(person_.frames.size());
     if (from <= 0) return Fail(why, "the edit starts at frame 0");
     if (opt_.refine_bone_lengths) return Fail(why, "refine_bone_lengths is on");
+    if (Smoothing()) return Fail(why, "the smoother is on");
     if (!previous.loop_states || previous.loop_states->size() != previous.frames.size())
       return Fail(why, "the previous fit kept no loop states");
     if (previous.person_id != person_.person_id) return Fail(why, "another person");
@@ -261,6 +262,9 @@ class PersonFitter {
     frames->resize(nf, FitFrame{});
     solved_states_.assign(nf, std::nullopt);
     solved_cv_.assign(nf, {});
+    pass_states_.assign(nf, std::nullopt);
+    pass_cv_.assign(nf, {});
+    pass_root_target_.assign(nf, std::nullopt);
     for (size_t f = from; f < nf; ++f) {
       (*frames)[f] = FitFrame{};
       FitOne(static_cast<int>(f), person_.frames[f], naive[f], &(*frames)[f]);
@@ -268,6 +272,104 @@ class PersonFitter {
       if (tick_ && !tick_()) throw FitCancelled{};
     }
     out->loop_states = states;
+    if (Smoothing()) Smooth(frames);
+  }
+
+  bool Smoothing() const { return opt_.smoother_window > 1 && opt_.s == 2.0; }
+
+  // The windowed smoother (FitOptions::smoother_window, ours).
+  void Smooth(std::vector<FitFrame>* frames) {
+    const int nf = static_cast<int>(frames->size());
+    const int k = opt_.smoother_window;
+    std::vector<Projections> smoothed_px(nf);
+    for (int a = 0; a < nf;) {
+      if (!pass_states_[a]) {
+        ++a;
+        continue;
+      }
+      int b = a;
+      while (b < nf && pass_states_[b]) ++b;  // run [a, b)
+      for (int s0 = a; s0 < b; s0 += k) SmoothBlock(a, s0, std::min(b, s0 + k), frames, &smoothed_px);
+      a = b;
+    }
+  }
+
+  void SmoothBlock(int run_start, int s0, int e0, std::vector<FitFrame>* frames, std::vector<Projections>* spx) {
+    const int n = e0 - s0;
+    std::vector<std::array<double, kNumPoseParams>> xs(n);
+    std::vector<std::shared_ptr<PoseFitModel>> models(n);
+    std::vector<Projections> base_px(n);
+    ceres::Problem problem;
+    for (int i = 0; i < n; ++i) {
+      const int f = s0 + i;
+      xs[i].fill(0.0);
+      auto m = std::make_shared<PoseFitModel>();
+      m->SetBase(*pass_states_[f]);
+      m->lengths = lengths_;
+      m->cameras = cams_;
+      models[i] = m;
+      base_px[i] = ProjectPose(cams_, StatePose(*pass_states_[f], lengths_));
+      if (!pass_cv_[f].empty())
+        problem.AddResidualBlock(new SkeletonProjectionAnalyticCost(m, pass_cv_[f], shaping_), nullptr, xs[i].data());
+      problem.AddResidualBlock(IncrementDampingCost::Create(opt_.damping_translation, opt_.damping_rotation), nullptr,
+                               xs[i].data());
+      if (pass_root_target_[f])
+        problem.AddResidualBlock(
+            new RootPriorCost(*pass_root_target_[f] - pass_states_[f]->root, opt_.single_view_root_weight), nullptr,
+            xs[i].data());
+    }
+    const double scale = opt_.smoother_temporal_scale;
+    for (int i = 0; i < n; ++i) {
+      const int f = s0 + i;
+      if (f - 1 < run_start || pass_cv_[f].empty()) continue;
+      std::vector<TemporalSmoothingCost::Slot> slots;
+      std::vector<double*> blocks;
+      for (int g = std::max(run_start, f - 2); g <= f; ++g) {
+        TemporalSmoothingCost::Slot sl;
+        if (g >= s0) {
+          sl.model = models[g - s0];
+          sl.px = base_px[g - s0];
+          blocks.push_back(xs[g - s0].data());
+        } else {
+          sl.px = (*spx)[g];
+        }
+        slots.push_back(std::move(sl));
+      }
+      std::vector<TemporalSmoothingCost::Entry> te;
+      for (const ProjectionEntry& e : pass_cv_[f])  // eq. 7's temporal terms where observed
+        te.push_back({e.camera, e.joint, psi_[e.camera][e.joint], scale * opt_.weight_mv, scale * opt_.weight_ac});
+      problem.AddResidualBlock(new TemporalSmoothingCost(std::move(slots), std::move(te)), nullptr, blocks);
+    }
+    ceres::Solver::Options so;
+    so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+    so.max_num_iterations = opt_.smoother_iterations;
+    so.function_tolerance = opt_.function_tolerance;
+    so.num_threads = 1;
+    so.logging_type = ceres::SILENT;
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &problem, &summary);
+    for (int i = 0; i < n; ++i) {
+      const int f = s0 + i;
+      FitFrame& ff = (*frames)[f];
+      SkeletonState st = ApplyIncrement(*pass_states_[f], xs[i].data());
+      Pose3D pose = StatePose(st, lengths_);
+      bool finite = summary.IsSolutionUsable();
+      for (const auto& j : pose.joints) finite = finite && j.allFinite();
+      if (finite) {
+        ff.pose = pose;
+        ff.iterations += static_cast<int>(summary.iterations.size());
+        std::array<double, kNumJoints> sum{};
+        std::array<int, kNumJoints> cnt{};
+        for (const ProjectionEntry& e : pass_cv_[f]) {
+          Eigen::Vector2d px;
+          cams_[e.camera].ProjectPoint(pose.joints[e.joint], &px);
+          sum[e.joint] += cams_[e.camera].Difference(e.target, px).norm();
+          cnt[e.joint]++;
+        }
+        for (int j = 0; j < kNumJoints; ++j) ff.residual_px[j] = cnt[j] > 0 ? sum[j] / cnt[j] : -1.0;
+      }
+      (*spx)[f] = ProjectPose(cams_, ff.pose);
+    }
   }
 
   // Bone lengths by maximum likelihood over a sample of frames (ours, not the
@@ -832,6 +934,12 @@ class PersonFitter {
       for (size_t i = 0; i < entries.size(); ++i)
         if (kind[i] == 0) solved_cv_[frame_index].push_back(entries[i]);
     }
+    if (Smoothing()) {
+      pass_states_[frame_index] = solved;
+      for (size_t i = 0; i < entries.size(); ++i)
+        if (kind[i] == 0) pass_cv_[frame_index].push_back(entries[i]);
+      pass_root_target_[frame_index] = root_target;
+    }
 
     prev2_ = prev_;
     prev_.valid = true;
@@ -871,6 +979,11 @@ class PersonFitter {
   std::vector<std::optional<SkeletonState>> solved_states_;  // two-view frames of this pass
   std::vector<std::vector<ProjectionEntry>> solved_cv_;       // their lambda_cv entries
   std::function<bool()> tick_;
+  // Per frame of this pass, for the smoother: the solved state, its lambda_cv
+  // entries and the single-view root target.
+  std::vector<std::optional<SkeletonState>> pass_states_;
+  std::vector<std::vector<ProjectionEntry>> pass_cv_;
+  std::vector<std::optional<Eigen::Vector3d>> pass_root_target_;
 };
 
 }  // namespace
@@ -947,7 +1060,8 @@ std::string ResumeKey(const Rig& rig, const FitOptions& o) {
     << ' ' << o.constant_velocity_init << ' ' << o.swap_check << ' ' << o.restart_residual_px << ' '
     << o.restart_distance_m << ' ' << o.single_view_root_weight << ' ' << o.single_view_velocity_decay << ' '
     << o.anchor_window << ' ' << o.swap_ratio << ' ' << o.mirror_skeleton << ' ' << o.mirror_min_views << ' '
-    << o.mirror_cost_ratio << ' ' << o.branch_check;
+    << o.mirror_cost_ratio << ' ' << o.branch_check << ' ' << o.smoother_window << ' '
+    << o.smoother_temporal_scale << ' ' << o.smoother_iterations;
   return k.str();
 }
 
@@ -1051,6 +1165,26 @@ std::optional<PersonFit> RefitPersonFrom(const Rig& rig, const PersonObservation
   } catch (const FitCancelled&) {
     return std::nullopt;
   }
+}
+
+std::vector<PersonRefitRequest> ResumeRequests(const std::vector<PersonObservations>& previous_obs,
+                                               const std::vector<PersonFit>& previous,
+                                               const std::vector<PersonObservations>& people) {
+  if (previous_obs.size() != previous.size())
+    throw Error("fit: " + std::to_string(previous.size()) + " previous fits for " +
+                std::to_string(previous_obs.size()) + " previous observations");
+  for (size_t i = 0; i < previous.size(); ++i)
+    if (previous[i].person_id != previous_obs[i].person_id)
+      throw Error("fit: previous fit " + std::to_string(i) + " is of person " + std::to_string(previous[i].person_id) +
+                  ", its observations of person " + std::to_string(previous_obs[i].person_id));
+  std::vector<PersonRefitRequest> out(people.size());
+  for (size_t i = 0; i < people.size(); ++i)
+    for (size_t k = 0; k < previous.size(); ++k)
+      if (previous[k].person_id == people[i].person_id) {
+        out[i] = {&previous[k], FirstDifferentFrame(previous_obs[k], people[i])};
+        break;
+      }
+  return out;
 }
 
 RefitPeopleResult RefitPeople(const Rig& rig, const std::vector<PersonObservations>& people,

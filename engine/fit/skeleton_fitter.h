@@ -140,6 +140,15 @@ struct FitOptions {
   // (lambda_cv + lambda_mv + lambda_ac over every input camera and joint); the
   // best is polished by a second solve and kept when its score is lower.
   bool branch_check = false;
+  // Windowed smoother (ours; docs/fitting.md "Smoother"): after the per-frame pass,
+  // blocks of `smoother_window` consecutive solved frames are solved again jointly
+  // with eq. 7's lambda_cv of each frame (the per-frame pass's detections, after its
+  // swap decisions) and its lambda_mv / lambda_ac between the frames of the block
+  // (x `smoother_temporal_scale`), each block continuing from the smoothed frames
+  // before it. 0 or 1: off. s = 2 only (ignored otherwise).
+  int smoother_window = 0;
+  double smoother_temporal_scale = 1.0;
+  int smoother_iterations = 10;
 
   // Resume (RefitPersonFrom). Not part of the fit itself (ResumeKey ignores them).
   // Keep the per-frame loop state in PersonFit::loop_states (~3 kB per frame and
@@ -256,6 +265,14 @@ struct RefitPeopleResult {
   std::vector<PersonFit> people;  // in the order of the observations
   std::vector<RefitInfo> info;
 };
+
+// The requests for a refit of `people` after an edit: a person whose id was fitted
+// before (`previous[i]`, from `previous_obs[i]`) resumes from the first frame where
+// its observations differ (its frame count when none: nothing to solve); new people
+// are fitted in full. Throws Error when previous and previous_obs do not pair up.
+std::vector<PersonRefitRequest> ResumeRequests(const std::vector<PersonObservations>& previous_obs,
+                                               const std::vector<PersonFit>& previous,
+                                               const std::vector<PersonObservations>& people);
 
 // FitPeople with resume and per-frame progress over everyone: `requests` is empty
 // (full fits) or one per person; `progress` gets (frames done, frames to do) summed

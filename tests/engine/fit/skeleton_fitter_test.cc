@@ -518,6 +518,32 @@ TEST(RefitPeople, MatchesFitPeopleResumesAndCancels) {
   EXPECT_THROW(RefitPeople(rig, scene.observed, opt, {{nullptr, 0}}), Error);
 }
 
+TEST(ResumeRequests, PairsPeopleByIdFromTheirFirstChangedFrame) {
+  const Rig rig = StereoRig();
+  SyntheticSceneSpec spec = OneWalker(30, Noise2DSpec::OpenPoseLike());
+  spec.people.push_back(WalkerSpec{});
+  spec.people[1].centre = Eigen::Vector2d(1, -3);
+  const SyntheticScene scene = MakeSyntheticScene(rig, spec);
+  const FitOptions opt = ResumableOptions();
+  const std::vector<PersonFit> before = FitPeople(rig, scene.observed, opt, 1);
+  // Edited: person 1 first (changed from frame 12), person 0 unchanged, a new person 7.
+  std::vector<PersonObservations> now = {EditConfidences(scene.observed[1], 12), scene.observed[0],
+                                         scene.observed[0]};
+  now[2].person_id = 7;
+  const auto req = ResumeRequests(scene.observed, before, now);
+  ASSERT_EQ(req.size(), 3u);
+  EXPECT_EQ(req[0].previous, &before[1]);
+  EXPECT_EQ(req[0].from_frame, 12);
+  EXPECT_EQ(req[1].previous, &before[0]);
+  EXPECT_EQ(req[1].from_frame, 30);
+  EXPECT_EQ(req[2].previous, nullptr);
+  const RefitPeopleResult r = RefitPeople(rig, now, opt, req, 1);
+  EXPECT_TRUE(r.info[0].resumed && r.info[1].resumed);
+  EXPECT_FALSE(r.info[2].resumed);
+  for (size_t p = 0; p < now.size(); ++p) ExpectSameFrames(r.people[p], FitPerson(rig, now[p], opt), 0, 30, 1e-9);
+  EXPECT_THROW(ResumeRequests({scene.observed[0]}, before, now), Error);
+}
+
 TEST(FitPerson, RejectsRigWithOneInputCamera) {
   Rig rig = StereoRig();
   rig.cameras[1].role = CameraRole::kEvaluation;
