@@ -210,6 +210,7 @@ struct BenchArgs {
   std::string noise = "openpose-like";
   bool ablate = false;
   uint64_t seed = 1;
+  std::vector<std::string> overrides;  // --set, on the cameras table's options
 };
 
 Rig BenchRig(int cameras) {
@@ -307,7 +308,9 @@ int RunBench(const BenchArgs& a) {
   for (int cams : {2, 3, 4, 6}) {
     const Rig rig = BenchRig(cams);
     const SyntheticScene scene = MakeSyntheticScene(rig, spec);
-    PrintRow(std::to_string(cams).c_str(), RunOne(rig, scene, FitOptions{}));
+    FitOptions opt;
+    for (const std::string& kv : a.overrides) ApplyOverride(kv, &opt);
+    PrintRow(std::to_string(cams).c_str(), RunOne(rig, scene, opt));
     std::fflush(stdout);
   }
   std::printf("load average after: %s\n", LoadAverage().c_str());
@@ -343,6 +346,9 @@ int RunBench(const BenchArgs& a) {
       {"no lambda_ac", [](FitOptions* o) { o->weight_ac = 0; }},
       {"lambda_cv only", [](FitOptions* o) { o->weight_mv = o->weight_ac = 0; }},
       {"no robust loss", [](FitOptions* o) { o->robust_loss_px = 0; }},
+      {"smoother, window 10, 3 iterations", [](FitOptions* o) { o->smoother_window = 10, o->smoother_iterations = 3; }},
+      {"smoother, window 20, 3 iterations", [](FitOptions* o) { o->smoother_window = 20, o->smoother_iterations = 3; }},
+      {"smoother, window 20, 10 iterations", [](FitOptions* o) { o->smoother_window = 20; }},
       {"no L/R swap check", [](FitOptions* o) { o->swap_check = false; }},
       {"no mirrored-skeleton hypothesis", [](FitOptions* o) { o->mirror_skeleton = false; }},
       {"branch check", [](FitOptions* o) { o->branch_check = true; }},
@@ -390,6 +396,7 @@ void RegisterFit(CLI::App& app, Registry& reg) {
   bs->add_option("--noise", b->noise, "2D noise")->check(CLI::IsMember({"clean", "openpose-like", "hard"}));
   bs->add_option("--seed", b->seed, "Scene seed");
   bs->add_flag("--ablate", b->ablate, "Also run the eq. 7 ablation table");
+  bs->add_option("--set", b->overrides, "Override a fit option for the cameras table, key=value (repeatable)");
   reg.Add(bs, [b]() { return RunBench(*b); });
 }
 

@@ -210,3 +210,98 @@ TEST(IncrementDampingCost, Gradient) {
 
 }  // namespace
 }  // namespace panopose
+
+namespace panopose {
+namespace {
+
+// The smoother's temporal cost: residuals against projections computed directly
+// (eq. 7's lambda_mv / lambda_ac of three free frames) and its Jacobian against
+// central differences.
+TEST(TemporalSmoothingCost, ResidualsByHandAndJacobianMatchesCentralDifferences) {
+  auto base = TestModel();
+  std::vector<std::shared_ptr<PoseFitModel>> models;
+  std::vector<TemporalSmoothingCost::Slot> slots;
+  for (int k = 0; k < 3; ++k) {
+    auto m = std::make_shared<PoseFitModel>(*base);
+    SkeletonState st;
+    std::array<Eigen::Vector3d, kNumBones> dirs;
+    for (int b = 0; b < kNumBones; ++b) dirs[b] = NeutralDirection(b);
+    const Eigen::Matrix3d body = Eigen::AngleAxisd(0.4 + 0.05 * k, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    for (auto& d : dirs) d = body * d;
+    m->SetBase(StateFromDirections(Eigen::Vector3d(0.3 + 0.04 * k, 3.0, 1.45), body, dirs));
+    TemporalSmoothingCost::Slot sl;
+    sl.model = m;
+    std::array<double, kNumPoseParams> zero{};
+    std::array<std::array<double, 3>, kNumJoints> joints;
+    ForwardKinematics(m->base_root, m->base_root_rotation, m->base_local, m->lengths.data(), zero.data(), &joints);
+    sl.px.resize(m->cameras.size());
+    for (size_t c = 0; c < m->cameras.size(); ++c)
+      for (int j = 0; j < kNumJoints; ++j) m->cameras[c].Project(joints[j].data(), sl.px[c][j].data());
+    models.push_back(m);
+    slots.push_back(sl);
+  }
+  std::vector<TemporalSmoothingCost::Entry> entries;
+  for (int c = 0; c < 3; ++c)
+    for (int j = 0; j < kNumJoints; j += 2) entries.push_back({c, j, Eigen::Vector2d(1.5, -0.5 * c), 0.3, 0.1});
+  TemporalSmoothingCost cost(slots, entries);
+  ASSERT_EQ(cost.parameter_block_sizes().size(), 3u);
+  std::array<std::array<double, kNumPoseParams>, 3> x;
+  for (int k = 0; k < 3; ++k)
+    for (int i = 0; i < kNumPoseParams; ++i) x[k][i] = 0.02 * std::sin(0.7 * i + k);
+  const double* params[3] = {x[0].data(), x[1].data(), x[2].data()};
+  const int m = cost.num_residuals();
+  std::vector<double> r(m);
+  std::vector<std::vector<double>> jac(3, std::vector<double>(static_cast<size_t>(m) * kNumPoseParams));
+  double* jp[3] = {jac[0].data(), jac[1].data(), jac[2].data()};
+  ASSERT_TRUE(cost.Evaluate(params, r.data(), jp));
+  // By hand: project each frame's joints at its increments.
+  std::array<std::vector<std::array<Eigen::Vector2d, kNumJoints>>, 3> px;
+  for (int k = 0; k < 3; ++k) {
+    std::array<std::array<double, 3>, kNumJoints> joints;
+    const PoseFitModel& mk = *models[k];
+    ForwardKinematics(mk.base_root, mk.base_root_rotation, mk.base_local, mk.lengths.data(), x[k].data(), &joints);
+    px[k].resize(mk.cameras.size());
+    for (size_t c = 0; c < mk.cameras.size(); ++c)
+      for (int j = 0; j < kNumJoints; ++j) mk.cameras[c].Project(joints[j].data(), px[k][c][j].data());
+  }
+  const int ne = static_cast<int>(entries.size());
+  for (int i = 0; i < ne; ++i) {
+    const auto& e = entries[i];
+    const auto& cam = base->cameras[e.camera];
+    const Eigen::Vector2d v_n = cam.Difference(px[2][e.camera][e.joint], px[1][e.camera][e.joint]);
+    const Eigen::Vector2d v_p = cam.Difference(px[1][e.camera][e.joint], px[0][e.camera][e.joint]);
+    const Eigen::Vector2d mv = std::sqrt(0.3) * (v_n - e.psi), ac = std::sqrt(0.1) * (v_n - v_p);
+    for (int d = 0; d < 2; ++d) {
+      EXPECT_NEAR(r[2 * i + d], mv[d], 1e-9) << i;
+      EXPECT_NEAR(r[2 * ne + 2 * i + d], ac[d], 1e-9) << i;
+    }
+  }
+  // Jacobian against central differences.
+  double worst = 0;
+  for (int k = 0; k < 3; ++k)
+    for (int c = 0; c < kNumPoseParams; ++c) {
+      auto xp = x, xm = x;
+      const double h = 1e-6;
+      xp[k][c] += h, xm[k][c] -= h;
+      std::vector<double> rp(m), rm(m);
+      const double* pp[3] = {xp[0].data(), xp[1].data(), xp[2].data()};
+      const double* pm[3] = {xm[0].data(), xm[1].data(), xm[2].data()};
+      ASSERT_TRUE(cost.Evaluate(pp, rp.data(), nullptr));
+      ASSERT_TRUE(cost.Evaluate(pm, rm.data(), nullptr));
+      for (int q = 0; q < m; ++q) {
+        const double num = (rp[q] - rm[q]) / (2 * h);
+        const double ana = jac[k][static_cast<size_t>(q) * kNumPoseParams + c];
+        worst = std::max(worst, std::fabs(num - ana) / std::max(1.0, std::fabs(num)));
+      }
+    }
+  EXPECT_LT(worst, 1e-5);
+  // Two slots (frame n - 1 fixed): lambda_mv only, one parameter block.
+  std::vector<TemporalSmoothingCost::Slot> two = {slots[1], slots[2]};
+  two[0].model = nullptr;
+  TemporalSmoothingCost short_cost(two, entries);
+  EXPECT_EQ(short_cost.parameter_block_sizes().size(), 1u);
+  EXPECT_THROW(TemporalSmoothingCost({slots[2]}, entries), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace panopose

@@ -552,3 +552,36 @@ TEST(FitPerson, RejectsRigWithOneInputCamera) {
 
 }  // namespace
 }  // namespace panopose
+
+namespace panopose {
+namespace {
+
+// The windowed smoother (FitOptions::smoother_window) on the test bed: more accurate
+// than the per-frame pass under OpenPose-like noise, never NaN, same statuses; a
+// resume falls back to a full fit while it is on.
+TEST(FitPerson, WindowedSmootherBeatsThePerFramePass) {
+  const Rig rig = StereoRig();
+  SyntheticSceneSpec spec = OneWalker(120, Noise2DSpec::OpenPoseLike());
+  spec.hide_person = 0, spec.hide_from = 50, spec.hide_to = 56;
+  const SyntheticScene scene = MakeSyntheticScene(rig, spec);
+  FitOptions off;
+  off.smoother_window = 0;
+  FitOptions on = off;
+  on.smoother_window = 10;
+  on.keep_loop_states = true;
+  const PersonFit a = FitPerson(rig, scene.observed[0], off);
+  const PersonFit b = FitPerson(rig, scene.observed[0], on);
+  ExpectFinite(b);
+  for (size_t f = 0; f < a.frames.size(); ++f) ASSERT_EQ(a.frames[f].status, b.frames[f].status) << f;
+  const double ea = ComputePoseErrors(FittedPoses(a), scene.gt[0]).mpjpe_mm;
+  const double eb = ComputePoseErrors(FittedPoses(b), scene.gt[0]).mpjpe_mm;
+  std::printf("smoother: off %.1f mm, window 10 %.1f mm\n", ea, eb);
+  EXPECT_LT(eb, 0.9 * ea) << eb << " vs " << ea;
+  RefitInfo info;
+  ASSERT_TRUE(RefitPersonFrom(rig, scene.observed[0], on, b, 60, {}, &info));
+  EXPECT_FALSE(info.resumed);
+  EXPECT_NE(info.why_full.find("smoother"), std::string::npos) << info.why_full;
+}
+
+}  // namespace
+}  // namespace panopose
