@@ -25,7 +25,7 @@ const char* ToString(EditKind kind) {
 bool Edit::operator==(const Edit& o) const {
   return kind == o.kind && frame == o.frame && frame_end == o.frame_end && camera == o.camera &&
          segment == o.segment && person == o.person && other_person == o.other_person &&
-         joint == o.joint && position == o.position;
+         joint == o.joint && position == o.position && missing == o.missing;
 }
 
 Json EditToJson(const Edit& e) {
@@ -39,14 +39,15 @@ Json EditToJson(const Edit& e) {
   if (e.other_person >= 0) j["other_person"] = e.other_person;
   if (e.kind == EditKind::kJointFix) {
     j["joint"] = e.joint;
-    j["position"] = {e.position.x(), e.position.y()};
+    if (e.missing) j["missing"] = true;
+    else j["position"] = {e.position.x(), e.position.y()};
   }
   return j;
 }
 
 Edit EditFromJson(const JsonCursor& c) {
   c.CheckKnownKeys({"kind", "frame", "frame_end", "camera", "segment", "person", "other_person",
-                    "joint", "position"});
+                    "joint", "position", "missing"});
   Edit e;
   const std::string kind = c["kind"].AsString();
   bool found = false;
@@ -91,8 +92,11 @@ Edit EditFromJson(const JsonCursor& c) {
       need("camera");
       e.joint = c["joint"].AsInt();
       if (e.joint < 0 || e.joint >= 18) c["joint"].Fail("joint must be in 0..17 (COCO-18 order)");
-      const auto p = c["position"].AsFixed<2>();
-      e.position = Eigen::Vector2d(p[0], p[1]);
+      e.missing = c.GetBool("missing", false);
+      if (!e.missing) {  // a moved joint needs its position; a deleted one has none
+        const auto p = c["position"].AsFixed<2>();
+        e.position = Eigen::Vector2d(p[0], p[1]);
+      }
       break;
     }
   }

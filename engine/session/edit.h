@@ -18,7 +18,8 @@ enum class EditKind {
   kSplit,     // `person`'s track splits at `frame`; the later part becomes `other_person`
   kMerge,     // `other_person` is `person` (from `frame` on)
   kOccluded,  // `person` is absent over [frame, frame_end] (in `camera`, or all if empty)
-  kJointFix,  // joint `joint` of `person` in `camera` at `frame` is at `position` (pixels)
+  kJointFix,  // joint `joint` of `person` in `camera` at `frame` is at `position` (pixels),
+              // or, with `missing`, is wrong / not visible: no observation at all
 };
 const char* ToString(EditKind kind);
 
@@ -32,6 +33,10 @@ struct Edit {
   int other_person = -1;
   int joint = -1;
   Eigen::Vector2d position = Eigen::Vector2d::Zero();
+  // kJointFix only: the joint is deleted (the detector's joint is wrong or the joint is
+  // not visible) instead of moved; `position` is unused. JSON "missing": true, written
+  // only when set, so files without it load as before.
+  bool missing = false;
 
   bool operator==(const Edit& o) const;
 };

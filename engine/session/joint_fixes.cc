@@ -16,7 +16,7 @@ int ApplyJointFixes(const std::vector<Edit>& edits, int person, const std::strin
   int n = 0;
   for (const Edit& e : edits) {
     if (!Matches(e, person, camera, frame)) continue;
-    pose->joints[e.joint] = {e.position, 1.0};
+    pose->joints[e.joint] = e.missing ? Keypoint2D{} : Keypoint2D{e.position, 1.0};
     ++n;
   }
   return n;
@@ -49,6 +49,28 @@ Edit MakeJointFix(int person, const std::string& camera, int frame, int joint, d
   }
   e.position = Eigen::Vector2d(x, y);
   return e;
+}
+
+Edit MakeJointDelete(int person, const std::string& camera, int frame, int joint) {
+  Edit e;
+  e.kind = EditKind::kJointFix;
+  e.person = person;
+  e.camera = camera;
+  e.frame = frame;
+  e.joint = joint;
+  e.missing = true;
+  return e;
+}
+
+void JointFixState(const std::vector<Edit>& edits, int person, const std::string& camera, int frame,
+                   std::array<bool, kNumJoints>* moved, std::array<bool, kNumJoints>* deleted) {
+  moved->fill(false);
+  deleted->fill(false);
+  for (const Edit& e : edits) {
+    if (!Matches(e, person, camera, frame)) continue;
+    (*moved)[e.joint] = !e.missing;
+    (*deleted)[e.joint] = e.missing;
+  }
 }
 
 }  // namespace panopose

@@ -1,10 +1,12 @@
 // joint_fix edits: the override itself, and the fit's input from the tracker's
-// association (ObservationsFromTracks) using the fixed position at confidence 1.
+// association (ObservationsFromTracks) using the fixed position at confidence 1, and
+// "delete joint" edits (joint_fix with missing) removing the joint from it.
 #include "engine/session/joint_fixes.h"
 
 #include <gtest/gtest.h>
 
 #include "engine/camera/rig.h"
+#include "engine/core/error.h"
 #include "engine/fit/fit_inputs.h"
 
 namespace panopose {
@@ -106,6 +108,96 @@ TEST(JointFixes, ObservationsFromTracksUseTheFixedJoint) {
   ASSERT_TRUE(fixed.people[1].frames[2][0]);
   EXPECT_EQ(fixed.people[1].frames[2][0]->NumPresent(), 1);
   EXPECT_FALSE(fixed.people[1].frames[1][0]);
+}
+
+TEST(JointDelete, RemovesTheJointAndALaterMoveOverridesIt) {
+  std::vector<Edit> edits = {MakeJointDelete(3, "cam_a", 7, kRWrist)};
+  Pose2D p = SomePose();
+  EXPECT_EQ(ApplyJointFixes(edits, 3, "cam_a", 7, &p), 1);
+  EXPECT_FALSE(p.joints[kRWrist].present());
+  EXPECT_EQ(p.NumPresent(), kNumJoints - 1);
+  Pose2D other = SomePose();
+  EXPECT_EQ(ApplyJointFixes(edits, 3, "cam_b", 7, &other), 0);
+  EXPECT_TRUE(other.joints[kRWrist].present());
+  std::array<bool, kNumJoints> moved{}, deleted{};
+  JointFixState(edits, 3, "cam_a", 7, &moved, &deleted);
+  EXPECT_TRUE(deleted[kRWrist]);
+  EXPECT_FALSE(moved[kRWrist]);
+  // Dragged afterwards: moved again, at confidence 1.
+  edits.push_back(MakeJointFix(3, "cam_a", 7, kRWrist, 40, 41));
+  p = SomePose();
+  ApplyJointFixes(edits, 3, "cam_a", 7, &p);
+  EXPECT_EQ(p.joints[kRWrist].px, Eigen::Vector2d(40, 41));
+  EXPECT_EQ(p.joints[kRWrist].confidence, 1.0);
+  JointFixState(edits, 3, "cam_a", 7, &moved, &deleted);
+  EXPECT_TRUE(moved[kRWrist]);
+  EXPECT_FALSE(deleted[kRWrist]);
+  // And deleted again.
+  edits.push_back(MakeJointDelete(3, "cam_a", 7, kRWrist));
+  p = SomePose();
+  ApplyJointFixes(edits, 3, "cam_a", 7, &p);
+  EXPECT_FALSE(p.joints[kRWrist].present());
+}
+
+TEST(JointDelete, JsonRoundTripAndOldFilesStillLoad) {
+  const Edit del = MakeJointDelete(2, "cam_b", 4, kLKnee);
+  const Json j = EditToJson(del);
+  EXPECT_TRUE(j.at("missing").get<bool>());
+  EXPECT_FALSE(j.contains("position")) << "a deleted joint has no position";
+  const Edit back = EditFromJson(JsonCursor(j, "edit"));
+  EXPECT_EQ(back, del);
+  EXPECT_TRUE(back.missing);
+  EXPECT_FALSE(back == MakeJointFix(2, "cam_b", 4, kLKnee, 0, 0)) << "a delete is not a move to (0, 0)";
+  // A joint_fix as files before the delete edit wrote it: no "missing" member.
+  const Json old = Json::parse(R"({"kind": "joint_fix", "frame": 4, "camera": "cam_b", "person": 2,
+                                   "joint": 9, "position": [12.5, 30]})");
+  const Edit moved = EditFromJson(JsonCursor(old, "edit"));
+  EXPECT_FALSE(moved.missing);
+  EXPECT_EQ(moved.position, Eigen::Vector2d(12.5, 30));
+  EXPECT_FALSE(EditToJson(moved).contains("missing")) << "written as before";
+  // A moved joint still needs its position.
+  const Json no_pos = Json::parse(R"({"kind": "joint_fix", "frame": 4, "camera": "cam_b", "person": 2, "joint": 9})");
+  EXPECT_THROW(EditFromJson(JsonCursor(no_pos, "edit")), Error);
+}
+
+TEST(JointDelete, TheFitInputLosesThatJointOnly) {
+  Stereo360RigOptions ro;
+  const Rig rig = MakeStereo360Rig(ro);
+  ProjectSegments segs;
+  segs.cameras = {rig.cameras[0].name, rig.cameras[1].name};
+  TrackResult tracks;
+  const int nf = 3;
+  tracks.frames.resize(nf);
+  for (int c = 0; c < 2; ++c) {
+    segs.detections[c].camera = segs.cameras[c];
+    segs.detections[c].frames.resize(nf);
+    for (int f = 0; f < nf; ++f) {
+      Segment s;
+      s.pose = SomePose();
+      segs.detections[c].frames[f].segments.push_back(s);
+      tracks.frames[f].segment_person[c] = {5};
+    }
+  }
+  for (int f = 0; f < nf; ++f) {
+    TrackedPerson tp;
+    tp.id = 5;
+    tp.segment = {0, 0};
+    tracks.frames[f].people.push_back(tp);
+  }
+  const std::vector<Edit> edits = {MakeJointDelete(5, segs.cameras[0], 1, kLElbow),
+                                   MakeJointDelete(5, segs.cameras[1], 2, kNose)};
+  const LoadedObservations obs = ObservationsFromTracks(rig, segs, tracks, &edits);
+  ASSERT_EQ(obs.people.size(), 1u);
+  const PersonObservations& p5 = obs.people[0];
+  ASSERT_TRUE(p5.frames[1][0]);
+  EXPECT_FALSE(p5.frames[1][0]->joints[kLElbow].present()) << "deleted: no observation for the fit";
+  EXPECT_EQ(p5.frames[1][0]->NumPresent(), kNumJoints - 1);
+  EXPECT_FALSE(p5.frames[2][1]->joints[kNose].present());
+  // Everywhere else the tracker's skeleton as it was.
+  EXPECT_EQ(p5.frames[1][1]->joints[kLElbow].confidence, 0.4);
+  EXPECT_EQ(p5.frames[0][0]->joints[kLElbow].confidence, 0.4);
+  EXPECT_EQ(p5.frames[2][0]->joints[kNose].confidence, 0.4);
+  EXPECT_EQ(p5.frames[1][0]->joints[kNose].confidence, 0.4);
 }
 
 }  // namespace
