@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "engine/session/joint_fixes.h"
 #include "ui/app_commands.h"
 #include "ui/fitting.h"
 #include "ui/tracking.h"
@@ -34,6 +35,8 @@ const std::vector<Shortcut>& Shortcuts() {
       {Action::kMergeSelection, GLFW_KEY_M, false, false, "M", "Player: merge selected into P", "Edit"},
       {Action::kToggleMoveJoints, GLFW_KEY_J, false, false, "J",
        "Player: move joints mode (drag a joint to fix it)", "Edit"},
+      {Action::kDeleteJoint, GLFW_KEY_DELETE, false, false, "Delete",
+       "Player (J mode): delete the hovered joint", "Edit"},
       {Action::kFitSkeletons, GLFW_KEY_F, true, false, "Ctrl+F",
        "Fit the 3D skeletons (in the background)", "Edit"},
       {Action::kToggleHistory, GLFW_KEY_H, true, false, "Ctrl+H", "Show the edit history",
@@ -45,6 +48,8 @@ const std::vector<Shortcut>& Shortcuts() {
       {Action::kRollLeft, GLFW_KEY_LEFT_BRACKET, false, false, "[", "Player: roll both views left 1/16 turn",
        "View"},
       {Action::kRollRight, GLFW_KEY_RIGHT_BRACKET, false, false, "]", "Player: roll both views right 1/16 turn",
+       "View"},
+      {Action::kToggleGroundTruth, GLFW_KEY_G, false, false, "G", "3D view: show / hide the ground-truth skeletons",
        "View"},
       {Action::kPlayPause, GLFW_KEY_SPACE, false, false, "Space", "Play / pause", "Navigate"},
       {Action::kPrevFrame, GLFW_KEY_LEFT, false, false, "Left", "Previous frame", "Navigate"},
@@ -71,6 +76,8 @@ const std::vector<MouseGesture>& MouseGestures() {
       {"Click", "Player: select the segment (person) under the mouse; timeline lane: jump there"},
       {"Ctrl + left drag on a joint", "Player: move that 2D joint (a joint_fix edit; also plain drag in J mode)"},
       {"Shift + left drag", "Player: roll the view horizontally (the seam moves, overlays follow)"},
+      {"Drag across a timeline lane", "Player: pick that person's frames, then Mark occluded (or O)"},
+      {"Shift + click a timeline lane", "Player: pick that person's frames from the current one to there"},
       {"Right or middle drag", "Player: pan a zoomed view"},
       {"Wheel", "Player: zoom about the mouse"},
   };
@@ -112,6 +119,8 @@ bool Enabled(Action action, const AppState& s) {
       return s.HasProject();
     case Action::kFitSkeletons:
       return s.HasProject() && s.tracking.result != nullptr;
+    case Action::kDeleteJoint:
+      return s.HasProject() && s.tracking.segments != nullptr;
     default:
       return true;
   }
@@ -188,6 +197,16 @@ void Trigger(Action action, PanelContext& ctx) {
     case Action::kToggleMoveJoints:
       ctx.view.player.move_joints = !ctx.view.player.move_joints;
       break;
+    case Action::kDeleteJoint: {
+      // The joint the Player found under the mouse (J mode), on the tracking of the
+      // current edit list (the edit names that result's track id).
+      const JointRef& j = ctx.view.player.hover_joint;
+      if (j.valid() && j.frame == s.frame && ctx.view.tab == CentralTab::kPlayer && s.tracking.Current(s.edits_version))
+        ctx.commands.Emplace<AddEditCommand>(MakeJointDelete(j.person, j.camera, j.frame, j.joint));
+      else
+        ctx.commands.Emplace<SetStatusCommand>("Point at a tracked person's joint in Move joints mode (J) first", false);
+      break;
+    }
     case Action::kFitSkeletons:
       ctx.commands.Emplace<RequestFitCommand>();
       break;
@@ -196,6 +215,9 @@ void Trigger(Action action, PanelContext& ctx) {
       break;
     case Action::kToggleStatusBar:
       ctx.view.show_status_bar = !ctx.view.show_status_bar;
+      break;
+    case Action::kToggleGroundTruth:
+      ctx.view.show_ground_truth = !ctx.view.show_ground_truth;
       break;
     case Action::kHelp:
       ctx.view.show_help = !ctx.view.show_help;

@@ -20,6 +20,7 @@ namespace panopose {
 struct ProjectSegments;
 struct TrackResult;
 struct FitResults;
+struct GroundTruth;
 }  // namespace panopose
 
 namespace panopose::ui {
@@ -33,6 +34,9 @@ struct TrackingData {
   std::shared_ptr<const TrackResult> result;        // null: not tracked (yet)
   std::shared_ptr<TrackingEngine> engine;           // the tracker, used by re-track tasks
   std::shared_ptr<const FitResults> fits;           // results.skeletons, when the file exists
+  // The project's ground truth (Project::ground_truth, e.g. from `panopose synth`), when
+  // it has 3D joints: the 3D view draws these skeletons (ViewSettings::show_ground_truth).
+  std::shared_ptr<const GroundTruth> ground_truth;
   long result_edits_version = -1;  // AppState::edits_version the result honours
   long fits_edits_version = -1;    // ... and `fits` (the file's: the version at load)
   std::string error;               // why there is no tracking (no segments, ...)
@@ -113,6 +117,22 @@ struct PlayerSelection {
   int person = -1;   // track id (of the segment, or picked in the timeline); -1 none
 };
 
+// A tracked person's 2D joint in one view at one frame (the one under the mouse in
+// Move joints mode: Delete marks it wrong / missing).
+struct JointRef {
+  int view = -1;          // player view, -1: none
+  std::string camera;     // the view's camera
+  int person = -1, joint = -1, frame = -1;
+  bool valid() const { return view >= 0 && joint >= 0; }
+};
+
+// Frames [first, last] of one identity picked on the timeline (a drag across its lane,
+// or Shift + click from the current frame): Mark occluded uses it.
+struct FrameRange {
+  int person = -1, first = -1, last = -1;
+  bool valid() const { return person >= 0 && first >= 0 && last >= first; }
+};
+
 struct PlayerSettings {
   bool stacked = false;  // views one above the other (else side by side)
   PlayerViewState views[2];
@@ -123,10 +143,12 @@ struct PlayerSettings {
   int target_person = 0;    // the id field of the edit bar
   int other_person = 1;
   int occluded_frames = 30;  // length of an "occluded" range from the current frame
+  FrameRange range;          // picked on the timeline; replaces occluded_frames for its person
   int trail_frames = 60;
   // "Move joints" (J; Ctrl + left drag works without it): a left drag that starts on a
   // tracked person's 2D joint moves it and adds a joint_fix edit on release.
   bool move_joints = false;
+  JointRef hover_joint;  // set by the Player each frame (Move joints mode only)
 };
 
 struct ViewSettings {
@@ -136,6 +158,7 @@ struct ViewSettings {
   bool show_status_bar = true;
   bool show_grid = true;
   bool show_camera_labels = true;
+  bool show_ground_truth = true;  // 3D view: ground-truth skeletons, when the project has them
   CentralTab tab = CentralTab::kProject;
   bool tab_changed = false;  // set with `tab` to select it programmatically
   FileBrowserMode file_browser = FileBrowserMode::kClosed;

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "ui/panel.h"
 #include "ui/player_panel.h"
 #include "ui/project_files.h"
@@ -38,7 +40,13 @@ class View3DPanel : public Panel {
   const char* Name() const override { return "3D view"; }
   void Draw(PanelContext& ctx) override;  // draws into the current ImGui window
 
+  // Where a world point appeared on screen in the last drawn frame (false when behind
+  // the camera or nothing was drawn yet), for tests.
+  bool ProjectToScreen(const Eigen::Vector3d& world, Eigen::Vector2d* screen) const;
+
  private:
+  Eigen::Matrix4d clip_from_world_ = Eigen::Matrix4d::Zero();
+  Eigen::Vector2d origin_ = Eigen::Vector2d::Zero(), size_ = Eigen::Vector2d::Zero();
   std::unique_ptr<LineRenderer> lines_;
   std::unique_ptr<RenderTarget> target_;
 };
@@ -59,6 +67,7 @@ class CentralPanel : public Panel {
 
  public:
   const PlayerPanel& player() const { return player_; }
+  const View3DPanel& view3d() const { return view3d_; }
 
  private:
   std::string name_edit_;  // the project-name field's text

@@ -195,7 +195,8 @@ void PlayerPanel::DrawToolbar(PanelContext& ctx) {
   ImGui::SameLine();
   ImGui::Checkbox("Move joints", &p.move_joints);
   if (ImGui::IsItemHovered())
-    ImGui::SetTooltip("J: drag a person's 2D joint to fix it (a joint_fix edit; Ctrl + drag works without it)");
+    ImGui::SetTooltip("J: drag a person's 2D joint to fix it (a joint_fix edit; Ctrl + drag works without it);\n"
+                      "Delete: mark the joint under the mouse wrong / missing (the fit ignores it)");
   ImGui::SameLine();
   ImGui::Checkbox("Trail", &o.trail);
   if (ctx.state.tracking.fits) {
@@ -218,29 +219,59 @@ void PlayerPanel::DrawToolbar(PanelContext& ctx) {
 }
 
 Pose2D PlayerPanel::ShownPose(const AppState& s, int tc, int seg, const Pose2D& pose, int person,
-                              std::array<bool, kNumJoints>* fixed) const {
+                              std::array<bool, kNumJoints>* fixed, std::array<bool, kNumJoints>* deleted) const {
   Pose2D out = pose;
   if (fixed) fixed->fill(false);
+  if (deleted) deleted->fill(false);
   if (person < 0 || tc < 0 || !s.tracking.segments) return out;
   const std::string& cam = s.tracking.segments->cameras[tc];
-  if (fixed) {
-    Pose2D only;
-    ApplyJointFixes(s.project->edits, person, cam, s.frame, &only);
-    for (int j = 0; j < kNumJoints; ++j) (*fixed)[j] = only.joints[j].present();
+  if (fixed || deleted) {
+    std::array<bool, kNumJoints> moved{}, removed{};
+    JointFixState(s.project->edits, person, cam, s.frame, &moved, &removed);
+    if (fixed) *fixed = moved;
+    if (deleted) *deleted = removed;
   }
   ApplyJointFixes(s.project->edits, person, cam, s.frame, &out);
   if (drag_.active && drag_.tracker_camera == tc && drag_.person == person && drag_.frame == s.frame) {
     out.joints[drag_.joint] = {Eigen::Vector2d(drag_.x, drag_.y), 1.0};
     if (fixed) (*fixed)[drag_.joint] = true;
+    if (deleted) (*deleted)[drag_.joint] = false;
   }
   (void)seg;
   return out;
+}
+
+PlayerPanel::JointDrag PlayerPanel::NearestJoint(const PanelContext& ctx, int view, const ViewMapping& m,
+                                                 ImVec2 mouse) const {
+  const int tc = TrackerCamera(ctx, view);
+  const FrameDetections* det = Detections(ctx.state, tc, ctx.state.frame);
+  float best_d2 = 10.f * 10.f;
+  JointDrag best;
+  if (!det) return best;
+  for (size_t i = 0; i < det->segments.size(); ++i) {
+    const Segment& seg = det->segments[i];
+    const int person = PersonOf(ctx.state, tc, ctx.state.frame, static_cast<int>(i));
+    if (!seg.pose || person < 0 || seg.mask.empty()) continue;
+    const Pose2D pose = ShownPose(ctx.state, tc, static_cast<int>(i), *seg.pose, person);
+    for (int j = 0; j < kNumJoints; ++j) {
+      const Keypoint2D& kp = pose.joints[j];
+      if (!kp.present()) continue;
+      for (int k : m.Shifts(kp.px.x(), kp.px.x())) {
+        const float dx = m.ScreenX(kp.px.x(), k) - mouse.x, dy = m.ScreenY(kp.px.y()) - mouse.y;
+        if (dx * dx + dy * dy >= best_d2) continue;
+        best_d2 = dx * dx + dy * dy;
+        best = {true, view, tc, person, j, ctx.state.frame, kp.px.x(), kp.px.y()};
+      }
+    }
+  }
+  return best;
 }
 
 void PlayerPanel::DrawOverlays(const PanelContext& ctx, int view, const ViewMapping& m, ImDrawList* dl) {
   const AppState& s = ctx.state;
   const OverlayToggles& o = ctx.view.player.overlays;
   const PlayerSelection& sel = ctx.view.player.selection;
+  const JointRef& hover = ctx.view.player.hover_joint;
   const int tc = TrackerCamera(ctx, view);
   const int frame = s.frame;
   const FrameDetections* det = Detections(s, tc, frame);
@@ -322,10 +353,25 @@ void PlayerPanel::DrawOverlays(const PanelContext& ctx, int view, const ViewMapp
             dl->AddCircleFilled(c, 3.f, IM_COL32(255, 255, 255, 230));
             dl->AddCircle(c, 3.f, col, 0, 1.5f);
             if (fixed[ji]) dl->AddCircle(c, 6.f, IM_COL32(255, 220, 40, 255), 0, 2.f);  // a joint_fix
+            if (hover.valid() && hover.view == view && hover.person == person && hover.joint == ji &&
+                hover.frame == frame)
+              dl->AddCircle(c, 8.f, IM_COL32(255, 255, 255, 255), 0, 1.5f);  // under the mouse
           }
         };
-        if (seg.pose)
-          draw_pose(ShownPose(s, tc, static_cast<int>(i), *seg.pose, person, &fixed), PersonColor(person));
+        std::array<bool, kNumJoints> deleted{};
+        if (seg.pose) {
+          draw_pose(ShownPose(s, tc, static_cast<int>(i), *seg.pose, person, &fixed, &deleted), PersonColor(person));
+          // Deleted joints (wrong / missing): a red cross where the detector put them.
+          for (int ji = 0; ji < kNumJoints; ++ji) {
+            const Keypoint2D& j = seg.pose->joints[ji];
+            if (!deleted[ji] || !j.present()) continue;
+            const double x = UnwrapNear(j.px.x(), mk.x0 + 0.5 * mk.crop.cols, W);
+            const ImVec2 c(m.ScreenX(x, k), m.ScreenY(j.px.y()));
+            const ImU32 red = IM_COL32(255, 70, 60, 255);
+            dl->AddLine(ImVec2(c.x - 4.f, c.y - 4.f), ImVec2(c.x + 4.f, c.y + 4.f), red, 2.f);
+            dl->AddLine(ImVec2(c.x - 4.f, c.y + 4.f), ImVec2(c.x + 4.f, c.y - 4.f), red, 2.f);
+          }
+        }
       }
       if (o.labels) {
         char label[32];
@@ -446,29 +492,17 @@ void PlayerPanel::HandleViewInput(PanelContext& ctx, int view, const ViewMapping
   // zoom and pan); the release adds one joint_fix edit.
   const bool joint_mode = ctx.view.player.move_joints || io.KeyCtrl;
   // Only on the tracking of the current edit list: the edit names that result's id.
-  if (hovered && joint_mode && !io.KeyShift && ImGui::IsMouseClicked(ImGuiMouseButton_Left) &&
-      ctx.view.player.overlays.joints && ctx.state.tracking.Current(ctx.state.edits_version)) {
-    const int tc = TrackerCamera(ctx, view);
-    const FrameDetections* det = Detections(ctx.state, tc, ctx.state.frame);
-    float best_d2 = 10.f * 10.f;
-    drag_ = {};
-    if (det)
-      for (size_t i = 0; i < det->segments.size(); ++i) {
-        const Segment& seg = det->segments[i];
-        const int person = PersonOf(ctx.state, tc, ctx.state.frame, static_cast<int>(i));
-        if (!seg.pose || person < 0 || seg.mask.empty()) continue;
-        const Pose2D pose = ShownPose(ctx.state, tc, static_cast<int>(i), *seg.pose, person);
-        for (int j = 0; j < kNumJoints; ++j) {
-          const Keypoint2D& kp = pose.joints[j];
-          if (!kp.present()) continue;
-          for (int k : m.Shifts(kp.px.x(), kp.px.x())) {
-            const float dx = m.ScreenX(kp.px.x(), k) - io.MousePos.x, dy = m.ScreenY(kp.px.y()) - io.MousePos.y;
-            if (dx * dx + dy * dy >= best_d2) continue;
-            best_d2 = dx * dx + dy * dy;
-            drag_ = {true, view, tc, person, j, ctx.state.frame, kp.px.x(), kp.px.y()};
-          }
-        }
-      }
+  const bool can_grab = joint_mode && ctx.view.player.overlays.joints &&
+                        ctx.state.tracking.Current(ctx.state.edits_version);
+  if (hovered && can_grab && !io.KeyShift && ImGui::IsMouseClicked(ImGuiMouseButton_Left))
+    drag_ = NearestJoint(ctx, view, m, io.MousePos);
+  // The joint under the mouse (Delete marks it wrong / missing; the overlay rings it).
+  JointRef& hover = ctx.view.player.hover_joint;
+  if (hover.view == view) hover = {};
+  if (hovered && can_grab && !drag_.active && !io.KeyShift) {
+    const JointDrag near = NearestJoint(ctx, view, m, io.MousePos);
+    if (near.active)
+      hover = {view, ctx.state.tracking.segments->cameras[near.tracker_camera], near.person, near.joint, near.frame};
   }
   bool joint_released = false;
   if (drag_.active && drag_.view == view) {
@@ -622,13 +656,20 @@ void PlayerPanel::DrawEditBar(PanelContext& ctx) {
   std::snprintf(l[2], sizeof l[2], "Swap with P%d from here###swap", p.other_person);
   std::snprintf(l[3], sizeof l[3], "Split here, rest \xE2\x86\x92 P%d###split", p.other_person);
   std::snprintf(l[4], sizeof l[4], "Merge into P%d###merge", p.target_person);
-  std::snprintf(l[5], sizeof l[5], "Occluded for %d frames###occluded", p.occluded_frames);
+  const bool use_range = p.range.valid() && p.range.person == sel.person;
+  if (use_range)
+    std::snprintf(l[5], sizeof l[5], "Occluded in frames %d\xE2\x80\x93%d###occluded", p.range.first, p.range.last);
+  else
+    std::snprintf(l[5], sizeof l[5], "Occluded for %d frames###occluded", p.occluded_frames);
   button(l[0], EditKind::kSeed, "S: this segment at this frame is person P (and their first appearance)");
   button(l[1], EditKind::kReassign, "R: from this frame on, the track through this segment is person P");
   button(l[2], EditKind::kSwap, "W: the selected person and the other id exchange identities from this frame");
   button(l[3], EditKind::kSplit, "X: the selected person's track from this frame on becomes the other id");
   button(l[4], EditKind::kMerge, "M: the selected person is person P (from this frame on)");
-  button(l[5], EditKind::kOccluded, "O: the selected person is absent (both cameras) for the next N frames");
+  button(l[5], EditKind::kOccluded,
+         use_range ? "O: the selected person is absent (both cameras) over the frames picked on the timeline"
+                   : "O: the selected person is absent (both cameras) for the next N frames "
+                     "(or drag across their timeline lane to pick the frames)");
   ImGui::NewLine();
 }
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -45,6 +46,16 @@ class PlayerPanel : public Panel {
     double x = 0, y = 0;  // source pixels, x in [0, width)
   };
   const JointDrag& joint_drag() const { return drag_; }
+  // The timeline's range menu (after a drag across a lane): whether it was shown in
+  // the last frame and its "Mark occluded" item, for tests.
+  bool range_menu_open() const { return range_menu_open_; }
+  // Timeline lane of identity `id` in the last frame (w = 0 when not shown); frame f
+  // spans [x + f / n * w, x + (f + 1) / n * w) of n frames.
+  ScreenRect lane_rect(int id) const {
+    const auto it = lane_rects_.find(id);
+    return it == lane_rects_.end() ? ScreenRect{} : it->second;
+  }
+  ScreenRect range_menu_item() const { return range_menu_item_; }
 
  private:
   void SyncVideos(const PanelContext& ctx);
@@ -58,11 +69,21 @@ class PlayerPanel : public Panel {
   void AdvancePlayback(PanelContext& ctx);
   int TrackerCamera(const PanelContext& ctx, int view) const;
   // Segment `seg`'s 2D skeleton as shown: joint fixes applied, a dragged joint at the
-  // mouse. `fixed` (optional) gets which joints a joint_fix edit sets.
+  // mouse. `fixed` (optional) gets which joints a joint_fix edit moves, `deleted`
+  // which ones a delete-joint edit removes.
   Pose2D ShownPose(const AppState& s, int tc, int seg, const Pose2D& pose, int person,
-                   std::array<bool, kNumJoints>* fixed = nullptr) const;
+                   std::array<bool, kNumJoints>* fixed = nullptr,
+                   std::array<bool, kNumJoints>* deleted = nullptr) const;
+  // The tracked person's shown joint nearest to `mouse` within 10 screen pixels in
+  // `view` at the current frame (active false when none).
+  JointDrag NearestJoint(const PanelContext& ctx, int view, const ViewMapping& m, ImVec2 mouse) const;
 
   JointDrag drag_;
+  // Timeline range picking: the frame and lane where the press started.
+  int range_anchor_ = -1, range_lane_ = -1;
+  bool range_menu_open_ = false;
+  ScreenRect range_menu_item_{};
+  std::map<int, ScreenRect> lane_rects_;
 
   std::vector<std::string> cameras_;  // one per view (at most 2)
   long video_generation_ = -1;

@@ -1,7 +1,9 @@
 // The Player's timeline (PlayerPanel::DrawTimeline): transport controls, a frame
 // ruler to scrub, and one lane per identity showing where the tracker has them
 // (both cameras / one camera), where the user marked them occluded, and where edits
-// name them. Clicking a lane jumps to that frame and selects the identity.
+// name them. Clicking a lane jumps to that frame and selects the identity; dragging
+// across a lane (or Shift + click) picks a frame range of that identity and offers
+// "Mark occluded" for it (one undoable occluded edit).
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -10,8 +12,10 @@
 #include <imgui.h>
 
 #include "engine/track/tracker.h"
+#include "ui/actions.h"
 #include "ui/app_commands.h"
 #include "ui/player_panel.h"
+#include "ui/tracking.h"
 
 namespace panopose::ui {
 namespace {
@@ -88,6 +92,8 @@ void PlayerPanel::DrawTimeline(PanelContext& ctx, float height) {
     if (f != s.frame) ctx.commands.Emplace<SetFrameCommand>(f);
   }
   float y = o.y + ruler_h + 2.f;
+  bool open_range_menu = false;
+  lane_rects_.clear();
   if (lanes.empty()) {
     dl->AddText(ImVec2(x0 + 6.f, y), ImGui::GetColorU32(ImGuiCol_TextDisabled),
                 s.tracking.result ? "nobody tracked" : "no tracking yet");
@@ -124,18 +130,72 @@ void PlayerPanel::DrawTimeline(PanelContext& ctx, float height) {
         dl->AddTriangleFilled(ImVec2(ex - 4.f, y), ImVec2(ex + 4.f, y), ImVec2(ex, y + 6.f), IM_COL32(255, 255, 255, 255));
       }
     }
+    // The picked range of this identity.
+    if (p.range.valid() && p.range.person == id) {
+      const float a = fx(p.range.first), b = std::max(fx(p.range.last + 1), a + 2.f);
+      dl->AddRectFilled(ImVec2(a, y + 1.f), ImVec2(b, y + lane_h - 1.f), IM_COL32(255, 210, 80, 70));
+      dl->AddRect(ImVec2(a, y + 1.f), ImVec2(b, y + lane_h - 1.f), IM_COL32(255, 210, 80, 255), 0.f, 0, 1.5f);
+    }
+    lane_rects_[id] = {x0, y, w, lane_h};
     ImGui::SetCursorScreenPos(ImVec2(x0, y));
     ImGui::PushID(id);
     ImGui::InvisibleButton("##lane", ImVec2(std::max(1.f, w), lane_h));
+    const ImGuiIO& io = ImGui::GetIO();
+    const int f_mouse = n > 0 ? std::clamp(int((io.MousePos.x - x0) / w * n), 0, n - 1) : 0;
     if (ImGui::IsItemClicked(ImGuiMouseButton_Left) && n > 0) {
-      const int f = std::clamp(int((ImGui::GetIO().MousePos.x - x0) / w * n), 0, n - 1);
-      ctx.commands.Emplace<SetFrameCommand>(f);
+      if (io.KeyShift) {  // Shift + click: from the current frame to here
+        p.range = {id, std::min(s.frame, f_mouse), std::max(s.frame, f_mouse)};
+        open_range_menu = true;
+      } else {
+        ctx.commands.Emplace<SetFrameCommand>(f_mouse);
+        p.range = {};  // a click starts a new pick
+        range_anchor_ = f_mouse;
+        range_lane_ = id;
+      }
       p.selection = {};
       p.selection.person = id;
     }
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("P%d: click to jump there and select", id);
+    // A drag across the lane picks [anchor, mouse].
+    if (ImGui::IsItemActive() && range_lane_ == id && range_anchor_ >= 0 &&
+        ImGui::IsMouseDragging(ImGuiMouseButton_Left, 4.f))
+      p.range = {id, std::min(range_anchor_, f_mouse), std::max(range_anchor_, f_mouse)};
+    if (ImGui::IsItemDeactivated() && range_lane_ == id) {
+      if (p.range.person == id && io.MouseDragMaxDistanceSqr[0] >= 16.f) open_range_menu = true;
+      range_anchor_ = range_lane_ = -1;
+    }
+    if (ImGui::IsItemHovered() && !ImGui::IsItemActive())
+      ImGui::SetTooltip("P%d: click to jump there and select; drag (or Shift + click) to pick frames to mark occluded",
+                        id);
     ImGui::PopID();
     y += lane_h;
+  }
+  // The picked range's menu, at the mouse where the drag ended.
+  if (open_range_menu) ImGui::OpenPopup("##range_menu");
+  range_menu_open_ = false;
+  if (ImGui::BeginPopup("##range_menu")) {
+    range_menu_open_ = true;
+    if (p.range.valid()) {
+      ImGui::TextColored(ImGui::ColorConvertU32ToFloat4(PersonColor(p.range.person)), "P%d", p.range.person);
+      ImGui::SameLine();
+      ImGui::Text("frames %d\xE2\x80\x93%d (%d frames)", p.range.first, p.range.last, p.range.last - p.range.first + 1);
+      char label[64];
+      std::snprintf(label, sizeof label, "Mark P%d occluded in these frames", p.range.person);
+      if (ImGui::MenuItem(label, ShortcutKeys(Action::kOccludeSelection))) {
+        Edit e;
+        e.kind = EditKind::kOccluded;
+        e.person = p.range.person;
+        e.frame = p.range.first;
+        e.frame_end = p.range.last;
+        ctx.commands.Emplace<AddEditCommand>(e);
+        p.range = {};
+      }
+      const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+      range_menu_item_ = {a.x, a.y, b.x - a.x, b.y - a.y};
+      if (ImGui::MenuItem("Clear the range")) p.range = {};
+    } else {
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::EndPopup();
   }
   // Playhead.
   const float px = fx(s.frame + 0.5);

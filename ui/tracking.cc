@@ -44,6 +44,15 @@ std::shared_ptr<TrackingEngine> TrackingEngine::Load(const Project& project, Tas
       }
     }
   }
+  if (!project.ground_truth.empty()) {
+    // Ground-truth 3D skeletons for the 3D view (what `panopose eval` compares with).
+    try {
+      auto gt = std::make_shared<GroundTruth>(LoadGroundTruth(project));
+      if (!gt->joints3d.empty()) e->ground_truth_ = std::move(gt);
+    } catch (const Error& err) {
+      e->warnings_.push_back(std::string("ground truth not shown: ") + err.what());
+    }
+  }
   return e;
 }
 
@@ -78,6 +87,7 @@ void SetTrackingCommand::Do(AppState& s) {
   if (engine_ && engine_ != s.tracking.engine) {  // a (re)load: the results file's fits
     s.tracking.segments = engine_->segments();
     s.tracking.fits = engine_->fits();
+    s.tracking.ground_truth = engine_->ground_truth();
     s.tracking.fits_edits_version = edits_version_;
   }
   s.tracking.engine = engine_;
@@ -107,7 +117,8 @@ std::string DescribeEdit(const Edit& e) {
     case EditKind::kOccluded:
       return p + " occluded in frames " + std::to_string(e.frame) + "\xE2\x80\x93" + std::to_string(e.frame_end) +
              (e.camera.empty() ? "" : " (" + e.camera + ")");
-    case EditKind::kJointFix: return "Move joint " + std::to_string(e.joint) + " of " + p + at;
+    case EditKind::kJointFix:
+      return (e.missing ? "Delete joint " : "Move joint ") + std::to_string(e.joint) + " of " + p + at;
   }
   return "Edit";
 }
@@ -146,6 +157,11 @@ std::optional<Edit> EditFromSelection(EditKind kind, const AppState& s, const Pl
     case EditKind::kOccluded:
       if (sel.person < 0 || s.FrameCount() <= 0) return std::nullopt;
       e.person = sel.person;
+      if (p.range.valid() && p.range.person == sel.person) {  // a range picked on the timeline
+        e.frame = std::min(p.range.first, s.FrameCount() - 1);
+        e.frame_end = std::min(p.range.last, s.FrameCount() - 1);
+        return e;
+      }
       e.frame_end = std::min(s.FrameCount() - 1, s.frame + std::max(1, p.occluded_frames) - 1);
       return e;
     default:

@@ -39,6 +39,8 @@ class TrackingEngine {
   const std::vector<std::string>& warnings() const { return warnings_; }
   // The fitted skeletons of results.skeletons (null when the project has none).
   std::shared_ptr<const FitResults> fits() const { return fits_; }
+  // The project's ground truth with its 3D joints (null when it has none).
+  std::shared_ptr<const GroundTruth> ground_truth() const { return ground_truth_; }
 
  private:
   std::shared_ptr<const ProjectSegments> segments_;
@@ -48,6 +50,7 @@ class TrackingEngine {
   std::mutex mutex_;
   std::vector<std::string> warnings_;
   std::shared_ptr<const FitResults> fits_;
+  std::shared_ptr<const GroundTruth> ground_truth_;
 };
 
 // Installs a tracking result (from a background task). Ignored when the project it
@@ -101,7 +104,8 @@ class AddEditCommand : public Command {
 // current frame; swap: the selected person and other_person from the current frame;
 // split: the selected person's track from here on becomes other_person; merge: the
 // selected person is target_person from here on; occluded: the selected person over
-// the next occluded_frames frames). Empty when the selection does not allow it.
+// the timeline range picked for them, else over the next occluded_frames frames).
+// Empty when the selection does not allow it.
 std::optional<Edit> EditFromSelection(EditKind kind, const AppState& state, const PlayerSettings& player);
 
 // A human description of an edit, e.g. "Seed cam_a segment 2 at frame 41 as P3".

@@ -1,8 +1,10 @@
 #include <algorithm>
 
+#include "engine/fit/fit_inputs.h"
 #include "engine/fit/fit_results_io.h"
 #include "engine/skeleton/skeleton_def.h"
 #include "engine/track/tracker.h"
+#include "ui/actions.h"
 #include "ui/line_renderer.h"
 #include "ui/orbit_camera.h"
 #include "ui/panels.h"
@@ -16,6 +18,17 @@ constexpr LineColor kGridMajor{0.42f, 0.45f, 0.50f, 0.9f};
 constexpr LineColor kInputCam{0.35f, 0.75f, 1.00f, 1.f};
 constexpr LineColor kEvalCam{1.00f, 0.68f, 0.28f, 1.f};
 constexpr LineColor kBaseline{0.35f, 0.75f, 1.00f, 0.45f};
+// Ground truth: white, dashed bones and a small ring at every joint, so it never reads
+// as one of the (coloured, solid) fitted identities.
+constexpr LineColor kGroundTruth{0.96f, 0.96f, 0.96f, 0.95f};
+constexpr double kDashM = 0.045, kGapM = 0.03;
+
+void AddDashedLine(LineRenderer* lines, const Eigen::Vector3d& a, const Eigen::Vector3d& b, LineColor col) {
+  const double len = (b - a).norm();
+  if (len <= 0) return;
+  const Eigen::Vector3d dir = (b - a) / len;
+  for (double t = 0; t < len; t += kDashM + kGapM) lines->AddLine(a + t * dir, a + std::min(len, t + kDashM) * dir, col);
+}
 
 ImU32 ToImU32(LineColor c) { return ImGui::ColorConvertFloat4ToU32(ImVec4(c.r, c.g, c.b, c.a)); }
 
@@ -73,6 +86,19 @@ void BuildScene(const AppState& s, const ViewSettings& v, LineRenderer* lines) {
         lines->AddLine(f0.pose.joints[kNeck], f1.pose.joints[kNeck], trail);
       }
     }
+  // Ground-truth skeletons at the current frame (the project's ground_truth directory,
+  // e.g. from `panopose synth`; their ids are the simulation's, not track ids).
+  const auto& gt = s.tracking.ground_truth;
+  if (gt && v.show_ground_truth)
+    for (const auto& seq : gt->joints3d) {
+      if (s.frame < 0 || s.frame >= static_cast<int>(seq.size())) continue;
+      const Pose3D& pose = seq[s.frame];
+      for (const Bone& b : kBones)
+        if (pose.valid[b.parent] && pose.valid[b.child])
+          AddDashedLine(lines, pose.joints[b.parent], pose.joints[b.child], kGroundTruth);
+      for (int j = 0; j < kNumJoints; ++j)
+        if (pose.valid[j]) lines->AddCircle(pose.joints[j], 0.025, 8, kGroundTruth);
+    }
   // Tracked people at the current frame: a floor circle and a 1.7 m post at the
   // tracker's floor point, in the identity's colour.
   const auto& result = s.tracking.result;
@@ -125,6 +151,9 @@ void View3DPanel::Draw(PanelContext& ctx) {
 
   const Eigen::Matrix4d clip_from_world =
       PerspectiveMatrix(45.0, size.x / size.y, 0.05, 200.0) * OrbitViewMatrix(orbit);
+  clip_from_world_ = clip_from_world;
+  origin_ = Eigen::Vector2d(p0.x, p0.y);
+  size_ = Eigen::Vector2d(size.x, size.y);
   BuildScene(ctx.state, ctx.view, lines_.get());
   target_->Bind();
   glClearColor(0.105f, 0.115f, 0.135f, 1.f);
@@ -171,9 +200,21 @@ void View3DPanel::Draw(PanelContext& ctx) {
       : result ? "Rig (input cameras blue, evaluation orange) and tracked floor points"
                : "Rig (input cameras blue, evaluation orange)";
   dl->AddText(ImVec2(p0.x + 10, p0.y + 8), ImGui::GetColorU32(ImGuiCol_Text), title);
+  if (ctx.state.tracking.ground_truth) {
+    const std::string gt_line = std::string("Ground truth: white dashed skeletons (") +
+                                ShortcutKeys(Action::kToggleGroundTruth) + " shows / hides)";
+    dl->AddText(ImVec2(p0.x + 10, p0.y + 8 + ImGui::GetTextLineHeightWithSpacing()), ToImU32(kGroundTruth),
+                gt_line.c_str());
+  }
   dl->AddText(ImVec2(p0.x + 10, p1.y - ImGui::GetTextLineHeight() - 8), hint,
               "Left drag: orbit   Right drag: pan   Wheel: zoom   Double click: reset   "
               "Grid: 1 m");
+}
+
+bool View3DPanel::ProjectToScreen(const Eigen::Vector3d& world, Eigen::Vector2d* screen) const {
+  if (size_.x() <= 0 || !ProjectToViewport(clip_from_world_, world, size_, screen)) return false;
+  *screen += origin_;
+  return true;
 }
 
 }  // namespace panopose::ui

@@ -136,6 +136,85 @@ TEST(JointDrag, CtrlDragAddsOneJointFixUndoRedo) {
   EXPECT_TRUE(app.state().tracking.Current(app.state().edits_version));
 }
 
+TEST(JointDelete, DeleteKeyOnAHoveredJointInMoveJointsModeUndoRedo) {
+  ui::GuiApp app(Options(SmallSynthProject(), 6));
+  Driver d(&app);
+  d.Frames(2);
+  const JointTarget t = FindJoint(app, 0);
+  ASSERT_GE(t.joint, 0) << "no joint in view 0";
+  const std::string cam = app.state().tracking.segments->cameras[t.tracker_camera];
+  // Without Move joints mode, pointing at a joint and pressing Delete does nothing.
+  d.MoveTo(t.screen.x, t.screen.y);
+  EXPECT_FALSE(app.view().player.hover_joint.valid());
+  d.Key(GLFW_KEY_DELETE);
+  EXPECT_TRUE(app.state().project->edits.empty());
+  EXPECT_FALSE(app.state().status.is_error);
+
+  d.MoveTo(-1000.f, -1000.f);
+  const cv::Mat clean = app.Capture(1).clone();
+  d.Key(GLFW_KEY_J);
+  ASSERT_TRUE(app.view().player.move_joints);
+  d.MoveTo(t.screen.x + 1.f, t.screen.y);
+  const ui::JointRef h = app.view().player.hover_joint;
+  ASSERT_TRUE(h.valid()) << "the joint under the mouse is found";
+  EXPECT_EQ(h.person, t.person);
+  EXPECT_EQ(h.joint, t.joint);
+  EXPECT_EQ(h.camera, cam);
+  const cv::Mat before = app.Capture(1).clone();
+  d.Key(GLFW_KEY_DELETE);
+  ASSERT_EQ(app.state().project->edits.size(), 1u);
+  const Edit e = app.state().project->edits[0];
+  EXPECT_EQ(e.kind, EditKind::kJointFix);
+  EXPECT_TRUE(e.missing);
+  EXPECT_EQ(e.person, t.person);
+  EXPECT_EQ(e.camera, cam);
+  EXPECT_EQ(e.frame, 6);
+  EXPECT_EQ(e.joint, t.joint);
+  EXPECT_EQ(app.state().history.NextUndo()->Name(),
+            "Delete joint " + std::to_string(t.joint) + " of P" + std::to_string(t.person) + " at frame 6");
+  // The overlay: a red cross where the joint was (and no white joint dot).
+  d.MoveTo(-1000.f, -1000.f);  // no hover ring
+  const cv::Mat after = app.Capture(1).clone();
+  const cv::Rect at(int(t.screen.x) - 5, int(t.screen.y) - 5, 11, 11);
+  EXPECT_GT(MeanAbsDiff(after(at), before(at)), 10.0);
+  int red = 0;
+  for (int y = at.y; y < at.y + at.height; ++y)
+    for (int x = at.x; x < at.x + at.width; ++x) {
+      const cv::Vec3b p = after.at<cv::Vec3b>(y, x);  // BGR
+      red += p[2] > 200 && p[1] < 120 && p[0] < 120;
+    }
+  EXPECT_GT(red, 4) << "no red cross at the deleted joint";
+  // The fit's input (ObservationsFromTracks, as Fit skeletons builds it) lacks it.
+  const ui::AppState& s = app.state();
+  ASSERT_TRUE(s.tracking.Current(s.edits_version));
+  const Project& p = *s.project;
+  const int ci = p.rig.Find(cam);
+  const LoadedObservations with = ObservationsFromTracks(p.rig, *s.tracking.segments, *s.tracking.result, &p.edits);
+  const LoadedObservations without = ObservationsFromTracks(p.rig, *s.tracking.segments, *s.tracking.result);
+  auto view_of = [&](const LoadedObservations& o) -> const Pose2D* {
+    for (const PersonObservations& po : o.people)
+      if (po.person_id == t.person && po.frames[6][ci]) return &*po.frames[6][ci];
+    return nullptr;
+  };
+  ASSERT_TRUE(view_of(without) && view_of(with));
+  EXPECT_TRUE(view_of(without)->joints[t.joint].present());
+  EXPECT_FALSE(view_of(with)->joints[t.joint].present());
+  EXPECT_EQ(view_of(with)->NumPresent(), view_of(without)->NumPresent() - 1);
+  // A deleted joint cannot be grabbed or deleted again: nothing is under the mouse.
+  d.MoveTo(t.screen.x, t.screen.y);
+  const ui::JointRef h2 = app.view().player.hover_joint;
+  EXPECT_FALSE(h2.valid() && h2.person == t.person && h2.joint == t.joint);
+
+  d.Key(GLFW_KEY_Z, /*ctrl=*/true);
+  EXPECT_TRUE(app.state().project->edits.empty());
+  d.MoveTo(-1000.f, -1000.f);
+  const cv::Mat undone = app.Capture(1).clone();
+  EXPECT_LT(MeanAbsDiff(undone(at), clean(at)), 1.0) << "undo restores the joint";
+  d.Key(GLFW_KEY_Z, true, /*shift=*/true);
+  ASSERT_EQ(app.state().project->edits.size(), 1u);
+  EXPECT_EQ(app.state().project->edits[0], e);
+}
+
 TEST(JointDrag, MoveJointsModeOnARolledZoomedViewIsWrapAware) {
   ui::GuiApp app(Options(SmallSynthProject(), 9));
   Driver d(&app);
