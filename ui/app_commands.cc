@@ -30,6 +30,16 @@ void Remember(AppState& s, const fs::path& file) {
 
 }  // namespace
 
+void AdoptOpenedProject(AppState& s, Project project, const fs::path& file) {
+  s.project = std::move(project);
+  ++s.project_generation;
+  s.tracking = {};
+  s.history.Clear();
+  s.frame = 0;
+  s.confirm.reset();
+  Remember(s, file);
+}
+
 void NewProjectCommand::Do(AppState& s) {
   if (!ConfirmDiscard(s, force_, "Start a new project",
                       [] { return std::make_unique<NewProjectCommand>(true); }))
@@ -50,14 +60,7 @@ void OpenProjectCommand::Do(AppState& s) {
   if (!ConfirmDiscard(s, force_, "Open another project",
                       [f = file_] { return std::make_unique<OpenProjectCommand>(f, true); }))
     return;
-  Project p = LoadProject(file_);  // throws Error; the state is untouched then
-  s.project = std::move(p);
-  ++s.project_generation;
-  s.tracking = {};
-  s.history.Clear();
-  s.frame = 0;
-  s.confirm.reset();
-  Remember(s, file_);
+  AdoptOpenedProject(s, LoadProject(file_), file_);  // LoadProject throws Error; the state is untouched then
   s.status = {"Opened " + file_.string(), false};
   OfferRecovery(s);  // an autosave left by a session that did not end cleanly
 }

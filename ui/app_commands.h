@@ -7,7 +7,19 @@
 
 #include "ui/command.h"
 
+namespace panopose {
+struct Project;
+}
+
 namespace panopose::ui {
+
+struct AppState;
+
+// Makes `project`, just read from `file`, the open document (Open, and File > New
+// project from videos once it is saved): a new project generation, no tracking yet,
+// an empty undo history at the clean mark, frame 0, no pending question, `file` first
+// in the recent files. The caller sets the status.
+void AdoptOpenedProject(AppState& s, Project project, const std::filesystem::path& file);
 
 // --- session actions (not undoable) -------------------------------------------------
 

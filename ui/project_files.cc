@@ -14,7 +14,6 @@
 #include "ui/app_commands.h"
 #include "ui/app_state.h"
 #include "ui/autosave.h"
-#include "ui/recent_files.h"
 
 namespace panopose::ui {
 namespace fs = std::filesystem;
@@ -65,15 +64,7 @@ void CreateProjectCommand::Do(AppState& s) {
   const fs::path file = fs::absolute(form_.project_file);
   p.file = file;  // video paths are relative to its folder already
   SaveProject(&p, file);
-  p = LoadProject(file);  // exactly what the CLI will read
-  s.project = std::move(p);
-  ++s.project_generation;
-  s.tracking = {};
-  s.history.Clear();
-  s.frame = 0;
-  s.confirm.reset();
-  AddRecentFile(&s.recent, file);
-  SaveRecentFiles(s.config_dir, s.recent);
+  AdoptOpenedProject(s, LoadProject(file), file);  // exactly what the CLI will read
   s.status = {
       "Created " + file.string() + " (" + std::to_string(s.project->frame_count) + " frames)",
       false};
