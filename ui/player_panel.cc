@@ -367,9 +367,11 @@ void PlayerPanel::DrawOverlays(const PanelContext& ctx, int view, const ViewMapp
             if (!deleted[ji] || !j.present()) continue;
             const double x = UnwrapNear(j.px.x(), mk.x0 + 0.5 * mk.crop.cols, W);
             const ImVec2 c(m.ScreenX(x, k), m.ScreenY(j.px.y()));
-            const ImU32 red = IM_COL32(255, 70, 60, 255);
-            dl->AddLine(ImVec2(c.x - 4.f, c.y - 4.f), ImVec2(c.x + 4.f, c.y + 4.f), red, 2.f);
-            dl->AddLine(ImVec2(c.x - 4.f, c.y + 4.f), ImVec2(c.x + 4.f, c.y - 4.f), red, 2.f);
+            const ImU32 red = IM_COL32(255, 60, 50, 255), dark = IM_COL32(20, 20, 20, 220);
+            for (const auto& [col, t] : {std::pair<ImU32, float>{dark, 4.5f}, {red, 2.5f}}) {
+              dl->AddLine(ImVec2(c.x - 6.f, c.y - 6.f), ImVec2(c.x + 6.f, c.y + 6.f), col, t);
+              dl->AddLine(ImVec2(c.x - 6.f, c.y + 6.f), ImVec2(c.x + 6.f, c.y - 6.f), col, t);
+            }
           }
         }
       }
