@@ -680,6 +680,12 @@ void PlayerPanel::Draw(PanelContext& ctx) {
     ImGui::TextDisabled("No project open.");
     return;
   }
+  if (ctx.state.project_generation != picks_generation_) {  // another project: its ids are others
+    picks_generation_ = ctx.state.project_generation;
+    ctx.view.player.range = {};
+    ctx.view.player.hover_joint = {};
+    range_anchor_ = range_lane_ = -1;
+  }
   SyncVideos(ctx);
   UpdateTextures(ctx);
   // A selected segment's identity follows the latest tracking result (e.g. after a

@@ -81,6 +81,7 @@ class PlayerPanel : public Panel {
   JointDrag drag_;
   // Timeline range picking: the frame and lane where the press started.
   int range_anchor_ = -1, range_lane_ = -1;
+  long picks_generation_ = -1;  // project generation the range and hovered joint belong to
   bool range_menu_open_ = false;
   ScreenRect range_menu_item_{};
   std::map<int, ScreenRect> lane_rects_;

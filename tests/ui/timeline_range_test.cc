@@ -127,6 +127,14 @@ TEST(TimelineRange, ShiftClickPicksFromTheCurrentFrameAndOUsesIt) {
   EXPECT_EQ(app.state().project->edits[0].frame, 20);
   EXPECT_EQ(app.state().project->edits[0].frame_end, 26);
   EXPECT_EQ(app.state().project->edits[0].person, id);
+  // A range does not outlive its project.
+  d.Hold(false, true);
+  d.Click(FrameX(lane, 30, n), y);
+  d.Hold(false, false);
+  ASSERT_TRUE(app.view().player.range.valid());
+  app.commands().Emplace<ui::OpenProjectCommand>(SmallSynthProject(), /*force=*/true);
+  d.Frames(2);
+  EXPECT_FALSE(app.view().player.range.valid());
 }
 
 TEST(TimelineRange, APlainClickOnlyJumpsAndSelects) {
