@@ -29,7 +29,11 @@ synth::SceneSpec LoadSpec(const SynthArgs& a, const std::string& source, Json* j
   o.frames = a.frames;
   o.seed = a.seed;
   o.detector_noise = a.noise;
-  if (!source.empty() && (fs::exists(source) || source.find(".json") != std::string::npos)) {
+  // --preset always names a preset; a positional is a file when it is one (or
+  // looks like one), else a preset name (a directory of that name is not a spec).
+  const bool file = a.preset.empty() && !source.empty() &&
+                    (fs::is_regular_file(source) || source.find(".json") != std::string::npos);
+  if (file) {
     *json = ReadJsonFile(source);
     synth::ApplyOverrides(o, json);
     return synth::SceneSpecFromJson(JsonCursor(*json, source), fs::path(source).parent_path());

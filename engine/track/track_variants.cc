@@ -13,7 +13,7 @@ std::vector<std::string> TrackerVariantNames() {
           "no-height",     "no-azimuth",                "no-agreement",      "no-triangulation-check",
           "no-world-prediction", "no-recovery",         "literal-col-loc",   "literal-scale",
           "literal-height-prediction", "literal-azimuth-prediction", "literal-reject",
-          "occlusion-aware-height", "no-reid", "single-camera-births"};
+          "occlusion-aware-height", "no-reid", "single-camera-births", "no-consolidation"};
 }
 
 void ApplyTrackerVariant(const std::string& v, TrackerOptions* o) {
@@ -55,6 +55,7 @@ void ApplyTrackerVariant(const std::string& v, TrackerOptions* o) {
   else if (v == "occlusion-aware-height") o->track_interp.occlusion_aware_height = true;
   else if (v == "no-reid") o->reid = false;
   else if (v == "single-camera-births") o->single_camera_births = true;
+  else if (v == "no-consolidation") o->consolidate = false;
   else {
     std::string known;
     for (const auto& n : TrackerVariantNames()) known += (known.empty() ? "" : ", ") + n;

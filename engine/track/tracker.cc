@@ -12,7 +12,8 @@
 namespace panopose {
 namespace {
 
-constexpr double kForced = -1e6;  // cost of a user-forced (hard) assignment
+constexpr double kForced = -1e6;
+constexpr double kConsolidateSizeTolerance = 0.25;  // cost of a user-forced (hard) assignment
 
 struct Forced {
   int cam, seg, person;
@@ -511,6 +512,93 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
         asg[1 - c][t] = partner;
         owner[1 - c][partner] = t;
         adopted[1 - c][t] = 1;
+      }
+  }
+
+  // 5b. Consolidation (ours): track t seen only in camera c on segment i, track u
+  // seen only in the other camera on segment j, and (i, j) the inter-camera match:
+  // both tracks are on one person (after a crossing, each camera followed a
+  // different track). The track predicted nearer the pair's floor point takes the
+  // pair; the other goes unseen this frame and is predicted from the floor. Only
+  // where re-identification's calibration says colour separates people: in
+  // look-alike crowds the inter-camera match itself is unreliable (docs/tracking.md).
+  if (options_.consolidate && reid_on_ && options_.agreement && !options_.nearest_centroid_baseline) {
+    for (int c = 0; c < 2; ++c)
+      for (int t = 0; t < nt; ++t) {
+        const int i = asg[c][t];
+        if (i < 0 || asg[1 - c][t] >= 0) continue;
+        const int j = c == 0 ? M.a_to_b[i] : M.b_to_a[i];
+        if (j < 0) continue;
+        const int u = owner[1 - c][j];
+        if (u < 0 || u == t || asg[c][u] >= 0) continue;
+        const int a = c == 0 ? i : j, b = c == 0 ? j : i;
+        if (!std::isfinite(pair_cost(a, b))) continue;
+        // Which track is it? Where both tracks have a floor point, the one predicted
+        // nearer the pair's triangulated point (within the validity slack of step 6);
+        // else the lower eq. 6 cost for both segments.
+        const PairCost& pc = M.pair(a, b);
+        auto allowed = [&](int r) { return !(locked[0][r] || locked[1][r] || occluded(r, 0) || occluded(r, 1)); };
+        auto floor_miss = [&](int r) {
+          const TrackState& tr = tracks[r];
+          if (tr.floor_frame < 0 || pc.tri.status != TriangulationStatus::kOk)
+            return std::numeric_limits<double>::quiet_NaN();
+          const Eigen::Vector2d pred = tr.floor + tr.velocity * std::min(n - tr.floor_frame, 30);
+          const int unsure = n - (tr.tri_frame >= 0 ? tr.tri_frame : tr.floor_frame);
+          const double slack = ts.triangulation_slack_m + ts.max_speed_mps * unsure / options_.fps;
+          const double d = (pc.tri.point - pred).norm();
+          return d <= slack ? d : std::numeric_limits<double>::infinity();
+        };
+        double ct = allowed(t) ? floor_miss(t) : std::numeric_limits<double>::infinity();
+        double cu = allowed(u) ? floor_miss(u) : std::numeric_limits<double>::infinity();
+        if (std::isnan(ct) || std::isnan(cu)) {
+          ct = allowed(t) ? F[0](t, a) + F[1](t, b) : std::numeric_limits<double>::infinity();
+          cu = allowed(u) ? F[0](u, a) + F[1](u, b) : std::numeric_limits<double>::infinity();
+        }
+        // The segment the winner would take from the other track must have the
+        // winner's size at the winner's predicted distance (an occluder's segment
+        // triangulates onto the person it hides, but is nearer and so larger).
+        auto size_ok = [&](int r, int k) {
+          const TrackState& tr = tracks[r];
+          const int seg = k == 0 ? a : b;
+          if (tr.floor_frame < 0) return true;
+          double h = 0;  // pixels x metres
+          for (int q : {k, 1 - k})
+            if (h <= 0 && tr.cam[q].frame1 >= 0 && tr.cam[q].dist1 > 0) h = tr.cam[q].iota1 * tr.cam[q].dist1;
+          if (h <= 0) return true;
+          const Eigen::Vector2d pred = tr.floor + tr.velocity * std::min(n - tr.floor_frame, 30);
+          const double d = (pred - cams_[k].position.head<2>()).norm();
+          const double ratio = (*segs[k])[seg].stats.iota * d / h;
+          return ratio > 1.0 - kConsolidateSizeTolerance && ratio < 1.0 + kConsolidateSizeTolerance;
+        };
+        if (std::isfinite(ct) && !size_ok(t, 1 - c)) ct = std::numeric_limits<double>::infinity();
+        if (std::isfinite(cu) && !size_ok(u, c)) cu = std::numeric_limits<double>::infinity();
+        if (!std::isfinite(ct) && !std::isfinite(cu)) continue;
+        if (locked[c][t] || locked[1 - c][u]) continue;  // a user constraint holds one of them
+        const int win = ct <= cu ? t : u, lose = win == t ? u : t;
+        // The identity is the older track's (the younger one is the duplicate a
+        // missed pairing gave birth to); the state (floor, velocity, history) the
+        // winner's, whose prediction explained the pair.
+        // Never across an identity the user constrains (seeded, occluded, edited).
+        auto user_named = [&](int id) {
+          for (const Forced& f : fc.forced)
+            if (f.person == id) return true;
+          return std::find(fc.protected_people.begin(), fc.protected_people.end(), id) != fc.protected_people.end();
+        };
+        if (tracks[lose].created < tracks[win].created && !user_named(tracks[win].id) &&
+            !user_named(tracks[lose].id)) {
+          std::swap(tracks[win].id, tracks[lose].id);
+          std::swap(tracks[win].created, tracks[lose].created);
+          for (int k = 0; k < 2; ++k) {
+            std::swap(tracks[win].cam[k].first, tracks[lose].cam[k].first);
+            std::swap(tracks[win].cam[k].first_app, tracks[lose].cam[k].first_app);
+          }
+        }
+        asg[0][win] = a;
+        asg[1][win] = b;
+        owner[0][a] = owner[1][b] = win;
+        asg[0][lose] = asg[1][lose] = -1;
+        adopted[0][win] = adopted[1][win] = 0;
+        adopted[0][lose] = adopted[1][lose] = 0;
       }
   }
 

@@ -33,6 +33,11 @@ struct TrackerOptions {
   bool agreement = true;            // the agreement step between the matching sets
   bool triangulation_check = true;  // reject pairs whose floor point is impossible
   bool world_prediction = true;     // predict an unseen camera's azimuth from the floor track
+  // Consolidation (ours, docs/tracking.md): two tracks each seen in one camera only,
+  // on the two segments of one inter-camera pair, see the same person; the one
+  // predicted nearer the pair's floor point (and of the right size) takes the pair,
+  // the other is unseen. Runs only while re-identification's calibration is on.
+  bool consolidate = true;
   // Re-identification (ours, docs/tracking.md): the full colour model of eq. 3
   // (col_glo + col_reg + col_loc) against each track's first appearance, used where
   // eq. 6 has only position to go on: a recovered or adopted segment must look like

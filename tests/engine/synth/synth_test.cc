@@ -306,5 +306,20 @@ TEST(SynthCli, ListsPresetsAndReportsSpecErrors) {
   EXPECT_NE(out.find("/fps"), std::string::npos) << out;
 }
 
+// A directory named like the preset (e.g. an earlier --out of that preset) in the
+// working directory is not a scene file: --preset always names a preset.
+TEST(SynthCli, PresetBesideADirectoryOfThatName) {
+  panopose::test::TempDir dir;
+  std::filesystem::create_directories(dir / "random-walk");
+  const std::filesystem::path cwd = std::filesystem::current_path();
+  std::filesystem::current_path(dir.path());
+  std::string out;
+  const int rc = panopose::test::RunPanopose(
+      "synth --preset random-walk --frames 2 --width 64 --no-videos --out " + (dir / "o").string(), &out);
+  std::filesystem::current_path(cwd);
+  EXPECT_EQ(rc, 0) << out;
+  EXPECT_TRUE(std::filesystem::exists(dir / "o/scene.panopose.json")) << out;
+}
+
 }  // namespace
 }  // namespace panopose::synth

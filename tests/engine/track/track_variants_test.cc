@@ -31,7 +31,8 @@ TEST(TrackVariants, EveryListedNameAppliesAndChangesSomething) {
         o.track_interp.literal_azimuth_prediction != defaults.track_interp.literal_azimuth_prediction ||
         o.track_interp.literal_reject != defaults.track_interp.literal_reject ||
         o.track_interp.occlusion_aware_height != defaults.track_interp.occlusion_aware_height ||
-        o.reid != defaults.reid || o.single_camera_births != defaults.single_camera_births;
+        o.reid != defaults.reid || o.single_camera_births != defaults.single_camera_births ||
+        o.consolidate != defaults.consolidate;
     EXPECT_TRUE(changed) << name;
   }
 }
