@@ -52,12 +52,7 @@ Edit MakeJointFix(int person, const std::string& camera, int frame, int joint, d
 }
 
 Edit MakeJointDelete(int person, const std::string& camera, int frame, int joint) {
-  Edit e;
-  e.kind = EditKind::kJointFix;
-  e.person = person;
-  e.camera = camera;
-  e.frame = frame;
-  e.joint = joint;
+  Edit e = MakeJointFix(person, camera, frame, joint, 0, 0, 0);
   e.missing = true;
   return e;
 }

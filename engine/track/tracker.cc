@@ -250,6 +250,16 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
   const int width = features_->image_width > 0 ? features_->image_width : 1;
   const std::vector<SegmentFeatures>* segs[2] = {&features_->cam[0][n], &features_->cam[1][n]};
   auto& tracks = state->tracks;
+  // A placed track's floor point predicted for this frame (constant velocity, at
+  // most 30 frames on), and how far a pair's floor point may lie from it: depth is
+  // only known since the last two-camera frame, so the slack grows from there.
+  auto predicted_floor = [&](const TrackState& tr) -> Eigen::Vector2d {
+    return tr.floor + tr.velocity * std::min(n - tr.floor_frame, 30);
+  };
+  auto floor_slack = [&](const TrackState& tr) {
+    const int unsure = n - (tr.tri_frame >= 0 ? tr.tri_frame : tr.floor_frame);
+    return ts.triangulation_slack_m + ts.max_speed_mps * unsure / options_.fps;
+  };
 
   // 1. Identity edits effective at this frame.
   for (const Edit* e : fc.renames) {
@@ -542,11 +552,8 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
           const TrackState& tr = tracks[r];
           if (tr.floor_frame < 0 || pc.tri.status != TriangulationStatus::kOk)
             return std::numeric_limits<double>::quiet_NaN();
-          const Eigen::Vector2d pred = tr.floor + tr.velocity * std::min(n - tr.floor_frame, 30);
-          const int unsure = n - (tr.tri_frame >= 0 ? tr.tri_frame : tr.floor_frame);
-          const double slack = ts.triangulation_slack_m + ts.max_speed_mps * unsure / options_.fps;
-          const double d = (pc.tri.point - pred).norm();
-          return d <= slack ? d : std::numeric_limits<double>::infinity();
+          const double d = (pc.tri.point - predicted_floor(tr)).norm();
+          return d <= floor_slack(tr) ? d : std::numeric_limits<double>::infinity();
         };
         double ct = allowed(t) ? floor_miss(t) : std::numeric_limits<double>::infinity();
         double cu = allowed(u) ? floor_miss(u) : std::numeric_limits<double>::infinity();
@@ -565,8 +572,7 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
           for (int q : {k, 1 - k})
             if (h <= 0 && tr.cam[q].frame1 >= 0 && tr.cam[q].dist1 > 0) h = tr.cam[q].iota1 * tr.cam[q].dist1;
           if (h <= 0) return true;
-          const Eigen::Vector2d pred = tr.floor + tr.velocity * std::min(n - tr.floor_frame, 30);
-          const double d = (pred - cams_[k].position.head<2>()).norm();
+          const double d = (predicted_floor(tr) - cams_[k].position.head<2>()).norm();
           const double ratio = (*segs[k])[seg].stats.iota * d / h;
           return ratio > 1.0 - kConsolidateSizeTolerance && ratio < 1.0 + kConsolidateSizeTolerance;
         };
@@ -613,12 +619,7 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
     const TrackState& tr = tracks[t];
     if (valid && options_.triangulation_check && tr.floor_frame >= 0 &&
         pc.tri.status == TriangulationStatus::kOk) {
-      const int gap = n - tr.floor_frame;
-      const Eigen::Vector2d predicted = tr.floor + tr.velocity * std::min(gap, 30);
-      // Depth is only known since the last two-camera frame: the slack grows from there.
-      const int unsure = n - (tr.tri_frame >= 0 ? tr.tri_frame : tr.floor_frame);
-      const double slack = ts.triangulation_slack_m + ts.max_speed_mps * unsure / options_.fps;
-      valid = (pc.tri.point - predicted).norm() <= slack;
+      valid = (pc.tri.point - predicted_floor(tr)).norm() <= floor_slack(tr);
     }
     if (valid) {
       tri[t] = &pc;
@@ -727,10 +728,7 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
               const PairCost& pc = c == 0 ? M.pair(s, other) : M.pair(other, s);
               if (!std::isfinite(pc.total)) continue;
               if (tr.floor_frame >= 0 && pc.tri.status == TriangulationStatus::kOk) {
-                const int unsure = n - (tr.tri_frame >= 0 ? tr.tri_frame : tr.floor_frame);
-                const double slack = ts.triangulation_slack_m + ts.max_speed_mps * unsure / options_.fps;
-                const Eigen::Vector2d pred = tr.floor + tr.velocity * std::min(n - tr.floor_frame, 30);
-                if ((pc.tri.point - pred).norm() > slack) continue;
+                if ((pc.tri.point - predicted_floor(tr)).norm() > floor_slack(tr)) continue;
               }
             } else if (tr.floor_frame >= 0) {
               const Eigen::Vector2d origin = cams_[c].position.head<2>();
