@@ -21,7 +21,7 @@ namespace {
 // Command-line flags override the project's settings.detect (only the flags given).
 struct DetectorFlags {
   std::string variant = "full", model, darknet_cfg, darknet_weights, pose_model, openpose_prototxt,
-              openpose_caffemodel, onnx_pose_model, onnx_detector;
+              openpose_caffemodel, onnx_pose_model, onnx_detector, maskrcnn_graph, maskrcnn_pbtxt;
   bool no_background = false;
   int refine = 1;
   double min_score = 0.5;
@@ -40,6 +40,9 @@ struct DetectorFlags {
     sub->add_option("--onnx-detector", onnx_detector, "ONNX person detector (boxes; adds the onnx proposer)");
     sub->add_option("--darknet-cfg", darknet_cfg, "Darknet person detector .cfg (e.g. Yolo-Fastest 1.1 body)");
     sub->add_option("--darknet-weights", darknet_weights, "Darknet person detector .weights");
+    sub->add_option("--maskrcnn-graph", maskrcnn_graph,
+                    "Mask R-CNN TensorFlow frozen_inference_graph.pb (adds the maskrcnn proposer; its masks are the segments)");
+    sub->add_option("--maskrcnn-pbtxt", maskrcnn_pbtxt, "The text graph for it from OpenCV's tf_text_graph_mask_rcnn.py");
     sub->add_flag("--no-background", no_background, "Do not use the static-camera background model");
     sub->add_option("--refine", refine, "Extra landmark passes on the landmark-derived crop")->check(CLI::Range(0, 3));
     sub->add_option("--min-score", min_score, "Minimum BlazePose person score")->check(CLI::Range(0.0, 1.0));
@@ -64,6 +67,8 @@ struct DetectorFlags {
       s->darknet_weights = Abs(darknet_weights);
       add_proposer("darknet");
     }
+    if (Given("--maskrcnn-graph")) s->maskrcnn_graph = Abs(maskrcnn_graph), add_proposer("maskrcnn");
+    if (Given("--maskrcnn-pbtxt")) s->maskrcnn_pbtxt = Abs(maskrcnn_pbtxt);
     if (no_background) s->proposers.erase(std::remove(s->proposers.begin(), s->proposers.end(), "background"),
                                           s->proposers.end());
     if (Given("--refine")) s->refine_passes = refine;
@@ -125,7 +130,7 @@ void RegisterDetectCommand(CLI::App& app, Registry& reg) {
     const StageTimings& t = s.timings;
     std::cout << "frames written " << s.frames_written << ", already done " << s.frames_skipped << "\n";
     if (t.frames > 0)
-      std::printf("per frame: decode %.1f ms, background %.1f ms, darknet %.1f ms, crops %.1f ms, landmarks %.1f ms, "
+      std::printf("per frame: decode %.1f ms, background %.1f ms, person detectors %.1f ms, crops %.1f ms, landmarks %.1f ms, "
                   "map back %.1f ms, write %.1f ms; %.2f people/frame\n",
                   t.decode_ms / t.frames, t.background_ms / t.frames, t.darknet_ms / t.frames, t.crop_ms / t.frames,
                   t.landmark_ms / t.frames, t.map_back_ms / t.frames, t.write_ms / t.frames,

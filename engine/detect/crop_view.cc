@@ -81,7 +81,7 @@ WrappedMask AffineCrop::MaskToSource(const cv::Mat& crop_mask, double threshold)
 
 GnomonicCrop::GnomonicCrop(const EquirectCamera& camera, double azimuth, double elevation,
                            double half_fov, int size)
-    : CropView(size), camera_(camera) {
+    : CropView(size), camera_(camera), azimuth_(azimuth) {
   forward_ = AzimuthElevationToBearing(azimuth, elevation);
   right_ = Eigen::Vector3d(-std::sin(azimuth), -std::cos(azimuth), 0.0);  // d(bearing)/d(azimuth)
   up_ = right_.cross(forward_);

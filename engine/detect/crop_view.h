@@ -71,9 +71,11 @@ class GnomonicCrop final : public CropView {
   Eigen::Vector3d CropToBearing(const Eigen::Vector2d& crop_px) const;
   std::optional<Eigen::Vector2d> BearingToCrop(const Eigen::Vector3d& bearing) const;
   double focal_px() const { return focal_; }
+  double azimuth() const { return azimuth_; }  // as constructed
 
  private:
   EquirectCamera camera_;
+  double azimuth_;
   Eigen::Vector3d forward_, right_, up_;
   double focal_;
   double centre_;  // (size - 1) / 2

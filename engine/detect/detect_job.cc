@@ -48,9 +48,10 @@ EquirectFrameDetector::EquirectFrameDetector(const FrameDetectorOptions& options
     background_.emplace(background_samples, options.background);
   if (needs_proposals && options.darknet) darknet_.emplace(*options.darknet);
   if (needs_proposals && options.onnx_detector) onnx_detector_.emplace(*options.onnx_detector);
-  if (needs_proposals && !background_ && !darknet_ && !onnx_detector_)
+  if (options.maskrcnn) maskrcnn_.emplace(*options.maskrcnn);
+  if (needs_proposals && !background_ && !darknet_ && !onnx_detector_ && !maskrcnn_)
     throw Error("the built-in detector needs person proposals: enable the background model (needs a video) "
-                "or give a person detector (Darknet or ONNX)");
+                "or give a person detector (Darknet, ONNX or Mask R-CNN)");
 }
 
 std::vector<DetectedPerson> EquirectFrameDetector::Detect(const cv::Mat& frame, StageTimings* t,
@@ -70,6 +71,16 @@ std::vector<DetectedPerson> EquirectFrameDetector::Detect(const cv::Mat& frame, 
     // Detector boxes are tighter: prefer them where both found the same person.
     for (auto& b : d) b.score += 1.0;
     proposals.insert(proposals.end(), d.begin(), d.end());
+  }
+  std::vector<EquirectMaskedBox> masks;
+  if (maskrcnn_) {
+    masks = DetectMasksInEquirectViews(*maskrcnn_, frame, options_.views);
+    if (!on_views)
+      for (const auto& m : masks) {
+        AngularBox b = m.box;
+        b.score += 1.0;
+        proposals.push_back(b);
+      }
   }
   auto t2 = Clock::now();
   proposals = SuppressOverlaps(std::move(proposals), options_.proposal_merge_iou);
@@ -98,6 +109,7 @@ std::vector<DetectedPerson> EquirectFrameDetector::Detect(const cv::Mat& frame, 
     const double min_score = model_->bottom_up() ? 0.0 : options_.person.min_pose_score;
     people = DetectWithCropModel(*model_, frame, crops, sources, min_score, options_.person.duplicate_distance, &dt);
   }
+  if (maskrcnn_) AttachMasks(&people, masks);
   if (t) {
     t->background_ms += Ms(t0, t1);
     t->darknet_ms += Ms(t1, t2);
@@ -110,6 +122,33 @@ std::vector<DetectedPerson> EquirectFrameDetector::Detect(const cv::Mat& frame, 
   }
   if (proposals_out) *proposals_out = std::move(proposals);
   return people;
+}
+
+void AttachMasks(std::vector<DetectedPerson>* people, const std::vector<EquirectMaskedBox>& masks) {
+  std::vector<bool> given(people->size(), false);
+  std::vector<DetectedPerson> unclaimed;
+  for (const EquirectMaskedBox& m : masks) {  // highest score first
+    int best = -1, best_inside = 0;
+    for (size_t i = 0; i < people->size(); ++i) {
+      if (given[i]) continue;
+      const Pose2D& pose = (*people)[i].pose;
+      int inside = 0;
+      for (const auto& k : pose.joints)
+        if (k.present() && m.mask.Contains(k.px.x(), k.px.y())) ++inside;
+      if (inside >= 3 && 2 * inside >= pose.NumPresent() && inside > best_inside) best = static_cast<int>(i), best_inside = inside;
+    }
+    if (best >= 0) {
+      (*people)[best].mask = m.mask;
+      given[best] = true;
+    } else {
+      DetectedPerson d;
+      d.mask = m.mask;
+      d.score = m.box.score;
+      d.source = m.box.source;
+      unclaimed.push_back(std::move(d));
+    }
+  }
+  for (auto& d : unclaimed) people->push_back(std::move(d));
 }
 
 FrameDetectorOptions DetectorOptionsFromSettings(
@@ -143,6 +182,15 @@ FrameDetectorOptions DetectorOptionsFromSettings(
     d.input.size = s.onnx_detector_input_size;
     d.min_score = s.onnx_detector_min_score;
     o.onnx_detector = d;
+  }
+  if (has("maskrcnn")) {
+    MaskRcnnOptions m;
+    m.graph = file(s.maskrcnn_graph, "maskrcnn_graph", "proposers lists maskrcnn", MaskRcnnModelHint());
+    if (!s.maskrcnn_pbtxt.empty()) m.pbtxt = resolve(s.maskrcnn_pbtxt);
+    m.input.size = s.maskrcnn_input_size;
+    m.min_score = s.maskrcnn_min_score;
+    m.mask_threshold = s.mask_threshold;
+    o.maskrcnn = m;
   }
   o.views.views = s.views;
   o.views.half_fov_deg = s.view_half_fov_deg;
@@ -208,6 +256,10 @@ void RequireDetectorModels(const FrameDetectorOptions& o) {
       break;
   }
   if (o.onnx_detector) RequireModelFile(o.onnx_detector->onnx, "ONNX person detector", "Check settings.detect.onnx_detector.");
+  if (o.maskrcnn) {
+    RequireModelFile(o.maskrcnn->graph, "Mask R-CNN graph", MaskRcnnModelHint());
+    if (!o.maskrcnn->pbtxt.empty()) RequireModelFile(o.maskrcnn->pbtxt, "Mask R-CNN text graph", MaskRcnnModelHint());
+  }
 }
 
 DetectJobSummary RunDetectJob(Project* project, const DetectJobOptions& options,
@@ -278,6 +330,7 @@ DetectJobSummary RunDetectJob(Project* project, const DetectJobOptions& options,
         std::stable_partition(people.begin(), people.end(), [](const DetectedPerson& p) { return !p.mask.empty(); });
         std::vector<OpenPosePerson> op;
         for (const auto& p : people) {
+          if (p.pose.NumPresent() == 0) continue;  // a Mask R-CNN segment nobody's joints fell in
           OpenPosePerson o;
           for (int j = 0; j < kNumJoints; ++j)
             o.body[j] = {p.pose.joints[j].px.x(), p.pose.joints[j].px.y(), p.pose.joints[j].confidence};

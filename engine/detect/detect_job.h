@@ -20,6 +20,7 @@
 
 #include "engine/detect/background_proposer.h"
 #include "engine/detect/dnn_models.h"
+#include "engine/detect/mask_rcnn.h"
 #include "engine/detect/model_files.h"
 #include "engine/detect/person_detector.h"
 #include "engine/detect/proposals.h"
@@ -39,6 +40,10 @@ struct FrameDetectorOptions {
   BackgroundProposerOptions background;
   std::optional<DarknetOptions> darknet;  // a user-supplied person detector
   std::optional<OnnxBoxDetectorOptions> onnx_detector;  // another one (ONNX boxes)
+  // Mask R-CNN (the paper's segmenter): its boxes are proposals and its masks become
+  // the people's segments (AttachMasks); it runs with OpenPose on views too, where it
+  // gives the segments that OpenPose lacks.
+  std::optional<MaskRcnnOptions> maskrcnn;
   // kOpenPose: the OpenPose COCO model (Caffe or ONNX); on `views` (tiles around the
   // horizon, no proposals needed) or on one gnomonic crop per proposal.
   OpenPoseNetOptions openpose;
@@ -71,7 +76,15 @@ class EquirectFrameDetector {
   std::optional<BackgroundProposer> background_;
   std::optional<DarknetPersonDetector> darknet_;
   std::optional<OnnxBoxDetector> onnx_detector_;
+  std::optional<MaskRcnnDetector> maskrcnn_;
 };
+
+// Gives people the Mask R-CNN masks (the paper's segments): each mask, highest score
+// first, goes to the person without one yet who has the most present joints inside
+// it (at least 3 and at least half of that person's joints; x wraps at `width`),
+// replacing the pose model's own mask; a mask no person takes becomes a person of its
+// own with no joints (a segment for the tracker).
+void AttachMasks(std::vector<DetectedPerson>* people, const std::vector<EquirectMaskedBox>& masks);
 
 // The detector configured by a project's settings.detect. `resolve` turns a stored
 // model path into a file (relative paths: against the project's directory); `where`

@@ -119,6 +119,39 @@ std::vector<PixelBox> DarknetPersonDetector::Detect(const cv::Mat& image) {
   return SuppressOverlaps(std::move(boxes), options_.nms_iou);
 }
 
+std::optional<AngularBox> AngularBoxInView(const GnomonicCrop& view, const PixelBox& b) {
+  const double view_size = view.size();
+  // A box cut by the view's left or right edge is left to the neighbouring view
+  // (views overlap), unless it is too wide for any one view.
+  const double margin = 2.0;
+  const bool cut = b.x < margin || b.x + b.w > view_size - margin;
+  if (cut && b.w < 0.5 * view_size) return std::nullopt;
+  const double az = view.azimuth();
+  // The box's outline, sampled, mapped to bearings; its angular extent.
+  double dmin = 1e9, dmax = -1e9, top = -1e9, bottom = 1e9;
+  const int n = 8;
+  for (int i = 0; i <= n; ++i) {
+    const double t = static_cast<double>(i) / n;
+    for (const Eigen::Vector2d& q :
+         {Eigen::Vector2d(b.x + t * b.w - 0.5, b.y - 0.5), Eigen::Vector2d(b.x + t * b.w - 0.5, b.y + b.h - 0.5),
+          Eigen::Vector2d(b.x - 0.5, b.y + t * b.h - 0.5), Eigen::Vector2d(b.x + b.w - 0.5, b.y + t * b.h - 0.5)}) {
+      const Eigen::Vector3d d = view.CropToBearing(q);
+      const double theta = std::atan2(-d.y(), d.x());
+      const double phi = std::atan2(d.z(), std::hypot(d.x(), d.y()));
+      const double rel = WrapSymmetric(theta - az, 2 * kPi);
+      dmin = std::min(dmin, rel), dmax = std::max(dmax, rel);
+      top = std::max(top, phi), bottom = std::min(bottom, phi);
+    }
+  }
+  AngularBox a;
+  a.azimuth = WrapSymmetric(az + 0.5 * (dmin + dmax), 2 * kPi);
+  a.half_width = 0.5 * (dmax - dmin);
+  a.elevation_top = top;
+  a.elevation_bottom = bottom;
+  a.score = b.score;
+  return a;
+}
+
 std::vector<AngularBox> DetectInEquirectViews(BoxDetector& detector, const cv::Mat& equirect,
                                               const EquirectViewsOptions& options) {
   const EquirectCamera cam(equirect.cols, equirect.rows);
@@ -129,35 +162,10 @@ std::vector<AngularBox> DetectInEquirectViews(BoxDetector& detector, const cv::M
     const GnomonicCrop view(cam, az, options.elevation_deg * kPi / 180.0, fov, options.view_size);
     const cv::Mat img = view.Render(equirect);
     for (const PixelBox& b : detector.Detect(img)) {
-      // A box cut by the view's left or right edge is left to the neighbouring view
-      // (views overlap), unless it is too wide for any one view.
-      const double margin = 2.0;
-      const bool cut = b.x < margin || b.x + b.w > options.view_size - margin;
-      if (cut && b.w < 0.5 * options.view_size) continue;
-      // The box's outline, sampled, mapped to bearings; its angular extent.
-      double dmin = 1e9, dmax = -1e9, top = -1e9, bottom = 1e9;
-      const int n = 8;
-      for (int i = 0; i <= n; ++i) {
-        const double t = static_cast<double>(i) / n;
-        for (const Eigen::Vector2d& q :
-             {Eigen::Vector2d(b.x + t * b.w - 0.5, b.y - 0.5), Eigen::Vector2d(b.x + t * b.w - 0.5, b.y + b.h - 0.5),
-              Eigen::Vector2d(b.x - 0.5, b.y + t * b.h - 0.5), Eigen::Vector2d(b.x + b.w - 0.5, b.y + t * b.h - 0.5)}) {
-          const Eigen::Vector3d d = view.CropToBearing(q);
-          const double theta = std::atan2(-d.y(), d.x());
-          const double phi = std::atan2(d.z(), std::hypot(d.x(), d.y()));
-          const double rel = WrapSymmetric(theta - az, 2 * kPi);
-          dmin = std::min(dmin, rel), dmax = std::max(dmax, rel);
-          top = std::max(top, phi), bottom = std::min(bottom, phi);
-        }
-      }
-      AngularBox a;
-      a.azimuth = WrapSymmetric(az + 0.5 * (dmin + dmax), 2 * kPi);
-      a.half_width = 0.5 * (dmax - dmin);
-      a.elevation_top = top;
-      a.elevation_bottom = bottom;
-      a.score = b.score;
-      a.source = detector.name();
-      all.push_back(a);
+      auto a = AngularBoxInView(view, b);
+      if (!a) continue;
+      a->source = detector.name();
+      all.push_back(*a);
     }
   }
   return SuppressOverlaps(std::move(all), options.merge_iou);

@@ -3,6 +3,7 @@
 // the seam); on perspective images a pixel box.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,8 @@
 #include "engine/camera/equirect_camera.h"
 
 namespace panopose {
+
+class GnomonicCrop;
 
 // An axis-aligned pixel box [x, x + w) x [y, y + h) (pixel edges, not centres).
 struct PixelBox {
@@ -86,5 +89,10 @@ struct EquirectViewsOptions {
 };
 std::vector<AngularBox> DetectInEquirectViews(BoxDetector& detector, const cv::Mat& equirect,
                                               const EquirectViewsOptions& options);
+
+// A box found in a gnomonic view as an angular box on the equirect sphere (source
+// left empty); none when the box is cut by the view's left or right edge and narrower
+// than half the view (the neighbouring view sees it whole).
+std::optional<AngularBox> AngularBoxInView(const GnomonicCrop& view, const PixelBox& box);
 
 }  // namespace panopose

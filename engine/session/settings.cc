@@ -72,7 +72,9 @@ using D = DetectSettings;
    PP_D(D, mask_threshold), PP_I(D, background_samples), PP_D(D, background_threshold),               \
    PP_S(D, darknet_cfg), PP_S(D, darknet_weights), PP_D(D, darknet_min_score),                        \
    PP_I(D, darknet_input_size), PP_S(D, onnx_detector), PP_I(D, onnx_detector_input_size),            \
-   PP_D(D, onnx_detector_min_score), PP_I(D, views), PP_D(D, view_half_fov_deg),                      \
+   PP_D(D, onnx_detector_min_score), PP_S(D, maskrcnn_graph), PP_S(D, maskrcnn_pbtxt),               \
+   PP_I(D, maskrcnn_input_size), PP_D(D, maskrcnn_min_score), PP_I(D, views),                          \
+   PP_D(D, view_half_fov_deg),                                                                        \
    PP_D(D, view_elevation_deg), PP_S(D, blazepose_variant), PP_S(D, blazepose_model),                 \
    PP_S(D, openpose_prototxt), PP_S(D, openpose_caffemodel), PP_S(D, openpose_placement),             \
    PP_I(D, openpose_input_size), PP_D(D, openpose_peak_threshold), PP_D(D, openpose_paf_threshold),   \
@@ -101,7 +103,7 @@ void ReadDetect(const JsonCursor& d, DetectSettings* s) {
     s->proposers.clear();
     for (size_t i = 0; i < p.Size(); ++i) {
       const std::string name = p.At(i).AsString();
-      OneOf(p.At(i), name, {"background", "darknet", "onnx"});
+      OneOf(p.At(i), name, {"background", "darknet", "onnx", "maskrcnn"});
       for (const auto& prev : s->proposers)
         if (prev == name) p.At(i).Fail("\"" + name + "\" is listed twice");
       s->proposers.push_back(name);
@@ -122,6 +124,7 @@ void ReadDetect(const JsonCursor& d, DetectSettings* s) {
   unit("mask_threshold", s->mask_threshold);
   unit("darknet_min_score", s->darknet_min_score);
   unit("onnx_detector_min_score", s->onnx_detector_min_score);
+  unit("maskrcnn_min_score", s->maskrcnn_min_score);
   unit("openpose_peak_threshold", s->openpose_peak_threshold);
   unit("onnx_pose_min_confidence", s->onnx_pose_min_confidence);
   positive("onnx_pose_scale", s->onnx_pose_scale);
@@ -131,10 +134,11 @@ void ReadDetect(const JsonCursor& d, DetectSettings* s) {
   if (d.Has("views") && (s->views < 1 || s->views > 36)) d["views"].Fail("must be in 1..36");
   if (d.Has("view_half_fov_deg") && !(s->view_half_fov_deg > 5 && s->view_half_fov_deg < 80))
     d["view_half_fov_deg"].Fail("must be in (5, 80) degrees");
-  for (const char* key : {"darknet_input_size", "onnx_detector_input_size", "openpose_input_size",
+  for (const char* key : {"darknet_input_size", "onnx_detector_input_size", "maskrcnn_input_size", "openpose_input_size",
                           "onnx_pose_input_size"}) {
     const int v = key == std::string("darknet_input_size")         ? s->darknet_input_size
                   : key == std::string("onnx_detector_input_size") ? s->onnx_detector_input_size
+                  : key == std::string("maskrcnn_input_size")      ? s->maskrcnn_input_size
                   : key == std::string("openpose_input_size")      ? s->openpose_input_size
                                                                    : s->onnx_pose_input_size;
     if (d.Has(key) && (v < 16 || v > 4096)) d[key].Fail("must be in 16..4096 pixels");

@@ -64,7 +64,7 @@ struct FitSettings {  // eq. 7
 // are relative to the project file's directory; "" = the default (BlazePose: the
 // converted model in the cache; the others have none and must be given).
 struct DetectSettings {
-  std::vector<std::string> proposers = {"background"};  // any of background, darknet, onnx
+  std::vector<std::string> proposers = {"background"};  // any of background, darknet, onnx, maskrcnn
   std::string pose_model = "blazepose";                // blazepose, openpose-caffe, onnx
   // Top-down crops (BlazePose, ONNX heatmap models; OpenPose with placement "proposals").
   double crop_scale = 1.25;
@@ -80,6 +80,11 @@ struct DetectSettings {
   std::string onnx_detector;  // boxes model, output contract in docs/detection.md
   int onnx_detector_input_size = 320;
   double onnx_detector_min_score = 0.5;
+  // Mask R-CNN (TF frozen graph + OpenCV's text graph); its masks are the segments,
+  // thresholded at mask_threshold.
+  std::string maskrcnn_graph, maskrcnn_pbtxt;
+  int maskrcnn_input_size = 800;
+  double maskrcnn_min_score = 0.5;
   int views = 6;  // gnomonic views around the horizon for box detectors and OpenPose tiles
   double view_half_fov_deg = 50.0;
   double view_elevation_deg = -10.0;

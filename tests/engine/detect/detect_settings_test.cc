@@ -20,7 +20,7 @@ std::string ErrorOf(const std::string& text) {
 TEST(DetectSettings, RoundTripsEveryMember) {
   Settings s;
   DetectSettings& d = s.detect;
-  d.proposers = {"darknet", "onnx"};
+  d.proposers = {"darknet", "onnx", "maskrcnn"};
   d.pose_model = "openpose-caffe";
   d.crop_scale = 1.4;
   d.min_pose_score = 0.3;
@@ -29,6 +29,10 @@ TEST(DetectSettings, RoundTripsEveryMember) {
   d.darknet_weights = "models/y.weights";
   d.onnx_detector = "models/det.onnx";
   d.onnx_detector_input_size = 416;
+  d.maskrcnn_graph = "models/frozen_inference_graph.pb";
+  d.maskrcnn_pbtxt = "models/mask_rcnn.pbtxt";
+  d.maskrcnn_input_size = 600;
+  d.maskrcnn_min_score = 0.6;
   d.views = 8;
   d.openpose_prototxt = "models/pose_deploy_linevec.prototxt";
   d.openpose_caffemodel = "models/pose_iter_440000.caffemodel";
@@ -44,6 +48,9 @@ TEST(DetectSettings, RoundTripsEveryMember) {
   EXPECT_EQ(back.detect.proposers, d.proposers);
   EXPECT_EQ(back.detect.openpose_caffemodel, d.openpose_caffemodel);
   EXPECT_EQ(back.detect.openpose_min_joints, 5);
+  EXPECT_EQ(back.detect.maskrcnn_pbtxt, d.maskrcnn_pbtxt);
+  EXPECT_EQ(back.detect.maskrcnn_input_size, 600);
+  EXPECT_DOUBLE_EQ(back.detect.maskrcnn_min_score, 0.6);
   EXPECT_DOUBLE_EQ(back.detect.crop_scale, 1.4);
   EXPECT_EQ(j["detect"]["pose_model"], "openpose-caffe");
 }
@@ -65,7 +72,7 @@ TEST(DetectSettings, ErrorsNameFilePointerAndProblem) {
             "openpose-caffe, onnx)");
   EXPECT_EQ(ErrorOf(R"({"detect": {"proposers": ["background", "yolo"]}})"),
             "p.json: /settings/detect/proposers/1: unknown value \"yolo\" (expected one of background, darknet, "
-            "onnx)");
+            "onnx, maskrcnn)");
   EXPECT_EQ(ErrorOf(R"({"detect": {"proposers": ["darknet", "darknet"]}})"),
             "p.json: /settings/detect/proposers/1: \"darknet\" is listed twice");
   EXPECT_NE(ErrorOf(R"({"detect": {"proposers": "darknet"}})").find("p.json: /settings/detect/proposers: "),
@@ -75,6 +82,10 @@ TEST(DetectSettings, ErrorsNameFilePointerAndProblem) {
   EXPECT_EQ(ErrorOf(R"({"detect": {"min_pose_score": 1.5}})"), "p.json: /settings/detect/min_pose_score: must be in [0, 1]");
   EXPECT_EQ(ErrorOf(R"({"detect": {"openpose_input_size": 8}})"),
             "p.json: /settings/detect/openpose_input_size: must be in 16..4096 pixels");
+  EXPECT_EQ(ErrorOf(R"({"detect": {"maskrcnn_min_score": -0.1}})"),
+            "p.json: /settings/detect/maskrcnn_min_score: must be in [0, 1]");
+  EXPECT_EQ(ErrorOf(R"({"detect": {"maskrcnn_input_size": 5000}})"),
+            "p.json: /settings/detect/maskrcnn_input_size: must be in 16..4096 pixels");
   EXPECT_EQ(ErrorOf(R"({"detect": {"openpose_placement": "tiles"}})"),
             "p.json: /settings/detect/openpose_placement: unknown value \"tiles\" (expected one of views, proposals)");
   EXPECT_NE(ErrorOf(R"({"detect": {"openpose_prototxt": 3}})").find("/settings/detect/openpose_prototxt"),

@@ -167,6 +167,128 @@ inline std::string OnnxModel(const std::vector<OnnxNode>& nodes, const std::vect
   return model.str();
 }
 
+// ---- TensorFlow GraphDef (graph.proto: node = 1; node_def.proto: name = 1, op = 2,
+// input = 3, attr = 5 as map entries key = 1, value = 2; attr_value.proto: list = 1
+// (ListValue.i = 3), s = 2, i = 3, type = 6, shape = 7, tensor = 8; tensor.proto:
+// dtype = 1, tensor_shape = 2 (TensorShapeProto.dim = 2, Dim.size = 1),
+// tensor_content = 4; DataType DT_FLOAT = 1, DT_INT32 = 3).
+struct TfNode {
+  std::string name, op;
+  std::vector<std::string> inputs;
+  std::vector<std::pair<std::string, Proto>> attrs;  // name -> AttrValue
+};
+inline Proto TfShape(const std::vector<int64_t>& dims) {
+  Proto shape;
+  for (int64_t d : dims) shape.Message(2, Proto().Varint(1, static_cast<uint64_t>(d)));
+  return shape;
+}
+inline Proto TfInts(const std::vector<int64_t>& v) { return Proto().Message(1, Proto().PackedVarints(3, v)); }
+inline Proto TfString(const std::string& s) { return Proto().Bytes(2, s); }
+inline Proto TfType(int dtype) { return Proto().Varint(6, static_cast<uint64_t>(dtype)); }
+inline Proto TfFloatTensor(const std::vector<int64_t>& dims, const std::vector<float>& data) {
+  std::string bytes(data.size() * 4, '\0');
+  if (!data.empty()) std::memcpy(&bytes[0], data.data(), bytes.size());
+  Proto t;
+  t.Varint(1, 1).Message(2, TfShape(dims)).Bytes(4, bytes);
+  return Proto().Message(8, t);
+}
+inline Proto TfIntTensor(const std::vector<int32_t>& data) {
+  std::string bytes(data.size() * 4, '\0');
+  if (!data.empty()) std::memcpy(&bytes[0], data.data(), bytes.size());
+  Proto t;
+  t.Varint(1, 3).Message(2, TfShape({static_cast<int64_t>(data.size())})).Bytes(4, bytes);
+  return Proto().Message(8, t);
+}
+// A scalar int32 in int_val (tensor.proto field 7), as TF writes small constants;
+// OpenCV reads e.g. ConcatV2's axis from int_val only.
+inline TfNode TfScalarIntConst(const std::string& name, int32_t v) {
+  Proto t;
+  t.Varint(1, 3).Message(2, TfShape({})).PackedVarints(7, {v});
+  return {name, "Const", {}, {{"dtype", TfType(3)}, {"value", Proto().Message(8, t)}}};
+}
+inline TfNode TfConst(const std::string& name, const std::vector<int64_t>& dims, const std::vector<float>& data) {
+  return {name, "Const", {}, {{"dtype", TfType(1)}, {"value", TfFloatTensor(dims, data)}}};
+}
+inline TfNode TfIntConst(const std::string& name, const std::vector<int32_t>& data) {
+  return {name, "Const", {}, {{"dtype", TfType(3)}, {"value", TfIntTensor(data)}}};
+}
+inline std::string TfGraph(const std::vector<TfNode>& nodes) {
+  Proto graph;
+  for (const TfNode& n : nodes) {
+    Proto p;
+    p.Bytes(1, n.name).Bytes(2, n.op);
+    for (const auto& i : n.inputs) p.Bytes(3, i);
+    for (const auto& [key, value] : n.attrs) p.Message(5, Proto().Bytes(1, key).Message(2, value));
+    graph.Message(1, p);
+  }
+  return graph.str();
+}
+
+// ---- A tiny "Mask R-CNN" TF graph with the real one's two outputs, for a square
+// input of kMaskRcnnInput pixels (RGB, 0..255):
+//  - detection_out_final: two rows (image, class, score, left, top, right, bottom);
+//    row 0 is class 0 (person) in `box` (normalised) with score
+//    0.1 + 0.8 (max pixel brightness - 128) / 127 (a MaxPool over the whole input:
+//    0.9 with a white pixel, 0.1 on grey 128, below 0 on black); row 1 is class 1
+//    over the whole image, score 0.9;
+//  - detection_masks: 2 x 2 x h x w (one row per detection, both the same) over the box (the input average-pooled 4x4 and
+//    sliced to the box's cells): class 0 = sigmoid(mask_gain (mean brightness -
+//    mask_level) + mask_logit), class 1 = its complement.
+// `box` is in 4-pixel cells of the input: (x0, y0, x1, y1).
+inline constexpr int kMaskRcnnInput = 64;
+struct TinyMaskRcnnOptions {
+  int box[4] = {4, 2, 12, 14};  // cells of the 16 x 16 pooled input
+  float mask_gain = 0.1f, mask_level = 150.0f;
+  float mask_logit = 0.0f;  // added to class 0's logit (and taken from class 1's)
+  bool with_outputs = true;  // false: a valid graph without the two outputs
+};
+inline void WriteTinyMaskRcnn(const std::filesystem::path& file, const TinyMaskRcnnOptions& o = {}) {
+  const int S = kMaskRcnnInput, cells = S / 4;
+  auto pool = [](const std::string& name, const std::string& op, const std::string& in, int k) {
+    return TfNode{name, op, {in}, {{"ksize", TfInts({1, k, k, 1})}, {"strides", TfInts({1, k, k, 1})},
+                                   {"padding", TfString("VALID")}, {"data_format", TfString("NHWC")}, {"T", TfType(1)}}};
+  };
+  auto conv = [](const std::string& name, const std::string& in, const std::string& w) {
+    return TfNode{name, "Conv2D", {in, w}, {{"strides", TfInts({1, 1, 1, 1})}, {"padding", TfString("VALID")},
+                                            {"data_format", TfString("NHWC")}, {"T", TfType(1)}}};
+  };
+  auto bias = [](const std::string& name, const std::string& in, const std::string& b) {
+    return TfNode{name, "BiasAdd", {in, b}, {{"T", TfType(1)}, {"data_format", TfString("NHWC")}}};
+  };
+  // Box rows: 1 x 1 x 3 x 14 kernel (HWIO) on the max-pooled pixel.
+  std::vector<float> bw(3 * 14, 0.0f), bb(14, 0.0f);
+  for (int c = 0; c < 3; ++c) bw[c * 14 + 2] = 0.8f / 127.0f / 3.0f;
+  const float row0[7] = {0, 0, 0.1f - 0.8f * 128.0f / 127.0f, o.box[0] / float(cells), o.box[1] / float(cells),
+                         o.box[2] / float(cells), o.box[3] / float(cells)};
+  const float row1[7] = {0, 1, 0.9f, 0, 0, 1, 1};
+  for (int i = 0; i < 7; ++i) bb[i] = row0[i], bb[7 + i] = row1[i];
+  std::vector<float> mw, mb = {-o.mask_gain * o.mask_level + o.mask_logit, o.mask_gain * o.mask_level - o.mask_logit};
+  for (int c = 0; c < 3; ++c) mw.push_back(o.mask_gain / 3), mw.push_back(-o.mask_gain / 3);
+  std::vector<TfNode> nodes = {
+      {"image_tensor", "Placeholder", {}, {{"dtype", TfType(1)}, {"shape", Proto().Message(7, TfShape({1, S, S, 3}))}}},
+      pool("pool_all", "MaxPool", "image_tensor", S),
+      TfConst("box_w", {1, 1, 3, 14}, bw),
+      TfConst("box_b", {14}, bb),
+      conv("box_conv", "pool_all", "box_w"),
+      bias("box_bias", "box_conv", "box_b"),
+      TfIntConst("box_shape", {1, 1, 2, 7}),
+      {o.with_outputs ? "detection_out_final" : "boxes", "Reshape", {"box_bias", "box_shape"},
+       {{"T", TfType(1)}, {"Tshape", TfType(3)}}},
+      pool("pool", "AvgPool", "image_tensor", 4),
+      TfIntConst("roi_begin", {0, o.box[1], o.box[0], 0}),
+      TfIntConst("roi_size", {1, o.box[3] - o.box[1], o.box[2] - o.box[0], 3}),
+      {"roi", "Slice", {"pool", "roi_begin", "roi_size"}, {{"T", TfType(1)}, {"Index", TfType(3)}}},
+      TfConst("mask_w", {1, 1, 3, 2}, mw),
+      TfConst("mask_b", {2}, mb),
+      conv("mask_conv", "roi", "mask_w"),
+      bias("mask_bias", "mask_conv", "mask_b"),
+      TfScalarIntConst("batch_axis", 0),
+      {"mask_rows", "ConcatV2", {"mask_bias", "mask_bias", "batch_axis"}, {{"T", TfType(1)}, {"N", Proto().Varint(3, 2)}, {"Tidx", TfType(3)}}},
+      {o.with_outputs ? "detection_masks" : "masks", "Sigmoid", {"mask_rows"}, {{"T", TfType(1)}}},
+  };
+  WriteFile(file.string(), TfGraph(nodes));
+}
+
 // ---- The painter: an average pool (stride 4) and a convolution whose kernel paints
 // a whole skeleton (Gaussian heatmaps, PAF unit vectors along the limbs) around every
 // bright spot, so a white 4x4 block on grey 128 becomes a person with known joints.
