@@ -29,16 +29,9 @@ xvfb-run -a -s "-screen 0 1920x1080x24" \
   ctest --test-dir build --output-on-failure --timeout 900 -j"$jobs" "${ctest_args[@]}"
 if [ "$asan" -eq 1 ]; then
   echo "== ctest: unit tests under ASan+UBSan (build-asan/) =="
-  # Known issue (open, issue 5): in the Debug build the fit-resume tests see psi
-  # change after a confidence-only edit (resume refused; the Release suite above
-  # runs and passes them). They are also the slowest tests under ASan (90-170 s
-  # each), so they are left out here until that is understood.
-  asan_exclude='RefitPersonFrom\.ResumeEqualsFullFitOfTheEditedObservations|RefitPeople\.MatchesFitPeopleResumesAndCancels|ResumeRequests\.PairsPeopleByIdFromTheirFirstChangedFrame'
-
   cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DPANOPOSE_SANITIZE=ON \
     -DPANOPOSE_BUILD_GUI=OFF -DPANOPOSE_BUILD_BENCH=OFF >/dev/null
   cmake --build build-asan -j"$jobs" --target engine_tests panopose
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-    ctest --test-dir build-asan -L unit --output-on-failure --timeout 900 -j"$jobs" \
-      -E "$asan_exclude"
+    ctest --test-dir build-asan -L unit --output-on-failure --timeout 900 -j"$jobs"
 fi

@@ -111,7 +111,11 @@ class PersonFitter {
     out.bones = opt_.debias_bone_lengths ? EstimateBoneLengthsDebiased(tri, bl) : EstimateBoneLengths(out.naive, bl);
     lengths_ = out.bones.Lengths();
 
-    psi_.assign(cams_.size(), {});
+    // Cameras that are not inputs (the evaluation camera) get zeros: Eigen leaves a
+    // default-constructed vector uninitialised, and Resume compares every camera's psi.
+    std::array<Eigen::Vector2d, kNumJoints> zero;
+    zero.fill(Eigen::Vector2d::Zero());
+    psi_.assign(cams_.size(), zero);
     for (int c : inputs_) {
       std::vector<const Pose2D*> seq(nf, nullptr);
       for (size_t f = 0; f < nf; ++f)

@@ -392,6 +392,26 @@ TEST(RefitPersonFrom, ResumeEqualsFullFitOfTheEditedObservations) {
   }
 }
 
+// Regression: psi of a camera that is not an input (the evaluation camera) was left
+// uninitialised, so under ASan (which fills new memory) a resume compared garbage and
+// was refused. It is zero, and two fits of the same observations give the same psi.
+TEST(RefitPersonFrom, PsiOfANonInputCameraIsZero) {
+  const Rig rig = StereoRig();
+  int eval = -1;
+  for (size_t c = 0; c < rig.cameras.size(); ++c)
+    if (rig.cameras[c].role != CameraRole::kInput) eval = static_cast<int>(c);
+  ASSERT_GE(eval, 0);
+  const SyntheticScene scene = MakeSyntheticScene(rig, OneWalker(12, Noise2DSpec::OpenPoseLike()));
+  const FitOptions opt = ResumableOptions();
+  const PersonFit a = FitPerson(rig, scene.observed[0], opt);
+  const PersonFit b = FitPerson(rig, scene.observed[0], opt);
+  ASSERT_EQ(a.psi.size(), rig.cameras.size());
+  for (int j = 0; j < kNumJoints; ++j) {
+    EXPECT_EQ(a.psi[eval][j], Eigen::Vector2d::Zero()) << j;
+    for (size_t c = 0; c < rig.cameras.size(); ++c) EXPECT_EQ(a.psi[c][j], b.psi[c][j]) << c << " " << j;
+  }
+}
+
 TEST(RefitPersonFrom, BoneLengthChangeFallsBackToAFullFit) {
   const Rig rig = StereoRig();
   const SyntheticScene scene = MakeSyntheticScene(rig, OneWalker(50, Noise2DSpec::OpenPoseLike()));
