@@ -37,6 +37,8 @@ const std::vector<Shortcut>& Shortcuts() {
        "Player: move joints mode (drag a joint to fix it)", "Edit"},
       {Action::kDeleteJoint, GLFW_KEY_DELETE, false, false, "Delete",
        "Player (J mode): delete the hovered joint", "Edit"},
+      {Action::kAttachSkeleton, GLFW_KEY_A, false, false, "A",
+       "Player (J mode): give grey skeleton to P", "Edit"},
       {Action::kFitSkeletons, GLFW_KEY_F, true, false, "Ctrl+F",
        "Fit the 3D skeletons (in the background)", "Edit"},
       {Action::kToggleHistory, GLFW_KEY_H, true, false, "Ctrl+H", "Show the edit history",
@@ -120,6 +122,7 @@ bool Enabled(Action action, const AppState& s) {
     case Action::kFitSkeletons:
       return s.HasProject() && s.tracking.result != nullptr;
     case Action::kDeleteJoint:
+    case Action::kAttachSkeleton:
       return s.HasProject() && s.tracking.segments != nullptr;
     default:
       return true;
@@ -205,6 +208,18 @@ void Trigger(Action action, PanelContext& ctx) {
         ctx.commands.Emplace<AddEditCommand>(MakeJointDelete(j.person, j.camera, j.frame, j.joint));
       else
         ctx.commands.Emplace<SetStatusCommand>("Point at a tracked person's joint in Move joints mode (J) first", false);
+      break;
+    }
+    case Action::kAttachSkeleton: {
+      // The unassigned skeleton the Player found under the mouse (J mode) goes to the
+      // edit parameters' person P; its joints can then be moved like P's.
+      const SkeletonRef& k = ctx.view.player.hover_skeleton;
+      const int person = ctx.view.player.target_person;
+      std::optional<Edit> e;
+      if (k.valid() && k.frame == s.frame && ctx.view.tab == CentralTab::kPlayer && person >= 0)
+        e = MakePoseAttach(person, k.camera, k.frame, k.pose, k.image_width);
+      if (e) ctx.commands.Emplace<AddEditCommand>(*e);
+      else ctx.commands.Emplace<SetStatusCommand>("Point at a grey (unassigned) skeleton in Move joints mode (J) first", false);
       break;
     }
     case Action::kFitSkeletons:

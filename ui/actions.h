@@ -32,6 +32,7 @@ enum class Action {
   kMergeSelection,
   kToggleMoveJoints,
   kDeleteJoint,
+  kAttachSkeleton,
   kFitSkeletons,
   kToggleHistory,
   kToggleStatusBar,

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/data/pose2d.h"
 #include "engine/session/project.h"
 #include "ui/command.h"
 
@@ -126,6 +127,17 @@ struct JointRef {
   bool valid() const { return view >= 0 && joint >= 0; }
 };
 
+// An unassigned (grey) 2D skeleton under the mouse in Move joints mode: A gives it
+// to the edit parameters' person (a kPoseAttach edit).
+struct SkeletonRef {
+  int view = -1;       // player view, -1: none
+  std::string camera;  // the view's camera
+  int frame = -1;
+  int image_width = 0;
+  Pose2D pose;  // the skeleton (the edit stores its reference point)
+  bool valid() const { return view >= 0 && frame >= 0; }
+};
+
 // Frames [first, last] of one identity picked on the timeline (a drag across its lane,
 // or Shift + click from the current frame): Mark occluded uses it.
 struct FrameRange {
@@ -149,6 +161,7 @@ struct PlayerSettings {
   // tracked person's 2D joint moves it and adds a joint_fix edit on release.
   bool move_joints = false;
   JointRef hover_joint;  // set by the Player each frame (Move joints mode only)
+  SkeletonRef hover_skeleton;  // likewise, for unassigned skeletons
 };
 
 struct ViewSettings {

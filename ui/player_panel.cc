@@ -57,6 +57,17 @@ int PersonOf(const AppState& s, int tc, int frame, int seg) {
   return seg >= 0 && seg < static_cast<int>(sp.size()) ? sp[seg] : -1;
 }
 
+// The person each unassigned skeleton of (tc, frame) was given to by a kPoseAttach
+// edit (-1: none), as the fit's input (ObservationsFromTracks) sees it.
+std::vector<int> AttachedOwners(const AppState& s, int tc, int frame, const FrameDetections& det, int width) {
+  if (tc < 0 || !s.tracking.segments || !s.project) return std::vector<int>(det.poses.size(), -1);
+  return PoseAttachments(s.project->edits, s.tracking.segments->cameras[tc], frame, det.poses, width);
+}
+// Whether `person` has an attached skeleton there (it replaces their segment's).
+bool HasAttached(const std::vector<int>& owners, int person) {
+  return person >= 0 && std::find(owners.begin(), owners.end(), person) != owners.end();
+}
+
 void Polyline(ImDrawList* dl, const ViewMapping& m, const std::vector<ImVec2>& pts, int shift, ImU32 col,
               float thickness, bool closed) {
   std::vector<ImVec2> s;
@@ -248,11 +259,8 @@ PlayerPanel::JointDrag PlayerPanel::NearestJoint(const PanelContext& ctx, int vi
   float best_d2 = 10.f * 10.f;
   JointDrag best;
   if (!det) return best;
-  for (size_t i = 0; i < det->segments.size(); ++i) {
-    const Segment& seg = det->segments[i];
-    const int person = PersonOf(ctx.state, tc, ctx.state.frame, static_cast<int>(i));
-    if (!seg.pose || person < 0 || seg.mask.empty()) continue;
-    const Pose2D pose = ShownPose(ctx.state, tc, static_cast<int>(i), *seg.pose, person);
+  const std::vector<int> owners = AttachedOwners(ctx.state, tc, ctx.state.frame, *det, m.image_w());
+  auto consider = [&](const Pose2D& pose, int person) {
     for (int j = 0; j < kNumJoints; ++j) {
       const Keypoint2D& kp = pose.joints[j];
       if (!kp.present()) continue;
@@ -261,6 +269,37 @@ PlayerPanel::JointDrag PlayerPanel::NearestJoint(const PanelContext& ctx, int vi
         if (dx * dx + dy * dy >= best_d2) continue;
         best_d2 = dx * dx + dy * dy;
         best = {true, view, tc, person, j, ctx.state.frame, kp.px.x(), kp.px.y()};
+      }
+    }
+  };
+  for (size_t i = 0; i < det->segments.size(); ++i) {
+    const Segment& seg = det->segments[i];
+    const int person = PersonOf(ctx.state, tc, ctx.state.frame, static_cast<int>(i));
+    if (!seg.pose || person < 0 || seg.mask.empty() || HasAttached(owners, person)) continue;
+    consider(ShownPose(ctx.state, tc, static_cast<int>(i), *seg.pose, person), person);
+  }
+  for (size_t i = 0; i < det->poses.size(); ++i)
+    if (owners[i] >= 0) consider(ShownPose(ctx.state, tc, -1, det->poses[i], owners[i]), owners[i]);
+  return best;
+}
+
+SkeletonRef PlayerPanel::NearestUnassigned(const PanelContext& ctx, int view, const ViewMapping& m,
+                                           ImVec2 mouse) const {
+  const int tc = TrackerCamera(ctx, view);
+  const FrameDetections* det = Detections(ctx.state, tc, ctx.state.frame);
+  SkeletonRef best;
+  if (!det) return best;
+  const std::vector<int> owners = AttachedOwners(ctx.state, tc, ctx.state.frame, *det, m.image_w());
+  float best_d2 = 10.f * 10.f;
+  for (size_t i = 0; i < det->poses.size(); ++i) {
+    if (owners[i] >= 0) continue;
+    for (const Keypoint2D& kp : det->poses[i].joints) {
+      if (!kp.present()) continue;
+      for (int k : m.Shifts(kp.px.x(), kp.px.x())) {
+        const float dx = m.ScreenX(kp.px.x(), k) - mouse.x, dy = m.ScreenY(kp.px.y()) - mouse.y;
+        if (dx * dx + dy * dy >= best_d2) continue;
+        best_d2 = dx * dx + dy * dy;
+        best = {view, ctx.state.tracking.segments->cameras[tc], ctx.state.frame, m.image_w(), det->poses[i]};
       }
     }
   }
@@ -301,6 +340,7 @@ void PlayerPanel::DrawOverlays(const PanelContext& ctx, int view, const ViewMapp
   }
 
   const float scale = m.scale();
+  const std::vector<int> owners = AttachedOwners(s, tc, frame, *det, W);
   for (size_t i = 0; i < det->segments.size(); ++i) {
     const Segment& seg = det->segments[i];
     const WrappedMask& mk = seg.mask;
@@ -359,7 +399,7 @@ void PlayerPanel::DrawOverlays(const PanelContext& ctx, int view, const ViewMapp
           }
         };
         std::array<bool, kNumJoints> deleted{};
-        if (seg.pose) {
+        if (seg.pose && !HasAttached(owners, person)) {
           draw_pose(ShownPose(s, tc, static_cast<int>(i), *seg.pose, person, &fixed, &deleted), PersonColor(person));
           // Deleted joints (wrong / missing): a red cross where the detector put them.
           for (int ji = 0; ji < kNumJoints; ++ji) {
@@ -417,9 +457,18 @@ void PlayerPanel::DrawOverlays(const PanelContext& ctx, int view, const ViewMapp
     }
   }
 
-  // Unassigned 2D skeletons (grey).
+  // Unassigned 2D skeletons: grey, or in the person's colour once an edit gave them to
+  // someone (kPoseAttach; then their joints are moved like that person's). The one
+  // under the mouse in Move joints mode (A attaches it) is drawn brighter.
   if (o.joints) {
-    for (const Pose2D& pose : det->poses) {
+    const SkeletonRef& hs = ctx.view.player.hover_skeleton;
+    for (size_t i = 0; i < det->poses.size(); ++i) {
+      const int owner = owners[i];
+      std::array<bool, kNumJoints> fixed{};
+      const Pose2D pose = owner >= 0 ? ShownPose(s, tc, -1, det->poses[i], owner, &fixed) : det->poses[i];
+      const bool hovered = owner < 0 && hs.valid() && hs.view == view && hs.frame == frame &&
+                           PoseReferencePoint(hs.pose, W) == PoseReferencePoint(det->poses[i], W);
+      const ImU32 col = owner >= 0 ? PersonColor(owner) : hovered ? IM_COL32(255, 255, 255, 230) : IM_COL32(190, 190, 190, 160);
       for (int k : m.Shifts(0, W)) {
         for (const Bone& b : kBones) {
           const Keypoint2D& pa = pose.joints[b.parent];
@@ -427,7 +476,18 @@ void PlayerPanel::DrawOverlays(const PanelContext& ctx, int view, const ViewMapp
           if (!pa.present() || !pb.present()) continue;
           const double xb = UnwrapNear(pb.px.x(), pa.px.x(), W);
           dl->AddLine(ImVec2(m.ScreenX(pa.px.x(), k), m.ScreenY(pa.px.y())),
-                      ImVec2(m.ScreenX(xb, k), m.ScreenY(pb.px.y())), IM_COL32(190, 190, 190, 160), 1.5f);
+                      ImVec2(m.ScreenX(xb, k), m.ScreenY(pb.px.y())), col, owner >= 0 || hovered ? 2.f : 1.5f);
+        }
+        if (owner < 0) continue;
+        for (int ji = 0; ji < kNumJoints; ++ji) {
+          const Keypoint2D& j = pose.joints[ji];
+          if (!j.present()) continue;
+          const ImVec2 c(m.ScreenX(j.px.x(), k), m.ScreenY(j.px.y()));
+          dl->AddCircleFilled(c, 3.f, IM_COL32(255, 255, 255, 230));
+          dl->AddCircle(c, 3.f, col, 0, 1.5f);
+          if (fixed[ji]) dl->AddCircle(c, 6.f, IM_COL32(255, 220, 40, 255), 0, 2.f);
+          if (hover.valid() && hover.view == view && hover.person == owner && hover.joint == ji && hover.frame == frame)
+            dl->AddCircle(c, 8.f, IM_COL32(255, 255, 255, 255), 0, 1.5f);
         }
       }
     }
@@ -501,10 +561,14 @@ void PlayerPanel::HandleViewInput(PanelContext& ctx, int view, const ViewMapping
   // The joint under the mouse (Delete marks it wrong / missing; the overlay rings it).
   JointRef& hover = ctx.view.player.hover_joint;
   if (hover.view == view) hover = {};
+  SkeletonRef& hover_skeleton = ctx.view.player.hover_skeleton;
+  if (hover_skeleton.view == view) hover_skeleton = {};
   if (hovered && can_grab && !drag_.active && !io.KeyShift) {
     const JointDrag near = NearestJoint(ctx, view, m, io.MousePos);
     if (near.active)
       hover = {view, ctx.state.tracking.segments->cameras[near.tracker_camera], near.person, near.joint, near.frame};
+    else
+      hover_skeleton = NearestUnassigned(ctx, view, m, io.MousePos);
   }
   bool joint_released = false;
   if (drag_.active && drag_.view == view) {

@@ -77,6 +77,8 @@ class PlayerPanel : public Panel {
   // The tracked person's shown joint nearest to `mouse` within 10 screen pixels in
   // `view` at the current frame (active false when none).
   JointDrag NearestJoint(const PanelContext& ctx, int view, const ViewMapping& m, ImVec2 mouse) const;
+  // The unassigned (grey) skeleton with a joint within 10 screen px of the mouse.
+  SkeletonRef NearestUnassigned(const PanelContext& ctx, int view, const ViewMapping& m, ImVec2 mouse) const;
 
   JointDrag drag_;
   // Timeline range picking: the frame and lane where the press started.

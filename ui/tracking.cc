@@ -119,6 +119,8 @@ std::string DescribeEdit(const Edit& e) {
              (e.camera.empty() ? "" : " (" + e.camera + ")");
     case EditKind::kJointFix:
       return (e.missing ? "Delete joint " : "Move joint ") + std::to_string(e.joint) + " of " + p + at;
+    case EditKind::kPoseAttach:
+      return "Attach " + e.camera + " skeleton" + at + " to " + p;
   }
   return "Edit";
 }

@@ -290,6 +290,25 @@ LoadedObservations ObservationsFromTracks(const Rig& rig, const ProjectSegments&
         po.frames[f][cam[c]] = *segs[s].pose;
       }
     }
+  if (edits)  // unassigned skeletons the user gave to a person (kPoseAttach)
+    for (const Edit& e : *edits) {
+      if (e.kind != EditKind::kPoseAttach || e.frame < 0 || e.frame >= nf) continue;
+      const int c = e.camera == segments.cameras[0] ? 0 : e.camera == segments.cameras[1] ? 1 : -1;
+      if (c < 0) continue;
+      const auto& poses = segments.detections[c].frames[e.frame].poses;
+      const auto& model = rig.cameras[cam[c]].model;
+      const int width = model && model->kind() == CameraModelKind::kEquirect ? model->width() : 0;
+      const std::vector<int> owner = PoseAttachments(*edits, e.camera, e.frame, poses, width);
+      for (size_t i = 0; i < poses.size(); ++i) {
+        if (owner[i] < 0) continue;
+        PersonObservations& po = people[owner[i]];
+        if (po.frames.empty()) {
+          po.person_id = owner[i];
+          po.frames.assign(nf, MultiViewPose2D(rig.cameras.size()));
+        }
+        po.frames[e.frame][cam[c]] = poses[i];
+      }
+    }
   if (edits)  // the user's joint fixes (engine/session/joint_fixes.h)
     for (const Edit& e : JointFixEdits(*edits)) {
       const int ci = rig.Find(e.camera);

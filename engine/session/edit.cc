@@ -12,7 +12,7 @@ struct KindName {
 constexpr KindName kKindNames[] = {
     {EditKind::kSeed, "seed"},   {EditKind::kReassign, "reassign"}, {EditKind::kSwap, "swap"},
     {EditKind::kSplit, "split"}, {EditKind::kMerge, "merge"},       {EditKind::kOccluded, "occluded"},
-    {EditKind::kJointFix, "joint_fix"}};
+    {EditKind::kJointFix, "joint_fix"}, {EditKind::kPoseAttach, "pose_attach"}};
 
 }  // namespace
 
@@ -42,6 +42,7 @@ Json EditToJson(const Edit& e) {
     if (e.missing) j["missing"] = true;
     else j["position"] = {e.position.x(), e.position.y()};
   }
+  if (e.kind == EditKind::kPoseAttach) j["position"] = {e.position.x(), e.position.y()};
   return j;
 }
 
@@ -58,7 +59,7 @@ Edit EditFromJson(const JsonCursor& c) {
     }
   if (!found)
     c["kind"].Fail("unknown edit kind \"" + kind +
-                   "\" (expected seed, reassign, swap, split, merge, occluded or joint_fix)");
+                   "\" (expected seed, reassign, swap, split, merge, occluded, joint_fix or pose_attach)");
   e.frame = c["frame"].AsInt();
   if (e.frame < 0) c["frame"].Fail("frame must not be negative");
   e.frame_end = c.GetInt("frame_end", -1);
@@ -97,6 +98,12 @@ Edit EditFromJson(const JsonCursor& c) {
         const auto p = c["position"].AsFixed<2>();
         e.position = Eigen::Vector2d(p[0], p[1]);
       }
+      break;
+    }
+    case EditKind::kPoseAttach: {
+      need("camera");
+      const auto p = c["position"].AsFixed<2>();
+      e.position = Eigen::Vector2d(p[0], p[1]);
       break;
     }
   }

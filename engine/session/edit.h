@@ -20,6 +20,8 @@ enum class EditKind {
   kOccluded,  // `person` is absent over [frame, frame_end] (in `camera`, or all if empty)
   kJointFix,  // joint `joint` of `person` in `camera` at `frame` is at `position` (pixels),
               // or, with `missing`, is wrong / not visible: no observation at all
+  kPoseAttach,  // the unassigned 2D skeleton of `camera` at `frame` whose reference
+                // point (engine/session/joint_fixes.h) is at `position` is `person`'s
 };
 const char* ToString(EditKind kind);
 

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,5 +42,32 @@ Edit MakeJointDelete(int person, const std::string& camera, int frame, int joint
 // other way round.
 void JointFixState(const std::vector<Edit>& edits, int person, const std::string& camera, int frame,
                    std::array<bool, kNumJoints>* moved, std::array<bool, kNumJoints>* deleted);
+
+// ---- kPoseAttach: "this unassigned 2D skeleton is person P's" (a skeleton the
+// detector found but that no tracked segment took, e.g. its joints fall outside the
+// person's mask). The edit stores the skeleton's reference point, and is applied to
+// whichever unassigned skeleton of (camera, frame) lies nearest it, within
+// kPoseAttachTolerancePx, so it survives re-loading the detections. The fit's input
+// (ObservationsFromTracks) then takes that skeleton as P's in that camera and frame
+// (instead of the one of P's segment, if any), before P's joint fixes; the Player
+// draws it in P's colour and lets its joints be moved like P's.
+constexpr double kPoseAttachTolerancePx = 25.0;
+
+// The neck when present, else the mean of the present joints (x unwrapped around
+// the first present joint and wrapped into [0, image_width) when image_width > 0);
+// nullopt when no joint is present.
+std::optional<Eigen::Vector2d> PoseReferencePoint(const Pose2D& pose, int image_width = 0);
+
+// The edit attaching `pose` (an unassigned skeleton of camera at frame) to `person`;
+// nullopt when the pose has no joint.
+std::optional<Edit> MakePoseAttach(int person, const std::string& camera, int frame, const Pose2D& pose,
+                                   int image_width = 0);
+
+// For each of `poses` (the unassigned skeletons of camera at frame), the person the
+// kPoseAttach edits give it, or -1. Edits apply in list order: a later edit for the
+// same skeleton wins, and a person attached to a second skeleton of the same camera
+// and frame leaves the first (one skeleton per person per view).
+std::vector<int> PoseAttachments(const std::vector<Edit>& edits, const std::string& camera, int frame,
+                                 const std::vector<Pose2D>& poses, int image_width = 0);
 
 }  // namespace panopose

@@ -148,7 +148,7 @@ void Tracker::ValidateEdits(const std::vector<Edit>& edits) const {
   for (size_t k = 0; k < edits.size(); ++k) {
     const Edit& e = edits[k];
     const std::string where = "edit " + std::to_string(k) + " (" + ToString(e.kind) + ")";
-    if (e.kind == EditKind::kJointFix) continue;
+    if (e.kind == EditKind::kJointFix || e.kind == EditKind::kPoseAttach) continue;  // the fit's, not the tracker's
     if (e.frame < 0 || e.frame >= n_frames)
       throw Error(where + ": frame " + std::to_string(e.frame) + " is outside the sequence [0, " +
                   std::to_string(n_frames) + ")");
@@ -193,6 +193,7 @@ Tracker::FrameConstraints Tracker::ConstraintsAt(int n) const {
         break;
       }
       case EditKind::kJointFix:
+      case EditKind::kPoseAttach:
         break;
     }
   }

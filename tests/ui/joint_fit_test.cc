@@ -215,6 +215,89 @@ TEST(JointDelete, DeleteKeyOnAHoveredJointInMoveJointsModeUndoRedo) {
   EXPECT_EQ(app.state().project->edits[0], e);
 }
 
+// An unassigned (grey) skeleton: in Move joints mode, A gives it to the edit bar's
+// person (a pose_attach edit); it is then drawn in that person's colour, its joints
+// can be grabbed as theirs, and the fit's input takes it. Undo removes it.
+TEST(PoseAttach, AKeyGivesTheHoveredGreySkeletonToPUndoRedo) {
+  ui::GuiApp app(Options(SmallSynthProject(), 6));
+  Driver d(&app);
+  d.Frames(2);
+  const JointTarget t = FindJoint(app, 0);
+  ASSERT_GE(t.joint, 0);
+  // A detected skeleton no segment took: a copy of a tracked one, 40 px towards the
+  // view's centre.
+  auto segs = std::make_shared<ProjectSegments>(*app.state().tracking.segments);
+  FrameDetections& fd = segs->detections[t.tracker_camera].frames[6];
+  Pose2D extra = *fd.segments[t.segment].pose;
+  const ui::ScreenRect rect = Mapping(app, 0).rect();
+  const double dx = t.screen.x < rect.x + 0.5f * rect.w ? 40 : -40;
+  const double w = Mapping(app, 0).image_w();
+  for (Keypoint2D& k : extra.joints)
+    if (k.present()) k.px.x() = std::fmod(k.px.x() + dx + w, w);
+  fd.poses.push_back(extra);
+  app.state().tracking.segments = segs;
+  const std::string cam = segs->cameras[t.tracker_camera];
+  d.Frames(1);
+  const ui::ViewMapping m = Mapping(app, 0);
+  const Eigen::Vector2d jp = extra.joints[t.joint].px;  // a joint to point at
+  const std::vector<int> shifts = m.Shifts(jp.x(), jp.x());
+  ASSERT_FALSE(shifts.empty());
+  const ImVec2 at(m.ScreenX(jp.x(), shifts[0]), m.ScreenY(jp.y()));
+  // Not in Move joints mode: A does nothing.
+  d.MoveTo(at.x, at.y);
+  EXPECT_FALSE(app.view().player.hover_skeleton.valid());
+  d.Key(GLFW_KEY_A);
+  EXPECT_TRUE(app.state().project->edits.empty());
+  d.Key(GLFW_KEY_J);
+  d.MoveTo(at.x + 1.f, at.y);
+  ASSERT_TRUE(app.view().player.hover_skeleton.valid()) << "the grey skeleton under the mouse";
+  EXPECT_FALSE(app.view().player.hover_joint.valid());
+  const int target = 7;
+  app.view().player.target_person = target;
+  d.MoveTo(-1000.f, -1000.f);
+  const cv::Mat grey = app.Capture(1).clone();
+  d.MoveTo(at.x + 1.f, at.y);
+  d.Key(GLFW_KEY_A);
+  ASSERT_EQ(app.state().project->edits.size(), 1u);
+  const Edit e = app.state().project->edits[0];
+  EXPECT_EQ(e.kind, EditKind::kPoseAttach);
+  EXPECT_EQ(e.person, target);
+  EXPECT_EQ(e.camera, cam);
+  EXPECT_EQ(e.frame, 6);
+  EXPECT_NEAR((e.position - *PoseReferencePoint(extra, m.image_w())).norm(), 0.0, 1e-9);
+  EXPECT_EQ(app.state().history.NextUndo()->Name(), "Attach " + cam + " skeleton at frame 6 to P7");
+  d.Frames(2);
+  app.state().tracking.segments = segs;  // (a re-track may have reloaded them)
+  d.Frames(1);
+  // Drawn in P7's colour now: the pixels around that joint changed.
+  d.MoveTo(-1000.f, -1000.f);
+  const cv::Mat coloured = app.Capture(1).clone();
+  const cv::Rect box(int(at.x) - 6, int(at.y) - 6, 13, 13);
+  EXPECT_GT(MeanAbsDiff(coloured(box), grey(box)), 3.0);
+  // Its joints are P7's to move: the joint under the mouse is found as P7's.
+  d.MoveTo(at.x + 1.f, at.y);
+  const ui::JointRef h = app.view().player.hover_joint;
+  ASSERT_TRUE(h.valid());
+  EXPECT_EQ(h.person, target);
+  EXPECT_EQ(h.joint, t.joint);
+  // The fit's input: P7 has that skeleton in that view.
+  const ui::AppState& s = app.state();
+  const Project& p = *s.project;
+  const LoadedObservations obs = ObservationsFromTracks(p.rig, *s.tracking.segments, *s.tracking.result, &p.edits);
+  const int ci = p.rig.Find(cam);
+  const PersonObservations* p7 = nullptr;
+  for (const PersonObservations& po : obs.people)
+    if (po.person_id == target) p7 = &po;
+  ASSERT_NE(p7, nullptr);
+  ASSERT_TRUE(p7->frames[6][ci]);
+  EXPECT_EQ(p7->frames[6][ci]->joints[t.joint].px, jp);
+  d.Key(GLFW_KEY_Z, /*ctrl=*/true);
+  EXPECT_TRUE(app.state().project->edits.empty());
+  d.Key(GLFW_KEY_Z, true, /*shift=*/true);
+  ASSERT_EQ(app.state().project->edits.size(), 1u);
+  EXPECT_EQ(app.state().project->edits[0], e);
+}
+
 TEST(JointDrag, MoveJointsModeOnARolledZoomedViewIsWrapAware) {
   ui::GuiApp app(Options(SmallSynthProject(), 9));
   Driver d(&app);

@@ -202,3 +202,124 @@ TEST(JointDelete, TheFitInputLosesThatJointOnly) {
 
 }  // namespace
 }  // namespace panopose
+
+namespace panopose {
+namespace {
+
+Pose2D PoseAt(double x, double y, bool neck = true) {
+  Pose2D p;
+  for (int j = 0; j < kNumJoints; ++j) p.joints[j] = {Eigen::Vector2d(x + (j % 3) - 1, y + 3 * j), 0.6};
+  if (!neck) p.joints[kNeck] = {};
+  return p;
+}
+
+TEST(PoseAttach, ReferencePointIsTheNeckOrTheWrappedMeanOfTheJoints) {
+  EXPECT_EQ(*PoseReferencePoint(PoseAt(100, 50)), PoseAt(100, 50).joints[kNeck].px);
+  EXPECT_FALSE(PoseReferencePoint(Pose2D{}));
+  // No neck, joints on both sides of the seam of a 400 px image: the mean is on the seam.
+  Pose2D p;
+  p.joints[kLHip] = {Eigen::Vector2d(398, 100), 0.5};
+  p.joints[kRHip] = {Eigen::Vector2d(4, 110), 0.5};
+  const auto r = PoseReferencePoint(p, 400);
+  ASSERT_TRUE(r);
+  EXPECT_NEAR(r->x(), 1.0, 1e-9);
+  EXPECT_NEAR(r->y(), 105.0, 1e-9);
+  EXPECT_NEAR(PoseReferencePoint(p)->x(), 201.0, 1e-9);  // without the width: a plain mean
+}
+
+TEST(PoseAttach, NearestSkeletonWithinToleranceLaterEditsWin) {
+  const std::vector<Pose2D> poses = {PoseAt(100, 50), PoseAt(300, 60), PoseAt(2, 40, false)};
+  const Edit a = *MakePoseAttach(7, "cam_b", 4, poses[1], 400);
+  EXPECT_EQ(a.kind, EditKind::kPoseAttach);
+  EXPECT_EQ(PoseAttachments({a}, "cam_b", 4, poses, 400), (std::vector<int>{-1, 7, -1}));
+  // Another camera or frame: nothing.
+  EXPECT_EQ(PoseAttachments({a}, "cam_a", 4, poses, 400), (std::vector<int>{-1, -1, -1}));
+  EXPECT_EQ(PoseAttachments({a}, "cam_b", 5, poses, 400), (std::vector<int>{-1, -1, -1}));
+  // The skeleton moved a little (re-detected): still found; too far: gone.
+  std::vector<Pose2D> moved = poses;
+  moved[1] = PoseAt(310, 60);
+  EXPECT_EQ(PoseAttachments({a}, "cam_b", 4, moved, 400)[1], 7);
+  moved[1] = PoseAt(340, 60);
+  EXPECT_EQ(PoseAttachments({a}, "cam_b", 4, moved, 400)[1], -1);
+  // Across the seam (reference point wrapped).
+  Edit seam = *MakePoseAttach(3, "cam_b", 4, poses[2], 400);
+  seam.position.x() = 398;  // 4 px away the short way round
+  EXPECT_EQ(PoseAttachments({seam}, "cam_b", 4, poses, 400)[2], 3);
+  // The same skeleton given to someone else later: the later edit wins; the same
+  // person given a second skeleton leaves the first.
+  const Edit b = *MakePoseAttach(9, "cam_b", 4, poses[1], 400);
+  EXPECT_EQ(PoseAttachments({a, b}, "cam_b", 4, poses, 400), (std::vector<int>{-1, 9, -1}));
+  const Edit c = *MakePoseAttach(7, "cam_b", 4, poses[0], 400);
+  EXPECT_EQ(PoseAttachments({a, c}, "cam_b", 4, poses, 400), (std::vector<int>{7, -1, -1}));
+  EXPECT_FALSE(MakePoseAttach(7, "cam_b", 4, Pose2D{}, 400));
+}
+
+TEST(PoseAttach, JsonRoundTripAndErrors) {
+  const Edit a = *MakePoseAttach(2, "cam_a", 11, PoseAt(120.5, 40), 0);
+  const Json j = EditToJson(a);
+  EXPECT_EQ(j["kind"], "pose_attach");
+  EXPECT_EQ(EditFromJson(JsonCursor(j, "p.json", "/edits/0")), a);
+  Json bad = j;
+  bad.erase("position");
+  try {
+    EditFromJson(JsonCursor(bad, "p.json", "/edits/0"));
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("p.json: /edits/0: missing required member \"position\""), std::string::npos) << e.what();
+  }
+  bad = j;
+  bad.erase("camera");
+  EXPECT_THROW(EditFromJson(JsonCursor(bad, "p.json", "/edits/0")), Error);
+}
+
+// The fit's input: the attached skeleton is the person's in that view (replacing the
+// one of their segment), and their joint fixes apply on top of it.
+TEST(PoseAttach, ObservationsFromTracksTakeTheAttachedSkeleton) {
+  Stereo360RigOptions ro;
+  const Rig rig = MakeStereo360Rig(ro);
+  const int width = rig.cameras[0].model->width();
+  ProjectSegments segs;
+  segs.cameras = {rig.cameras[0].name, rig.cameras[1].name};
+  TrackResult tracks;
+  const int nf = 3;
+  tracks.frames.resize(nf);
+  for (int c = 0; c < 2; ++c) {
+    segs.detections[c].camera = segs.cameras[c];
+    segs.detections[c].frames.resize(nf);
+    for (int f = 0; f < nf; ++f) {
+      Segment s;
+      s.pose = PoseAt(100, 50);
+      segs.detections[c].frames[f].segments.push_back(s);
+      segs.detections[c].frames[f].poses = {PoseAt(width - 1.0, 70, false), PoseAt(500, 80)};
+      tracks.frames[f].segment_person[c] = {5};
+    }
+  }
+  for (int f = 0; f < nf; ++f) {
+    TrackedPerson tp;
+    tp.id = 5;
+    tp.segment = {0, 0};
+    tracks.frames[f].people.push_back(tp);
+  }
+  const auto& unassigned = segs.detections[1].frames[1].poses;
+  const std::vector<Edit> edits = {*MakePoseAttach(5, segs.cameras[1], 1, unassigned[0], width),
+                                   MakeJointFix(5, segs.cameras[1], 1, kNose, 3, 60, width),
+                                   *MakePoseAttach(6, segs.cameras[1], 2, segs.detections[1].frames[2].poses[1], width)};
+  const LoadedObservations obs = ObservationsFromTracks(rig, segs, tracks, &edits);
+  ASSERT_EQ(obs.people.size(), 2u);
+  const PersonObservations& p5 = obs.people[0];
+  ASSERT_TRUE(p5.frames[1][1]);
+  EXPECT_EQ(p5.frames[1][1]->joints[kLHip].px, unassigned[0].joints[kLHip].px) << "the attached skeleton";
+  EXPECT_FALSE(p5.frames[1][1]->joints[kNeck].present());
+  EXPECT_EQ(p5.frames[1][1]->joints[kNose].px, Eigen::Vector2d(3, 60)) << "the joint fix on top of it";
+  EXPECT_EQ(p5.frames[1][0]->joints[kNeck].px, PoseAt(100, 50).joints[kNeck].px) << "other views: the segment's";
+  EXPECT_EQ(p5.frames[0][1]->joints[kNeck].px, PoseAt(100, 50).joints[kNeck].px);
+  // A person the tracker has nowhere gets that one view.
+  EXPECT_EQ(obs.people[1].person_id, 6);
+  ASSERT_TRUE(obs.people[1].frames[2][1]);
+  EXPECT_EQ(obs.people[1].frames[2][1]->NumPresent(), kNumJoints);
+  EXPECT_FALSE(obs.people[1].frames[2][0]);
+  EXPECT_FALSE(obs.people[1].frames[1][1]);
+}
+
+}  // namespace
+}  // namespace panopose
