@@ -108,6 +108,7 @@ struct PlayerViewState {
 
 struct OverlayToggles {
   bool outlines = true, fills = true, labels = true, joints = true, skeleton = true, trail = true;
+  bool ground_truth = false;  // the ground truth's 2D joints (white dashed), View menu
 };
 
 // What the user picked in the player (presentation; edits refer to it explicitly).

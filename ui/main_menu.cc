@@ -67,6 +67,8 @@ void ViewMenu(PanelContext& ctx) {
   ImGui::MenuItem("Camera labels", nullptr, &ctx.view.show_camera_labels);
   ImGui::MenuItem("Ground-truth skeletons (3D)", ShortcutKeys(Action::kToggleGroundTruth),
                   &ctx.view.show_ground_truth, ctx.state.tracking.ground_truth != nullptr);
+  ImGui::MenuItem("Ground-truth joints (Player)", nullptr, &ctx.view.player.overlays.ground_truth,
+                  ctx.state.tracking.ground_truth != nullptr);
   ImGui::MenuItem("Status bar", nullptr, &ctx.view.show_status_bar);
   ImGui::MenuItem("Edit history", ShortcutKeys(Action::kToggleHistory), &ctx.view.show_history);
   ImGui::MenuItem("Inspector", nullptr, &ctx.view.show_inspector);

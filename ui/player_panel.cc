@@ -9,6 +9,7 @@
 #include <imgui.h>
 #include <opencv2/imgproc.hpp>
 
+#include "engine/fit/fit_inputs.h"
 #include "engine/fit/fit_results_io.h"
 #include "engine/io/segments_project.h"
 #include "engine/session/joint_fixes.h"
@@ -455,6 +456,41 @@ void PlayerPanel::DrawOverlays(const PanelContext& ctx, int view, const ViewMapp
           }
       }
     }
+  }
+
+  // The ground truth's 2D joints in this camera (white dashed bones, hollow joints;
+  // the simulation's ids), for checking detections, tracks and fits against it.
+  if (o.ground_truth && s.tracking.ground_truth) {
+    const GroundTruth& gt = *s.tracking.ground_truth;
+    const int ci = s.project->rig.Find(cameras_[view]);
+    if (ci >= 0 && ci < static_cast<int>(gt.joints2d.size()) && frame < static_cast<int>(gt.joints2d[ci].size()))
+      for (const Pose2D& pose : gt.joints2d[ci][frame]) {
+        int ref = -1;
+        for (int j = 0; j < kNumJoints && ref < 0; ++j)
+          if (pose.joints[j].present()) ref = j;
+        if (ref < 0) continue;
+        const double rx = pose.joints[ref].px.x();
+        for (int k : m.Shifts(rx - 0.25 * W, rx + 0.25 * W)) {
+          for (const Bone& b : kBones) {
+            const Keypoint2D& pa = pose.joints[b.parent];
+            const Keypoint2D& pb = pose.joints[b.child];
+            if (!pa.present() || !pb.present()) continue;
+            const double xa = UnwrapNear(pa.px.x(), rx, W), xb = UnwrapNear(pb.px.x(), xa, W);
+            const ImVec2 a(m.ScreenX(xa, k), m.ScreenY(pa.px.y())), c(m.ScreenX(xb, k), m.ScreenY(pb.px.y()));
+            const float len = std::hypot(c.x - a.x, c.y - a.y);
+            const int dashes = std::max(1, static_cast<int>(len / 6.f));
+            for (int d = 0; d < dashes; d += 2) {
+              const float t0 = float(d) / dashes, t1 = std::min(1.f, float(d + 1) / dashes);
+              dl->AddLine(ImVec2(a.x + (c.x - a.x) * t0, a.y + (c.y - a.y) * t0),
+                          ImVec2(a.x + (c.x - a.x) * t1, a.y + (c.y - a.y) * t1), IM_COL32(255, 255, 255, 230), 1.5f);
+            }
+          }
+          for (const Keypoint2D& j : pose.joints)
+            if (j.present())
+              dl->AddCircle(ImVec2(m.ScreenX(UnwrapNear(j.px.x(), rx, W), k), m.ScreenY(j.px.y())), 3.5f,
+                            IM_COL32(255, 255, 255, 230), 0, 1.f);
+        }
+      }
   }
 
   // Unassigned 2D skeletons: grey, or in the person's colour once an edit gave them to

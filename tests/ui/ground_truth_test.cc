@@ -10,6 +10,7 @@
 #include "tests/ui/player_test_util.h"
 #include "tests/ui/ui_test_util.h"
 #include "ui/panels.h"
+#include "ui/player_view.h"
 
 namespace panopose::test {
 namespace {
@@ -91,6 +92,53 @@ TEST(View3D, GroundTruthSkeletonsAreDrawnWhereTheyAreWithAToggle) {
   EXPECT_GT(value / changed, 140.0);
   // A stick figure per person, not a repaint of the view.
   EXPECT_LT(changed, on.rows * on.cols / 40);
+}
+
+// The Player's ground-truth overlay (View › Ground-truth joints, off by default): the
+// GT 2D joints of each view's camera drawn white where they are.
+TEST(PlayerGroundTruth, JointsAreDrawnAtTheirPixelsWhenTurnedOn) {
+  ChdirToSourceRoot();
+  ui::GuiOptions o = DeterministicOptions();
+  o.project = SmallSynthProject();
+  o.frame = 12;
+  ui::GuiApp app(o);
+  const cv::Mat off = app.Capture(2).clone();
+  ASSERT_TRUE(app.state().tracking.ground_truth);
+  EXPECT_FALSE(app.view().player.overlays.ground_truth) << "off by default";
+  app.view().player.overlays.ground_truth = true;
+  const cv::Mat on = app.Capture(2).clone();
+  const GroundTruth gt = LoadGroundTruth(*app.state().project);
+  const auto& pl = app.central().player();
+  const Project& p = *app.state().project;
+  int joints = 0, changed_near = 0;
+  for (int view = 0; view < 2; ++view) {
+    const int ci = p.rig.Find(pl.cameras()[view]);
+    ASSERT_GE(ci, 0);
+    ASSERT_LT(ci, static_cast<int>(gt.joints2d.size()));
+    const auto& model = p.rig.cameras[ci].model;
+    const ui::ViewMapping m(model->width(), model->height(), pl.view_rect(view), app.view().player.views[view]);
+    for (const Pose2D& pose : gt.joints2d[ci][12])
+      for (const Keypoint2D& k : pose.joints) {
+        if (!k.present()) continue;
+        for (int shift : m.Shifts(k.px.x(), k.px.x())) {
+          const int x = static_cast<int>(m.ScreenX(k.px.x(), shift)), y = static_cast<int>(m.ScreenY(k.px.y()));
+          if (x < 5 || y < 5 || x >= on.cols - 5 || y >= on.rows - 5) continue;
+          ++joints;
+          const cv::Rect box(x - 4, y - 4, 9, 9);
+          changed_near += MeanAbsDiff(on(box), off(box)) > 5.0;
+        }
+      }
+  }
+  ASSERT_GT(joints, 20) << "the small project's people are in view at frame 12";
+  EXPECT_GT(changed_near, 0.8 * joints) << "GT joints not drawn where they are";
+  // Only there: most of the image is unchanged.
+  cv::Mat diff;
+  cv::Mat1b grey;
+  cv::absdiff(on, off, diff);
+  cv::cvtColor(diff, grey, cv::COLOR_BGR2GRAY);
+  EXPECT_LT(cv::countNonZero(grey > 30), on.rows * on.cols / 40);
+  app.view().player.overlays.ground_truth = false;
+  EXPECT_LT(MeanAbsDiff(app.Capture(2), off), 0.01) << "off again: the same image";
 }
 
 TEST(View3D, NoGroundTruthNoOverlay) {
