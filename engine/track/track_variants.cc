@@ -13,7 +13,8 @@ std::vector<std::string> TrackerVariantNames() {
           "no-height",     "no-azimuth",                "no-agreement",      "no-triangulation-check",
           "no-world-prediction", "no-recovery",         "literal-col-loc",   "literal-scale",
           "literal-height-prediction", "literal-azimuth-prediction", "literal-reject",
-          "occlusion-aware-height", "no-reid", "single-camera-births", "no-consolidation"};
+          "occlusion-aware-height", "no-reid", "single-camera-births", "no-consolidation",
+          "no-partial-floor"};
 }
 
 void ApplyTrackerVariant(const std::string& v, TrackerOptions* o) {
@@ -56,6 +57,7 @@ void ApplyTrackerVariant(const std::string& v, TrackerOptions* o) {
   else if (v == "no-reid") o->reid = false;
   else if (v == "single-camera-births") o->single_camera_births = true;
   else if (v == "no-consolidation") o->consolidate = false;
+  else if (v == "no-partial-floor") o->partial_floor = 0.0;
   else {
     std::string known;
     for (const auto& n : TrackerVariantNames()) known += (known.empty() ? "" : ", ") + n;

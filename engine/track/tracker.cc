@@ -12,6 +12,9 @@
 namespace panopose {
 namespace {
 
+// The standing height the partial-segment floor assumes (TrackerOptions::partial_floor).
+constexpr double kPersonHeightM = 1.7;
+
 constexpr double kForced = -1e6;
 constexpr double kConsolidateSizeTolerance = 0.25;  // cost of a user-forced (hard) assignment
 
@@ -451,7 +454,18 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
           const BandModel& prev = cs.last.empty() ? tr.cam[1 - c].last : cs.last;
           const BandModel& first = cs.first.empty() ? tr.cam[1 - c].first : cs.first;
           const TemporalCost tc = TemporalAssociationCost(sf, prev, first, pred, width, ts, options_.track_interp);
-          const double pos = tc.total - tc.app_prev - tc.app_first;
+          double pos = tc.total - tc.app_prev - tc.app_first;
+          // A partial segment (TrackerOptions::partial_floor): D and A normalised by at
+          // least partial_floor x the height of a 1.7 m person at the track's distance.
+          const double dist = cs.dist1 > 0 ? cs.dist1 : tr.cam[1 - c].dist1;
+          if (options_.partial_floor > 0 && dist > 0 && !options_.track_interp.occlusion_aware_height) {
+            const double h = cams_[c].position.z();
+            const double expected = (0.5 * width / kPi) * (std::atan((kPersonHeightM - h) / dist) + std::atan(h / dist));
+            const double floor_px = options_.partial_floor * expected;
+            const double iota_pred = std::max(1.0, pred.iota);
+            if (sf.stats.iota < options_.partial_max * expected && floor_px > iota_pred)
+              pos = (ts.phi_d * tc.d + ts.phi_a * tc.a) * iota_pred / floor_px / std::max(1.0, pred.widen);
+          }
           if (pos <= ts.position_gate && reid_ok(rows[r], c, cols[k])) P(r, k) = tc.total;
         }
       }

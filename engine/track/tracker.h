@@ -38,6 +38,14 @@ struct TrackerOptions {
   // predicted nearer the pair's floor point (and of the right size) takes the pair,
   // the other is unseen. Runs only while re-identification's calibration is on.
   bool consolidate = true;
+  // Partial segments in the recovery pass (ours, docs/tracking.md): D and A of eq. 6
+  // are fractions of the predicted height, so for a sliver of a person emerging from
+  // behind an occluder (a few pixels tall, and so is the prediction of a track that
+  // followed it) a few pixels of offset looked like a jump. For a segment shorter
+  // than partial_max x the height a 1.7 m person has at the track's last floor
+  // distance, they are normalised by at least partial_floor x that height (0 = off).
+  double partial_floor = 0.5;
+  double partial_max = 0.3;
   // Re-identification (ours, docs/tracking.md): the full colour model of eq. 3
   // (col_glo + col_reg + col_loc) against each track's first appearance, used where
   // eq. 6 has only position to go on: a recovered or adopted segment must look like

@@ -32,7 +32,7 @@ TEST(TrackVariants, EveryListedNameAppliesAndChangesSomething) {
         o.track_interp.literal_reject != defaults.track_interp.literal_reject ||
         o.track_interp.occlusion_aware_height != defaults.track_interp.occlusion_aware_height ||
         o.reid != defaults.reid || o.single_camera_births != defaults.single_camera_births ||
-        o.consolidate != defaults.consolidate;
+        o.consolidate != defaults.consolidate || o.partial_floor != defaults.partial_floor;
     EXPECT_TRUE(changed) << name;
   }
 }
