@@ -134,6 +134,7 @@ struct SkeletonRef {
   int view = -1;       // player view, -1: none
   std::string camera;  // the view's camera
   int frame = -1;
+  int index = -1;  // in that frame's unassigned skeletons
   int image_width = 0;
   Pose2D pose;  // the skeleton (the edit stores its reference point)
   bool valid() const { return view >= 0 && frame >= 0; }

@@ -300,7 +300,8 @@ SkeletonRef PlayerPanel::NearestUnassigned(const PanelContext& ctx, int view, co
         const float dx = m.ScreenX(kp.px.x(), k) - mouse.x, dy = m.ScreenY(kp.px.y()) - mouse.y;
         if (dx * dx + dy * dy >= best_d2) continue;
         best_d2 = dx * dx + dy * dy;
-        best = {view, ctx.state.tracking.segments->cameras[tc], ctx.state.frame, m.image_w(), det->poses[i]};
+        best = {view, ctx.state.tracking.segments->cameras[tc], ctx.state.frame, static_cast<int>(i), m.image_w(),
+                det->poses[i]};
       }
     }
   }
@@ -503,7 +504,7 @@ void PlayerPanel::DrawOverlays(const PanelContext& ctx, int view, const ViewMapp
       std::array<bool, kNumJoints> fixed{};
       const Pose2D pose = owner >= 0 ? ShownPose(s, tc, -1, det->poses[i], owner, &fixed) : det->poses[i];
       const bool hovered = owner < 0 && hs.valid() && hs.view == view && hs.frame == frame &&
-                           PoseReferencePoint(hs.pose, W) == PoseReferencePoint(det->poses[i], W);
+                           hs.index == static_cast<int>(i);
       const ImU32 col = owner >= 0 ? PersonColor(owner) : hovered ? IM_COL32(255, 255, 255, 230) : IM_COL32(190, 190, 190, 160);
       for (int k : m.Shifts(0, W)) {
         for (const Bone& b : kBones) {

@@ -18,12 +18,6 @@ cv::Mat Blob(const cv::Mat& image, const DnnInput& in) {
                                 in.swap_rb, false);
 }
 
-std::string ShapeOf(const cv::Mat& m) {
-  std::string s;
-  for (int i = 0; i < m.dims; ++i) s += (i ? " x " : "") + std::to_string(m.size[i]);
-  return s.empty() ? "empty" : s;
-}
-
 cv::dnn::Net ReadOnnx(const std::filesystem::path& file, const std::string& what, const std::string& how) {
   RequireModelFile(file, what, how);
   try {
@@ -42,6 +36,12 @@ cv::Mat1f Plane(const cv::Mat& blob, int c) {
 }
 
 }  // namespace
+
+std::string ShapeOf(const cv::Mat& m) {
+  std::string s;
+  for (int i = 0; i < m.dims; ++i) s += (i ? " x " : "") + std::to_string(m.size[i]);
+  return s.empty() ? "empty" : s;
+}
 
 std::string OpenPoseModelHint() {
   return "The OpenPose COCO model is not distributed with panopose: get pose_deploy_linevec.prototxt and "

@@ -49,6 +49,9 @@ class CropPoseModel {
   virtual std::vector<Pose2D> Run(const cv::Mat& crop) = 0;  // BGR CV_8UC3
 };
 
+// A blob's shape for messages, e.g. "1 x 57 x 46 x 46" ("empty" when it has none).
+std::string ShapeOf(const cv::Mat& m);
+
 // The hint of a missing OpenPose file: where to get it and what to set.
 std::string OpenPoseModelHint();
 

@@ -11,12 +11,6 @@
 namespace panopose {
 namespace {
 
-std::string ShapeOf(const cv::Mat& m) {
-  std::string s;
-  for (int i = 0; i < m.dims; ++i) s += (i ? " x " : "") + std::to_string(m.size[i]);
-  return s.empty() ? "empty" : s;
-}
-
 // Bilinear sample of an h x w plane at (u, v) (cell centres at integers), clamped
 // to the border.
 float SampleClamped(const float* plane, int h, int w, double u, double v) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <map>
+#include <set>
 #include <regex>
 
 #include "engine/core/error.h"
@@ -290,11 +291,12 @@ LoadedObservations ObservationsFromTracks(const Rig& rig, const ProjectSegments&
         po.frames[f][cam[c]] = *segs[s].pose;
       }
     }
-  if (edits)  // unassigned skeletons the user gave to a person (kPoseAttach)
+  if (edits) {  // unassigned skeletons the user gave to a person (kPoseAttach)
+    std::set<std::pair<int, int>> views;  // (camera, frame) with such edits, each resolved once
     for (const Edit& e : *edits) {
       if (e.kind != EditKind::kPoseAttach || e.frame < 0 || e.frame >= nf) continue;
       const int c = e.camera == segments.cameras[0] ? 0 : e.camera == segments.cameras[1] ? 1 : -1;
-      if (c < 0) continue;
+      if (c < 0 || !views.insert({c, e.frame}).second) continue;
       const auto& poses = segments.detections[c].frames[e.frame].poses;
       const auto& model = rig.cameras[cam[c]].model;
       const int width = model && model->kind() == CameraModelKind::kEquirect ? model->width() : 0;
@@ -309,6 +311,7 @@ LoadedObservations ObservationsFromTracks(const Rig& rig, const ProjectSegments&
         po.frames[e.frame][cam[c]] = poses[i];
       }
     }
+  }
   if (edits)  // the user's joint fixes (engine/session/joint_fixes.h)
     for (const Edit& e : JointFixEdits(*edits)) {
       const int ci = rig.Find(e.camera);

@@ -15,8 +15,9 @@ namespace {
 // The standing height the partial-segment floor assumes (TrackerOptions::partial_floor).
 constexpr double kPersonHeightM = 1.7;
 
-constexpr double kForced = -1e6;
-constexpr double kConsolidateSizeTolerance = 0.25;  // cost of a user-forced (hard) assignment
+constexpr double kForced = -1e6;  // cost of a user-forced (hard) assignment
+// Consolidation's size guard: iota x distance within this fraction of the winner's.
+constexpr double kConsolidateSizeTolerance = 0.25;
 
 struct Forced {
   int cam, seg, person;

@@ -4,45 +4,18 @@
 // a few pixels tall) are kept on their track with the floor and mostly lost without.
 #include <gtest/gtest.h>
 
-#include "engine/eval/track_ground_truth.h"
-#include "engine/eval/track_metrics.h"
-#include "engine/session/project.h"
-#include "engine/synth/presets.h"
-#include "engine/synth/synth.h"
-#include "engine/track/track_project.h"
-#include "engine/track/track_variants.h"
-#include "engine/track/tracker.h"
-#include "tests/test_util.h"
+#include "tests/slow/synth_tracking.h"
 
 namespace panopose {
 namespace {
 
 TEST(TrackPartialSegments, OccludedCrateKeepsTheSliversBehindTheCrate) {
-  Json j = synth::PresetJson("occluded-crate");
-  synth::SpecOverrides o;
-  o.frames = 90;  // the first pass behind the crate is at frames 60-75
-  synth::ApplyOverrides(o, &j);
-  const synth::SceneSpec spec = synth::SceneSpecFromJson(JsonCursor(j, "preset occluded-crate"), {});
-  test::TempDir dir;
-  const synth::SynthSummary s = synth::GenerateScene(spec, j, dir.path());
-  const Project p = LoadProject(s.project_file);
-  const ProjectSegments segs = LoadProjectSegments(p);
-  std::vector<std::string> warnings;
-  const SequenceFeatures features = ComputeProjectFeatures(p, segs, &warnings);
-  const Rig& rig = p.rig;
-  auto run = [&](const std::string& variant) {
-    TrackerOptions options = TrackerOptionsFromProject(p);
-    ApplyTrackerVariant(variant, &options);
-    Tracker tracker(rig.cameras[rig.Find(segs.cameras[0])], rig.cameras[rig.Find(segs.cameras[1])], &features,
-                    options);
-    return tracker.Run(p.edits);
-  };
-  const TrackResult with = run("ours");
-  const TrackResult without = run("no-partial-floor");
-  const TrackEvalReport rw =
-      EvaluateTracking(BuildTrackEvalInput(p.Resolve(p.ground_truth), segs, with, p.settings.track.jump_min_frames));
-  const TrackEvalReport ro = EvaluateTracking(
-      BuildTrackEvalInput(p.Resolve(p.ground_truth), segs, without, p.settings.track.jump_min_frames));
+  // The first pass behind the crate is at frames 60-75.
+  const test::SynthTrackingScene scene("occluded-crate", 90);
+  const TrackResult with = scene.Run("ours");
+  const TrackResult without = scene.Run("no-partial-floor");
+  const TrackEvalReport rw = scene.Evaluate(with);
+  const TrackEvalReport ro = scene.Evaluate(without);
   EXPECT_EQ(rw.combined.jumps, 0);
   EXPECT_GT(rw.combined.accuracy, ro.combined.accuracy + 0.02)
       << "with " << rw.combined.accuracy << ", without " << ro.combined.accuracy;

@@ -18,6 +18,37 @@ Pose2D SomePose() {
   return p;
 }
 
+// Track 5, seen by both cameras of the stereo rig in `nf` frames, each view's segment
+// carrying `pose`: the tracker's association that ObservationsFromTracks reads.
+struct OneTrack {
+  Rig rig;
+  ProjectSegments segs;
+  TrackResult tracks;
+};
+OneTrack OneTrackedPerson(int nf, const Pose2D& pose) {
+  OneTrack o;
+  o.rig = MakeStereo360Rig(Stereo360RigOptions{});
+  o.segs.cameras = {o.rig.cameras[0].name, o.rig.cameras[1].name};
+  o.tracks.frames.resize(nf);
+  for (int c = 0; c < 2; ++c) {
+    o.segs.detections[c].camera = o.segs.cameras[c];
+    o.segs.detections[c].frames.resize(nf);
+    for (int f = 0; f < nf; ++f) {
+      Segment s;
+      s.pose = pose;
+      o.segs.detections[c].frames[f].segments.push_back(s);
+      o.tracks.frames[f].segment_person[c] = {5};
+    }
+  }
+  for (int f = 0; f < nf; ++f) {
+    TrackedPerson tp;
+    tp.id = 5;
+    tp.segment = {0, 0};
+    o.tracks.frames[f].people.push_back(tp);
+  }
+  return o;
+}
+
 TEST(JointFixes, OverrideMatchingJointWithConfidenceOne) {
   std::vector<Edit> edits;
   edits.push_back(MakeJointFix(3, "cam_a", 7, kNeck, 210.5, 60.25));
@@ -61,29 +92,10 @@ TEST(JointFixes, MakeJointFixWrapsAtTheSeam) {
 }
 
 TEST(JointFixes, ObservationsFromTracksUseTheFixedJoint) {
-  Stereo360RigOptions ro;
-  const Rig rig = MakeStereo360Rig(ro);
-  ProjectSegments segs;
-  segs.cameras = {rig.cameras[0].name, rig.cameras[1].name};
-  TrackResult tracks;
-  const int nf = 3;
-  tracks.frames.resize(nf);
-  for (int c = 0; c < 2; ++c) {
-    segs.detections[c].camera = segs.cameras[c];
-    segs.detections[c].frames.resize(nf);
-    for (int f = 0; f < nf; ++f) {
-      Segment s;
-      s.pose = SomePose();
-      segs.detections[c].frames[f].segments.push_back(s);
-      tracks.frames[f].segment_person[c] = {5};
-    }
-  }
-  for (int f = 0; f < nf; ++f) {
-    TrackedPerson tp;
-    tp.id = 5;
-    tp.segment = {0, 0};
-    tracks.frames[f].people.push_back(tp);
-  }
+  const OneTrack one = OneTrackedPerson(3, SomePose());
+  const Rig& rig = one.rig;
+  ProjectSegments segs = one.segs;
+  const TrackResult& tracks = one.tracks;
   std::vector<Edit> edits = {
       MakeJointFix(5, segs.cameras[1], 1, kLAnkle, 321, 123),
       MakeJointFix(8, segs.cameras[0], 2, kNose, 10, 20)};  // an untracked id
@@ -161,29 +173,10 @@ TEST(JointDelete, JsonRoundTripAndOldFilesStillLoad) {
 }
 
 TEST(JointDelete, TheFitInputLosesThatJointOnly) {
-  Stereo360RigOptions ro;
-  const Rig rig = MakeStereo360Rig(ro);
-  ProjectSegments segs;
-  segs.cameras = {rig.cameras[0].name, rig.cameras[1].name};
-  TrackResult tracks;
-  const int nf = 3;
-  tracks.frames.resize(nf);
-  for (int c = 0; c < 2; ++c) {
-    segs.detections[c].camera = segs.cameras[c];
-    segs.detections[c].frames.resize(nf);
-    for (int f = 0; f < nf; ++f) {
-      Segment s;
-      s.pose = SomePose();
-      segs.detections[c].frames[f].segments.push_back(s);
-      tracks.frames[f].segment_person[c] = {5};
-    }
-  }
-  for (int f = 0; f < nf; ++f) {
-    TrackedPerson tp;
-    tp.id = 5;
-    tp.segment = {0, 0};
-    tracks.frames[f].people.push_back(tp);
-  }
+  const OneTrack one = OneTrackedPerson(3, SomePose());
+  const Rig& rig = one.rig;
+  ProjectSegments segs = one.segs;
+  const TrackResult& tracks = one.tracks;
   const std::vector<Edit> edits = {MakeJointDelete(5, segs.cameras[0], 1, kLElbow),
                                    MakeJointDelete(5, segs.cameras[1], 2, kNose)};
   const LoadedObservations obs = ObservationsFromTracks(rig, segs, tracks, &edits);
@@ -275,31 +268,13 @@ TEST(PoseAttach, JsonRoundTripAndErrors) {
 // The fit's input: the attached skeleton is the person's in that view (replacing the
 // one of their segment), and their joint fixes apply on top of it.
 TEST(PoseAttach, ObservationsFromTracksTakeTheAttachedSkeleton) {
-  Stereo360RigOptions ro;
-  const Rig rig = MakeStereo360Rig(ro);
+  OneTrack one = OneTrackedPerson(3, PoseAt(100, 50));
+  const Rig& rig = one.rig;
   const int width = rig.cameras[0].model->width();
-  ProjectSegments segs;
-  segs.cameras = {rig.cameras[0].name, rig.cameras[1].name};
-  TrackResult tracks;
-  const int nf = 3;
-  tracks.frames.resize(nf);
-  for (int c = 0; c < 2; ++c) {
-    segs.detections[c].camera = segs.cameras[c];
-    segs.detections[c].frames.resize(nf);
-    for (int f = 0; f < nf; ++f) {
-      Segment s;
-      s.pose = PoseAt(100, 50);
-      segs.detections[c].frames[f].segments.push_back(s);
-      segs.detections[c].frames[f].poses = {PoseAt(width - 1.0, 70, false), PoseAt(500, 80)};
-      tracks.frames[f].segment_person[c] = {5};
-    }
-  }
-  for (int f = 0; f < nf; ++f) {
-    TrackedPerson tp;
-    tp.id = 5;
-    tp.segment = {0, 0};
-    tracks.frames[f].people.push_back(tp);
-  }
+  ProjectSegments& segs = one.segs;
+  const TrackResult& tracks = one.tracks;
+  for (int c = 0; c < 2; ++c)
+    for (auto& frame : segs.detections[c].frames) frame.poses = {PoseAt(width - 1.0, 70, false), PoseAt(500, 80)};
   const auto& unassigned = segs.detections[1].frames[1].poses;
   const std::vector<Edit> edits = {*MakePoseAttach(5, segs.cameras[1], 1, unassigned[0], width),
                                    MakeJointFix(5, segs.cameras[1], 1, kNose, 3, 60, width),

@@ -1,0 +1,60 @@
+// A `panopose synth` preset cut to a few frames, generated into a temporary directory
+// and loaded for tracking (segments and features), for the end-to-end tracker tests.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "engine/eval/track_ground_truth.h"
+#include "engine/eval/track_metrics.h"
+#include "engine/session/project.h"
+#include "engine/synth/presets.h"
+#include "engine/synth/synth.h"
+#include "engine/track/track_project.h"
+#include "engine/track/track_variants.h"
+#include "engine/track/tracker.h"
+#include "tests/test_util.h"
+
+namespace panopose::test {
+
+class SynthTrackingScene {
+ public:
+  SynthTrackingScene(const std::string& preset, int frames) {
+    Json j = synth::PresetJson(preset);
+    synth::SpecOverrides o;
+    o.frames = frames;
+    synth::ApplyOverrides(o, &j);
+    const synth::SceneSpec spec = synth::SceneSpecFromJson(JsonCursor(j, "preset " + preset), {});
+    const synth::SynthSummary s = synth::GenerateScene(spec, j, dir_.path());
+    project_ = LoadProject(s.project_file);
+    segs_ = LoadProjectSegments(project_);
+    std::vector<std::string> warnings;
+    features_ = ComputeProjectFeatures(project_, segs_, &warnings);
+  }
+
+  // The tracker with `variant` (track_variants.h) on the scene; `reid_on`: whether
+  // re-identification's calibration switched it on.
+  TrackResult Run(const std::string& variant, bool* reid_on = nullptr) const {
+    TrackerOptions options = TrackerOptionsFromProject(project_);
+    ApplyTrackerVariant(variant, &options);
+    const Rig& rig = project_.rig;
+    Tracker tracker(rig.cameras[rig.Find(segs_.cameras[0])], rig.cameras[rig.Find(segs_.cameras[1])], &features_,
+                    options);
+    TrackResult result = tracker.Run(project_.edits);
+    if (reid_on) *reid_on = tracker.reid_calibration().informative;
+    return result;
+  }
+
+  TrackEvalReport Evaluate(const TrackResult& result) const {
+    return EvaluateTracking(BuildTrackEvalInput(project_.Resolve(project_.ground_truth), segs_, result,
+                                                project_.settings.track.jump_min_frames));
+  }
+
+ private:
+  TempDir dir_;
+  Project project_;
+  ProjectSegments segs_;
+  SequenceFeatures features_;
+};
+
+}  // namespace panopose::test
