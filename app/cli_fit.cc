@@ -65,6 +65,8 @@ void ApplyOverride(const std::string& kv, FitOptions* o) {
   else if (k == "smoother_window") o->smoother_window = static_cast<int>(num());
   else if (k == "smoother_temporal_scale") o->smoother_temporal_scale = num();
   else if (k == "smoother_iterations") o->smoother_iterations = static_cast<int>(num());
+  else if (k == "smoother_banded") o->smoother_banded = num() != 0;
+  else if (k == "smoother_initial_radius") o->smoother_initial_radius = num();
   else if (k == "mirror_skeleton") o->mirror_skeleton = num() != 0;
   else if (k == "limb_ac_other_cameras") o->limb_ac_other_cameras = num() != 0;
   else if (k == "limb_ac_scale") o->limb_ac_scale = num();

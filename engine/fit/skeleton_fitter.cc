@@ -11,10 +11,19 @@
 #include <ceres/ceres.h>
 
 #include "engine/core/error.h"
+#include "engine/fit/banded_lm.h"
 #include "engine/fit/pose_cost.h"
 #include "engine/skeleton/kinematics.h"
 
 namespace panopose {
+// The per-frame pass's output that the smoother starts from (PersonFit::smoother_memo).
+struct SmootherMemo {
+  std::vector<std::optional<SkeletonState>> states;
+  std::vector<std::vector<ProjectionEntry>> cv;
+  std::vector<std::optional<Eigen::Vector3d>> root_target;
+  std::vector<FitFrame> frames;
+};
+
 namespace {
 
 using Projections = std::vector<std::array<Eigen::Vector2d, kNumJoints>>;  // [camera][joint]
@@ -146,7 +155,8 @@ class PersonFitter {
     const int nf = static_cast<int>(person_.frames.size());
     if (from <= 0) return Fail(why, "the edit starts at frame 0");
     if (opt_.refine_bone_lengths) return Fail(why, "refine_bone_lengths is on");
-    if (Smoothing()) return Fail(why, "the smoother is on");
+    if (Smoothing() && (!previous.smoother_memo || previous.smoother_memo->frames.size() != previous.frames.size()))
+      return Fail(why, "the previous fit kept no smoother input");
     if (!previous.loop_states || previous.loop_states->size() != previous.frames.size())
       return Fail(why, "the previous fit kept no loop states");
     if (previous.person_id != person_.person_id) return Fail(why, "another person");
@@ -182,7 +192,9 @@ class PersonFitter {
                                                               previous.loop_states->begin() + from);
     Restore((*states)[from - 1]);
     out.loop_states = states;
+    resume_memo_ = previous.smoother_memo.get();
     RunPass(out.naive, &out.frames, from, &out);
+    resume_memo_ = nullptr;
     Finish(t0, &out);
     return out;
   }
@@ -276,13 +288,38 @@ class PersonFitter {
       if (tick_ && !tick_()) throw FitCancelled{};
     }
     out->loop_states = states;
-    if (Smoothing()) Smooth(frames);
+    if (Smoothing()) {
+      // What the smoother starts from; frames < from are the resumed fit's.
+      std::vector<FitFrame> pass_frames = *frames;
+      if (from > 0) {
+        if (!resume_memo_) throw Error("skeleton fit: resuming the smoother without the previous pass");
+        for (int f = 0; f < static_cast<int>(from); ++f) {
+          pass_states_[f] = resume_memo_->states[f];
+          pass_cv_[f] = resume_memo_->cv[f];
+          pass_root_target_[f] = resume_memo_->root_target[f];
+          pass_frames[f] = resume_memo_->frames[f];
+        }
+      }
+      if (opt_.keep_loop_states) {
+        auto memo = std::make_shared<SmootherMemo>();
+        memo->states = pass_states_;
+        memo->cv = pass_cv_;
+        memo->root_target = pass_root_target_;
+        memo->frames = pass_frames;
+        out->smoother_memo = memo;
+      }
+      Smooth(frames, static_cast<int>(from), pass_frames);
+    }
   }
 
   bool Smoothing() const { return opt_.smoother_window > 1 && opt_.s == 2.0; }
 
-  // The windowed smoother (FitOptions::smoother_window, ours).
-  void Smooth(std::vector<FitFrame>* frames) {
+  // The windowed smoother (FitOptions::smoother_window, ours). Blocks that end
+  // before `from` (a resume's first changed frame) are the same as in the previous
+  // fit, whose smoothed frames `frames` already holds: a block depends only on its
+  // own frames and the smoothed frames before it. The other blocks start from the
+  // per-frame pass's frames `pass_frames`.
+  void Smooth(std::vector<FitFrame>* frames, int from, const std::vector<FitFrame>& pass_frames) {
     const int nf = static_cast<int>(frames->size());
     const int k = opt_.smoother_window;
     std::vector<Projections> smoothed_px(nf);
@@ -293,20 +330,29 @@ class PersonFitter {
       }
       int b = a;
       while (b < nf && pass_states_[b]) ++b;  // run [a, b)
-      for (int s0 = a; s0 < b; s0 += k) SmoothBlock(a, s0, std::min(b, s0 + k), frames, &smoothed_px);
+      for (int s0 = a; s0 < b; s0 += k) {
+        const int e0 = std::min(b, s0 + k);
+        // Unchanged: a full block, or one cut by a run end, before `from`. (A block
+        // cut at e0 == from may have been longer in the previous fit.)
+        if (e0 <= from && (e0 == s0 + k || e0 < from)) {
+          for (int f = s0; f < e0; ++f) smoothed_px[f] = ProjectPose(cams_, (*frames)[f].pose);
+          continue;
+        }
+        for (int f = s0; f < std::min(e0, from); ++f) (*frames)[f] = pass_frames[f];
+        SmoothBlock(a, s0, e0, frames, &smoothed_px);
+      }
       a = b;
     }
   }
 
   void SmoothBlock(int run_start, int s0, int e0, std::vector<FitFrame>* frames, std::vector<Projections>* spx) {
     const int n = e0 - s0;
-    std::vector<std::array<double, kNumPoseParams>> xs(n);
     std::vector<std::shared_ptr<PoseFitModel>> models(n);
     std::vector<Projections> base_px(n);
-    ceres::Problem problem;
+    // The block's residual blocks: (cost, frames of the block it depends on).
+    std::vector<std::pair<std::unique_ptr<ceres::CostFunction>, std::vector<int>>> terms;
     for (int i = 0; i < n; ++i) {
       const int f = s0 + i;
-      xs[i].fill(0.0);
       auto m = std::make_shared<PoseFitModel>();
       m->SetBase(*pass_states_[f]);
       m->lengths = lengths_;
@@ -314,26 +360,28 @@ class PersonFitter {
       models[i] = m;
       base_px[i] = ProjectPose(cams_, StatePose(*pass_states_[f], lengths_));
       if (!pass_cv_[f].empty())
-        problem.AddResidualBlock(new SkeletonProjectionAnalyticCost(m, pass_cv_[f], shaping_), nullptr, xs[i].data());
-      problem.AddResidualBlock(IncrementDampingCost::Create(opt_.damping_translation, opt_.damping_rotation), nullptr,
-                               xs[i].data());
+        terms.emplace_back(std::make_unique<SkeletonProjectionAnalyticCost>(m, pass_cv_[f], shaping_),
+                           std::vector<int>{i});
+      terms.emplace_back(std::unique_ptr<ceres::CostFunction>(
+                             IncrementDampingCost::Create(opt_.damping_translation, opt_.damping_rotation)),
+                         std::vector<int>{i});
       if (pass_root_target_[f])
-        problem.AddResidualBlock(
-            new RootPriorCost(*pass_root_target_[f] - pass_states_[f]->root, opt_.single_view_root_weight), nullptr,
-            xs[i].data());
+        terms.emplace_back(std::make_unique<RootPriorCost>(*pass_root_target_[f] - pass_states_[f]->root,
+                                                           opt_.single_view_root_weight),
+                           std::vector<int>{i});
     }
     const double scale = opt_.smoother_temporal_scale;
     for (int i = 0; i < n; ++i) {
       const int f = s0 + i;
       if (f - 1 < run_start || pass_cv_[f].empty()) continue;
       std::vector<TemporalSmoothingCost::Slot> slots;
-      std::vector<double*> blocks;
+      std::vector<int> blocks;
       for (int g = std::max(run_start, f - 2); g <= f; ++g) {
         TemporalSmoothingCost::Slot sl;
         if (g >= s0) {
           sl.model = models[g - s0];
           sl.px = base_px[g - s0];
-          blocks.push_back(xs[g - s0].data());
+          blocks.push_back(g - s0);
         } else {
           sl.px = (*spx)[g];
         }
@@ -342,26 +390,50 @@ class PersonFitter {
       std::vector<TemporalSmoothingCost::Entry> te;
       for (const ProjectionEntry& e : pass_cv_[f])  // eq. 7's temporal terms where observed
         te.push_back({e.camera, e.joint, psi_[e.camera][e.joint], scale * opt_.weight_mv, scale * opt_.weight_ac});
-      problem.AddResidualBlock(new TemporalSmoothingCost(std::move(slots), std::move(te)), nullptr, blocks);
+      terms.emplace_back(std::make_unique<TemporalSmoothingCost>(std::move(slots), std::move(te)), std::move(blocks));
     }
-    ceres::Solver::Options so;
-    so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-    so.max_num_iterations = opt_.smoother_iterations;
-    so.function_tolerance = opt_.function_tolerance;
-    so.num_threads = 1;
-    so.logging_type = ceres::SILENT;
-    ceres::Solver::Summary summary;
-    ceres::Solve(so, &problem, &summary);
+    std::vector<double> x(static_cast<size_t>(n) * kNumPoseParams, 0.0);  // increments from the pass's states
+    bool usable = false;
+    int iterations = 0;
+    if (opt_.smoother_banded) {
+      BandedProblem problem(n, kNumPoseParams);
+      for (auto& t : terms) problem.AddResidualBlock(std::move(t.first), std::move(t.second));
+      BandedLmOptions lo;
+      lo.max_iterations = opt_.smoother_iterations;
+      lo.function_tolerance = opt_.function_tolerance;
+      lo.initial_trust_region_radius = opt_.smoother_initial_radius;
+      const BandedLmSummary summary = SolveBandedLm(problem, lo, &x);
+      usable = summary.usable;
+      iterations = summary.iterations;
+    } else {
+      ceres::Problem problem;
+      for (auto& t : terms) {
+        std::vector<double*> blocks;
+        for (int b : t.second) blocks.push_back(x.data() + static_cast<size_t>(b) * kNumPoseParams);
+        problem.AddResidualBlock(t.first.release(), nullptr, blocks);
+      }
+      ceres::Solver::Options so;
+      so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+      so.max_num_iterations = opt_.smoother_iterations;
+      so.function_tolerance = opt_.function_tolerance;
+      so.initial_trust_region_radius = opt_.smoother_initial_radius;
+      so.num_threads = 1;
+      so.logging_type = ceres::SILENT;
+      ceres::Solver::Summary summary;
+      ceres::Solve(so, &problem, &summary);
+      usable = summary.IsSolutionUsable();
+      iterations = static_cast<int>(summary.iterations.size());
+    }
     for (int i = 0; i < n; ++i) {
       const int f = s0 + i;
       FitFrame& ff = (*frames)[f];
-      SkeletonState st = ApplyIncrement(*pass_states_[f], xs[i].data());
+      SkeletonState st = ApplyIncrement(*pass_states_[f], x.data() + static_cast<size_t>(i) * kNumPoseParams);
       Pose3D pose = StatePose(st, lengths_);
-      bool finite = summary.IsSolutionUsable();
+      bool finite = usable;
       for (const auto& j : pose.joints) finite = finite && j.allFinite();
       if (finite) {
         ff.pose = pose;
-        ff.iterations += static_cast<int>(summary.iterations.size());
+        ff.iterations += iterations;
         std::array<double, kNumJoints> sum{};
         std::array<int, kNumJoints> cnt{};
         for (const ProjectionEntry& e : pass_cv_[f]) {
@@ -985,6 +1057,7 @@ class PersonFitter {
   std::function<bool()> tick_;
   // Per frame of this pass, for the smoother: the solved state, its lambda_cv
   // entries and the single-view root target.
+  const SmootherMemo* resume_memo_ = nullptr;  // Resume: the previous fit's pass
   std::vector<std::optional<SkeletonState>> pass_states_;
   std::vector<std::vector<ProjectionEntry>> pass_cv_;
   std::vector<std::optional<Eigen::Vector3d>> pass_root_target_;
@@ -1065,7 +1138,8 @@ std::string ResumeKey(const Rig& rig, const FitOptions& o) {
     << o.restart_distance_m << ' ' << o.single_view_root_weight << ' ' << o.single_view_velocity_decay << ' '
     << o.anchor_window << ' ' << o.swap_ratio << ' ' << o.mirror_skeleton << ' ' << o.mirror_min_views << ' '
     << o.mirror_cost_ratio << ' ' << o.branch_check << ' ' << o.smoother_window << ' '
-    << o.smoother_temporal_scale << ' ' << o.smoother_iterations;
+    << o.smoother_temporal_scale << ' ' << o.smoother_iterations << ' ' << o.smoother_banded << ' '
+    << o.smoother_initial_radius;
   return k.str();
 }
 

@@ -140,15 +140,22 @@ struct FitOptions {
   // (lambda_cv + lambda_mv + lambda_ac over every input camera and joint); the
   // best is polished by a second solve and kept when its score is lower.
   bool branch_check = false;
-  // Windowed smoother (ours; docs/fitting.md "Smoother"): after the per-frame pass,
-  // blocks of `smoother_window` consecutive solved frames are solved again jointly
+  // Windowed smoother (ours; docs/fitting.md "Windowed smoother"): after the per-frame
+  // pass, blocks of `smoother_window` consecutive solved frames are solved again jointly
   // with eq. 7's lambda_cv of each frame (the per-frame pass's detections, after its
   // swap decisions) and its lambda_mv / lambda_ac between the frames of the block
   // (x `smoother_temporal_scale`), each block continuing from the smoothed frames
-  // before it. 0 or 1: off. s = 2 only (ignored otherwise).
-  int smoother_window = 0;
+  // before it. 0 or 1: off. s = 2 only (ignored otherwise). On by default since the
+  // block-banded solver (ablation in docs/fitting.md).
+  int smoother_window = 40;
   double smoother_temporal_scale = 1.0;
-  int smoother_iterations = 10;
+  int smoother_iterations = 5;
+  // The smoother's solver: our block-banded LM (engine/fit/banded_lm.h; true) or
+  // ceres::Solve with SPARSE_NORMAL_CHOLESKY (false). Same problem, same LM rule.
+  bool smoother_banded = true;
+  // The banded LM's first trust-region radius (mu = 1 / radius; Ceres's default is
+  // 1e4): a smaller one damps the first steps, which the single-view stretches need.
+  double smoother_initial_radius = 1e2;
 
   // Resume (RefitPersonFrom). Not part of the fit itself (ResumeKey ignores them).
   // Keep the per-frame loop state in PersonFit::loop_states (~3 kB per frame and
@@ -190,6 +197,8 @@ struct FitLoopState {
   std::vector<std::pair<int, Eigen::Vector3d>> two_view_roots;
 };
 
+struct SmootherMemo;  // engine/fit/skeleton_fitter.cc
+
 struct PersonFit {
   int person_id = 0;
   BoneLengths bones;
@@ -202,6 +211,10 @@ struct PersonFit {
   std::vector<std::array<Eigen::Vector2d, kNumJoints>> psi;
   std::string resume_key;
   std::shared_ptr<const std::vector<FitLoopState>> loop_states;
+  // With keep_loop_states and the smoother on: the per-frame pass's output (what
+  // the smoother starts from) for every frame, so a resume re-smooths only the
+  // blocks from the edited one on.
+  std::shared_ptr<const SmootherMemo> smoother_memo;
 };
 
 PersonFit FitPerson(const Rig& rig, const PersonObservations& person, const FitOptions& options);

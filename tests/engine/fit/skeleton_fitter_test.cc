@@ -415,7 +415,8 @@ TEST(RefitPersonFrom, PsiOfANonInputCameraIsZero) {
 TEST(RefitPersonFrom, BoneLengthChangeFallsBackToAFullFit) {
   const Rig rig = StereoRig();
   const SyntheticScene scene = MakeSyntheticScene(rig, OneWalker(50, Noise2DSpec::OpenPoseLike()));
-  const FitOptions opt = ResumableOptions();
+  FitOptions opt = ResumableOptions();
+  opt.smoother_window = 10;  // frame 30 starts a smoother block: frames < 30 are kept
   const PersonFit before = FitPerson(rig, scene.observed[0], opt);
   // A joint fix: camera 0's right wrist moved by 40 px in frames 30..49.
   PersonObservations edited = scene.observed[0];
@@ -577,8 +578,9 @@ namespace panopose {
 namespace {
 
 // The windowed smoother (FitOptions::smoother_window) on the test bed: more accurate
-// than the per-frame pass under OpenPose-like noise, never NaN, same statuses; a
-// resume falls back to a full fit while it is on.
+// than the per-frame pass under OpenPose-like noise, never NaN, same statuses; the
+// banded solver and Ceres agree; a resume re-smooths from the edited block on and
+// equals a full fit of the edited observations.
 TEST(FitPerson, WindowedSmootherBeatsThePerFramePass) {
   const Rig rig = StereoRig();
   SyntheticSceneSpec spec = OneWalker(120, Noise2DSpec::OpenPoseLike());
@@ -595,12 +597,46 @@ TEST(FitPerson, WindowedSmootherBeatsThePerFramePass) {
   for (size_t f = 0; f < a.frames.size(); ++f) ASSERT_EQ(a.frames[f].status, b.frames[f].status) << f;
   const double ea = ComputePoseErrors(FittedPoses(a), scene.gt[0]).mpjpe_mm;
   const double eb = ComputePoseErrors(FittedPoses(b), scene.gt[0]).mpjpe_mm;
-  std::printf("smoother: off %.1f mm, window 10 %.1f mm\n", ea, eb);
+  FitOptions with_ceres = on;
+  with_ceres.smoother_banded = false;
+  const PersonFit c = FitPerson(rig, scene.observed[0], with_ceres);
+  const double ec = ComputePoseErrors(FittedPoses(c), scene.gt[0]).mpjpe_mm;
+  std::printf("smoother: off %.1f mm, window 10 %.1f mm (banded), %.1f mm (ceres)\n", ea, eb, ec);
   EXPECT_LT(eb, 0.9 * ea) << eb << " vs " << ea;
-  RefitInfo info;
-  ASSERT_TRUE(RefitPersonFrom(rig, scene.observed[0], on, b, 60, {}, &info));
-  EXPECT_FALSE(info.resumed);
-  EXPECT_NE(info.why_full.find("smoother"), std::string::npos) << info.why_full;
+  EXPECT_NEAR(eb, ec, 0.5);  // same problem, same LM rule, different linear algebra
+  EXPECT_LT(MaxJointDifference(b, c, 0), 0.02);
+
+  // Resume: an edit inside a block, at a block start and near the end; the blocks
+  // before the edited one are kept, the rest re-smoothed.
+  for (int n : {73, 80, 111}) {
+    const PersonObservations edited = EditConfidences(scene.observed[0], n);
+    const PersonFit full = FitPerson(rig, edited, on);
+    ASSERT_GT(MaxJointDifference(full, b, 0), 1e-6) << n;
+    RefitInfo info;
+    const auto resumed = RefitPersonFrom(rig, edited, on, b, n, {}, &info);
+    ASSERT_TRUE(resumed);
+    EXPECT_TRUE(info.resumed) << info.why_full;
+    ExpectSameFrames(*resumed, full, 0, 120, 1e-9);
+    // Blocks before the edited one are the previous fit's; the edited block's frames
+    // before n change too (pulled by their successors), so keeping them would be wrong.
+    int run_start = n;  // the smoother's blocks start at their run's first solved frame
+    auto solved = [&](int f) {
+      return b.frames[f].status == FitStatus::kFitted || b.frames[f].status == FitStatus::kSingleView;
+    };
+    while (run_start > 0 && solved(run_start - 1)) --run_start;
+    const int block_start = run_start + (n - run_start) / 10 * 10;
+    ExpectSameFrames(full, b, 0, block_start, 0.0);
+    double before_n = 0;
+    for (int f = block_start; f < n; ++f)
+      for (int j = 0; j < kNumJoints; ++j)
+        before_n = std::max(before_n, (full.frames[f].pose.joints[j] - b.frames[f].pose.joints[j]).norm());
+    if (block_start < n) EXPECT_GT(before_n, 1e-9) << n;
+  }
+  // Without the previous fit's pass (keep_loop_states off) it is a full fit.
+  FitOptions no_keep = on;
+  no_keep.keep_loop_states = false;
+  const PersonFit d = FitPerson(rig, scene.observed[0], no_keep);
+  EXPECT_FALSE(d.smoother_memo);
 }
 
 }  // namespace
