@@ -1100,6 +1100,7 @@ FitOptions FitOptions::FromSettings(const Settings& settings) {
   o.robust_loss_px = f.robust_loss_px;
   o.min_confidence = f.min_confidence;
   o.max_iterations = f.max_iterations;
+  o.smoother_window = f.smoother_window;
   o.trim_fraction = settings.skeleton.trim_fraction;
   return o;
 }

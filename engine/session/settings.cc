@@ -64,7 +64,8 @@ using D = DetectSettings;
 #define SKELETON_FIELDS {PP_D(K, trim_fraction)}
 #define FIT_FIELDS                                                                      \
   {PP_D(F, s), PP_D(F, weight_cv), PP_D(F, weight_mv), PP_D(F, weight_ac),              \
-   PP_D(F, robust_loss_px), PP_D(F, min_confidence), PP_I(F, max_iterations)}
+   PP_D(F, robust_loss_px), PP_D(F, min_confidence), PP_I(F, max_iterations), \
+   PP_I(F, smoother_window)}
 
 // "proposers" (a string array) is read and written beside the table.
 #define DETECT_FIELDS                                                                              \
@@ -199,6 +200,8 @@ Settings SettingsFromJson(const JsonCursor& c) {
     if (f.Has("s")) Check(f, s.fit.s > 0, "s", "exponent must be positive");
     if (f.Has("max_iterations"))
       Check(f, s.fit.max_iterations >= 1, "max_iterations", "must be at least 1");
+    if (f.Has("smoother_window"))
+      Check(f, s.fit.smoother_window >= 0, "smoother_window", "must be 0 (off) or a frame count");
   }
   if (c.Has("detect")) ReadDetect(c["detect"], &s.detect);
   return s;

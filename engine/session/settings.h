@@ -58,6 +58,9 @@ struct FitSettings {  // eq. 7
   double robust_loss_px = 20.0;  // Cauchy loss scale against mis-detections
   double min_confidence = 0.1;   // 2D joints below this are treated as missing
   int max_iterations = 50;
+  // (ours, docs/fitting.md "Windowed smoother") frames solved jointly after the
+  // per-frame pass; 0 = off (the paper's per-frame fit only, about half the time).
+  int smoother_window = 40;
 };
 
 // (ours, docs/detection.md) The built-in detector of `panopose detect`. Model paths

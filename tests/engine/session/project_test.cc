@@ -5,6 +5,7 @@
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
+#include "engine/fit/skeleton_fitter.h"
 #include "tests/test_util.h"
 
 namespace panopose {
@@ -183,6 +184,25 @@ TEST(Settings, ValidationNamesTheSetting) {
   }
   const Json k = Json::parse(R"({"fit": {"sigma": 1}})");
   EXPECT_THROW(SettingsFromJson(JsonCursor(k, "p.json")), Error);
+  const Json w = Json::parse(R"({"fit": {"smoother_window": -2}})");
+  try {
+    SettingsFromJson(JsonCursor(w, "p.json", "/settings"));
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("p.json: /settings/fit/smoother_window: must be 0 (off) or a frame count"));
+  }
+}
+
+// The smoother's window is a project setting: default on, 0 turns it off, and it
+// reaches the fit's options.
+TEST(Settings, SmootherWindowReachesTheFitOptions) {
+  EXPECT_EQ(FitOptions::FromSettings(Settings{}).smoother_window, 40);
+  const Json j = Json::parse(R"({"fit": {"smoother_window": 0}})");
+  const Settings s = SettingsFromJson(JsonCursor(j, "p.json"));
+  EXPECT_EQ(s.fit.smoother_window, 0);
+  EXPECT_EQ(FitOptions::FromSettings(s).smoother_window, 0);
+  EXPECT_EQ(SettingsFromJson(JsonCursor(Json::parse(R"({"fit": {"smoother_window": 20}})"), "p.json")).fit.smoother_window,
+            20);
 }
 
 }  // namespace
