@@ -99,21 +99,22 @@ Eigen::MatrixXd BlockBandedMatrix::ToDense() const {
 bool BlockBandedMatrix::Solve(Eigen::VectorXd* b) const {
   const int n = num_blocks_, w = bandwidth_, bs = block_size_;
   if (b->size() != static_cast<Eigen::Index>(n) * bs) throw std::invalid_argument("BlockBandedMatrix::Solve: size");
-  // L(i, i - d), same layout as the matrix.
-  std::vector<Eigen::MatrixXd> l(static_cast<size_t>(n) * (w + 1));
+  // L(i, i - d), same layout as the matrix; kept between calls (same shapes).
+  std::vector<Eigen::MatrixXd>& l = factor_;
+  l.resize(static_cast<size_t>(n) * (w + 1));
   auto L = [&](int i, int j) -> Eigen::MatrixXd& { return l[static_cast<size_t>(i) * (w + 1) + (i - j)]; };
-  Eigen::MatrixXd s;
   for (int i = 0; i < n; ++i) {
     for (int j = std::max(0, i - w); j <= i; ++j) {
+      Eigen::MatrixXd& s = L(i, j);
       s = block(i, i - j);
-      for (int k = std::max(0, i - w); k < j; ++k) s.noalias() -= L(i, k) * L(j, k).transpose();
       if (j < i) {
+        for (int k = std::max(0, i - w); k < j; ++k) s.noalias() -= L(i, k) * L(j, k).transpose();
         // L(i, j) L(j, j)^T = s  ->  L(i, j) = s L(j, j)^-T.
-        L(i, j) = L(j, j).triangularView<Eigen::Lower>().solve(s.transpose()).transpose();
+        L(j, j).triangularView<Eigen::Lower>().transpose().solveInPlace<Eigen::OnTheRight>(s);
       } else {
-        Eigen::LLT<Eigen::MatrixXd> llt(s);
+        for (int k = std::max(0, i - w); k < i; ++k) s.selfadjointView<Eigen::Lower>().rankUpdate(L(i, k), -1.0);
+        Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(s);  // in place: s becomes L(i, i)
         if (llt.info() != Eigen::Success) return false;
-        L(i, i) = llt.matrixL();
       }
     }
   }
@@ -128,7 +129,7 @@ bool BlockBandedMatrix::Solve(Eigen::VectorXd* b) const {
     Eigen::VectorXd r = b->segment(static_cast<Eigen::Index>(i) * bs, bs);
     for (int k = i + 1; k <= std::min(n - 1, i + w); ++k)
       r.noalias() -= L(k, i).transpose() * b->segment(static_cast<Eigen::Index>(k) * bs, bs);
-    b->segment(static_cast<Eigen::Index>(i) * bs, bs) = L(i, i).transpose().triangularView<Eigen::Upper>().solve(r);
+    b->segment(static_cast<Eigen::Index>(i) * bs, bs) = L(i, i).triangularView<Eigen::Lower>().transpose().solve(r);
   }
   for (Eigen::Index i = 0; i < b->size(); ++i)
     if (!std::isfinite((*b)[i])) return false;

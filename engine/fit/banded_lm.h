@@ -67,11 +67,13 @@ class BlockBandedMatrix {
 
   // Solves A x = b in place by block-banded Cholesky (A = L L^T, L with the same
   // band). Returns false when A is not positive definite.
+  // The factor is kept in a workspace between calls (one matrix per thread).
   bool Solve(Eigen::VectorXd* b) const;
 
  private:
   int num_blocks_, block_size_, bandwidth_;
   std::vector<Eigen::MatrixXd> blocks_;
+  mutable std::vector<Eigen::MatrixXd> factor_;
 };
 
 struct BandedLmOptions {
