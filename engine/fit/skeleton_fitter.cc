@@ -323,6 +323,13 @@ class PersonFitter {
     const int nf = static_cast<int>(frames->size());
     const int k = opt_.smoother_window;
     std::vector<Projections> smoothed_px(nf);
+    // Progress: one tick per frame >= from, given when the block holding it is done
+    // (so a cancel lands within one block).
+    int ticked = from;
+    const auto tick_to = [&](int end) {
+      for (; ticked < end; ++ticked)
+        if (tick_ && !tick_()) throw FitCancelled{};
+    };
     for (int a = 0; a < nf;) {
       if (!pass_states_[a]) {
         ++a;
@@ -340,9 +347,11 @@ class PersonFitter {
         }
         for (int f = s0; f < std::min(e0, from); ++f) (*frames)[f] = pass_frames[f];
         SmoothBlock(a, s0, e0, frames, &smoothed_px);
+        tick_to(e0);
       }
       a = b;
     }
+    tick_to(nf);
   }
 
   void SmoothBlock(int run_start, int s0, int e0, std::vector<FitFrame>* frames, std::vector<Projections>* spx) {
@@ -1168,15 +1177,23 @@ int FirstDifferentFrame(const PersonObservations& a, const PersonObservations& b
 namespace {
 
 // Frames a full fit solves (progress).
+// Progress units per frame: one per per-frame pass, and one more per pass for the
+// smoother after it.
+long UnitsPerFrame(const FitOptions& options) {
+  const bool smoothing = options.smoother_window > 1 && options.s == 2.0;
+  return smoothing ? 2 : 1;
+}
+
 long FullFrames(const PersonObservations& person, const FitOptions& options) {
-  return static_cast<long>(person.frames.size()) * (options.refine_bone_lengths ? 2 : 1);
+  return static_cast<long>(person.frames.size()) * (options.refine_bone_lengths ? 2 : 1) * UnitsPerFrame(options);
 }
 
 // Frames a refit request counts on before it knows whether it resumes.
 long ResumeFrames(const PersonObservations& person, const FitOptions& options, const PersonFit* previous,
                   int from_frame) {
   const long nf = static_cast<long>(person.frames.size());
-  return previous && from_frame > 0 ? std::max(0L, nf - from_frame) : FullFrames(person, options);
+  return previous && from_frame > 0 ? std::max(0L, nf - from_frame) * UnitsPerFrame(options)
+                                    : FullFrames(person, options);
 }
 
 void CheckFitInputs(const Rig& rig, const FitOptions& options) {

@@ -219,8 +219,10 @@ struct PersonFit {
 
 PersonFit FitPerson(const Rig& rig, const PersonObservations& person, const FitOptions& options);
 
-// Per-frame progress and cancel: called after every fitted frame with (frames done,
-// frames to do); returning false cancels within that frame. May be called from
+// Per-frame progress and cancel: called after every fitted frame with (units done,
+// units to do); a unit is one frame of the per-frame pass, and with the smoother on
+// one more per frame, ticked block by block as the smoother finishes them. Returning
+// false cancels within that frame (or smoother block). May be called from
 // worker threads (FitPeople serialises the calls).
 using FitProgressFn = std::function<bool(long done, long total)>;
 

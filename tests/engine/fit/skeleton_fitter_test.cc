@@ -371,9 +371,11 @@ TEST(RefitPersonFrom, ResumeEqualsFullFitOfTheEditedObservations) {
     EXPECT_TRUE(info.resumed) << info.why_full;
     EXPECT_TRUE(info.exact);
     EXPECT_EQ(info.from_frame, n);
-    EXPECT_EQ(calls, 60 - n);  // only frames >= n were solved
-    EXPECT_EQ(last_done, 60 - n);
-    EXPECT_EQ(last_total, 60 - n);
+    // Only frames >= n were solved: one tick each from the per-frame pass and one
+    // from the smoother (on by default).
+    EXPECT_EQ(calls, 2 * (60 - n));
+    EXPECT_EQ(last_done, 2 * (60 - n));
+    EXPECT_EQ(last_total, 2 * (60 - n));
     ExpectSameFrames(*resumed, full, 0, 60, 1e-9);
     EXPECT_EQ(resumed->summary.fitted, full.summary.fitted);
     EXPECT_EQ(resumed->summary.coasting, full.summary.coasting);
@@ -433,7 +435,7 @@ TEST(RefitPersonFrom, BoneLengthChangeFallsBackToAFullFit) {
   ASSERT_TRUE(refit);
   EXPECT_FALSE(info.resumed);
   EXPECT_NE(info.why_full.find("bone lengths changed"), std::string::npos) << info.why_full;
-  EXPECT_EQ(last_total, 50);  // the progress total grew to the full fit's
+  EXPECT_EQ(last_total, 2 * 50);  // the progress total grew to the full fit's (pass + smoother)
   ExpectSameFrames(*refit, full, 0, 50, 0.0);
 
   // A small fix (3 px): with a tolerance the resume goes ahead and keeps the
@@ -484,7 +486,22 @@ TEST(FitPersonWithProgress, CancelStopsWithinAFrame) {
   });
   EXPECT_FALSE(fit);
   EXPECT_EQ(calls, 7);
-  EXPECT_EQ(total_seen, 40);
+  EXPECT_EQ(total_seen, 2 * 40);  // per-frame pass + smoother
+  // A cancel during the smoother (ticks 41..80) also stops it, within one block.
+  calls = 0;
+  EXPECT_FALSE(FitPersonWithProgress(rig, scene.observed[0], FitOptions{}, [&](long done, long) {
+    ++calls;
+    return done < 45;
+  }));
+  EXPECT_EQ(calls, 45);
+  FitOptions per_frame_only;
+  per_frame_only.smoother_window = 0;
+  long total_off = 0;
+  ASSERT_TRUE(FitPersonWithProgress(rig, scene.observed[0], per_frame_only, [&](long, long total) {
+    total_off = total;
+    return true;
+  }));
+  EXPECT_EQ(total_off, 40);
   const auto whole = FitPersonWithProgress(rig, scene.observed[0], FitOptions{}, [](long, long) { return true; });
   ASSERT_TRUE(whole);
   ExpectSameFrames(*whole, FitPerson(rig, scene.observed[0], FitOptions{}), 0, 40, 0.0);
@@ -523,7 +540,7 @@ TEST(RefitPeople, MatchesFitPeopleResumesAndCancels) {
   EXPECT_TRUE(re.info[0].resumed);
   EXPECT_TRUE(re.info[1].resumed);
   EXPECT_FALSE(re.info[2].resumed);
-  EXPECT_EQ(last_total, 0 + 15 + 40);
+  EXPECT_EQ(last_total, 2 * (0 + 15 + 40));  // per-frame pass + smoother
   EXPECT_EQ(last_done, last_total);
   for (size_t p = 0; p < 3; ++p) ExpectSameFrames(re.people[p], FitPerson(rig, edited[p], opt), 0, 40, 1e-9);
 
