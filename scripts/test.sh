@@ -29,8 +29,11 @@ xvfb-run -a -s "-screen 0 1920x1080x24" \
   ctest --test-dir build --output-on-failure --timeout 900 -j"$jobs" "${ctest_args[@]}"
 if [ "$asan" -eq 1 ]; then
   echo "== ctest: unit tests under ASan+UBSan (build-asan/) =="
-  cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DPANOPOSE_SANITIZE=ON \
-    -DPANOPOSE_BUILD_GUI=OFF -DPANOPOSE_BUILD_BENCH=OFF >/dev/null
+  # Debug (assertions on, Eigen's included) at -O1: at -O0 Eigen-heavy tests ran ~70x
+  # slower than Release (the fit tests hit the 300 s per-test timeout); -O1 is what the
+  # ASan documentation recommends for usable speed and keeps every check.
+  cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
+    -DPANOPOSE_SANITIZE=ON -DPANOPOSE_BUILD_GUI=OFF -DPANOPOSE_BUILD_BENCH=OFF >/dev/null
   cmake --build build-asan -j"$jobs" --target engine_tests panopose
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
     ctest --test-dir build-asan -L unit --output-on-failure --timeout 900 -j"$jobs"
