@@ -1064,9 +1064,9 @@ class PersonFitter {
   std::vector<std::optional<SkeletonState>> solved_states_;  // two-view frames of this pass
   std::vector<std::vector<ProjectionEntry>> solved_cv_;       // their lambda_cv entries
   std::function<bool()> tick_;
+  const SmootherMemo* resume_memo_ = nullptr;  // Resume: the previous fit's pass
   // Per frame of this pass, for the smoother: the solved state, its lambda_cv
   // entries and the single-view root target.
-  const SmootherMemo* resume_memo_ = nullptr;  // Resume: the previous fit's pass
   std::vector<std::optional<SkeletonState>> pass_states_;
   std::vector<std::vector<ProjectionEntry>> pass_cv_;
   std::vector<std::optional<Eigen::Vector3d>> pass_root_target_;
