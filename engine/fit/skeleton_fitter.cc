@@ -28,6 +28,18 @@ namespace {
 
 using Projections = std::vector<std::array<Eigen::Vector2d, kNumJoints>>;  // [camera][joint]
 
+// The fit's Ceres solves: one thread, silent, the given solver and limits.
+ceres::Solver::Options SolverOptions(ceres::LinearSolverType solver, int max_iterations, double function_tolerance) {
+  ceres::Solver::Options so;
+  so.linear_solver_type = solver;
+  so.max_num_iterations = max_iterations;
+  so.function_tolerance = function_tolerance;
+  so.num_threads = 1;
+  so.logging_type = ceres::SILENT;
+  so.minimizer_progress_to_stdout = false;
+  return so;
+}
+
 // Limb groups whose left/right labels detectors swap together.
 constexpr std::array<std::array<int, 3>, 3> kSwapGroups = {{
     {kRShoulder, kRElbow, kRWrist}, {kRHip, kRKnee, kRAnkle}, {kREye, kREar, -1}}};
@@ -289,8 +301,10 @@ class PersonFitter {
     }
     out->loop_states = states;
     if (Smoothing()) {
-      // What the smoother starts from; frames < from are the resumed fit's.
-      std::vector<FitFrame> pass_frames = *frames;
+      // What the smoother starts from, needed only by a resume (frames < from are
+      // the previous fit's) and by the memo a later resume reads.
+      std::vector<FitFrame> pass_frames;
+      if (from > 0 || opt_.keep_loop_states) pass_frames = *frames;
       if (from > 0) {
         if (!resume_memo_) throw Error("skeleton fit: resuming the smoother without the previous pass");
         for (int f = 0; f < static_cast<int>(from); ++f) {
@@ -318,7 +332,7 @@ class PersonFitter {
   // before `from` (a resume's first changed frame) are the same as in the previous
   // fit, whose smoothed frames `frames` already holds: a block depends only on its
   // own frames and the smoothed frames before it. The other blocks start from the
-  // per-frame pass's frames `pass_frames`.
+  // per-frame pass's frames `pass_frames` (read only below `from`).
   void Smooth(std::vector<FitFrame>* frames, int from, const std::vector<FitFrame>& pass_frames) {
     const int nf = static_cast<int>(frames->size());
     const int k = opt_.smoother_window;
@@ -421,13 +435,9 @@ class PersonFitter {
         for (int b : t.second) blocks.push_back(x.data() + static_cast<size_t>(b) * kNumPoseParams);
         problem.AddResidualBlock(t.first.release(), nullptr, blocks);
       }
-      ceres::Solver::Options so;
-      so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-      so.max_num_iterations = opt_.smoother_iterations;
-      so.function_tolerance = opt_.function_tolerance;
+      ceres::Solver::Options so =
+          SolverOptions(ceres::SPARSE_NORMAL_CHOLESKY, opt_.smoother_iterations, opt_.function_tolerance);
       so.initial_trust_region_radius = opt_.smoother_initial_radius;
-      so.num_threads = 1;
-      so.logging_type = ceres::SILENT;
       ceres::Solver::Summary summary;
       ceres::Solve(so, &problem, &summary);
       usable = summary.IsSolutionUsable();
@@ -489,13 +499,8 @@ class PersonFitter {
     }
     ordering->AddElementToGroup(lengths.data(), 1);
     for (int b = 0; b < kNumBones; ++b) problem.SetParameterLowerBound(lengths.data(), b, 0.01);
-    ceres::Solver::Options so;
-    so.linear_solver_type = ceres::DENSE_SCHUR;
+    ceres::Solver::Options so = SolverOptions(ceres::DENSE_SCHUR, opt_.max_iterations, opt_.function_tolerance);
     so.linear_solver_ordering.reset(ordering);
-    so.max_num_iterations = opt_.max_iterations;
-    so.function_tolerance = opt_.function_tolerance;
-    so.num_threads = 1;
-    so.logging_type = ceres::SILENT;
     ceres::Solver::Summary summary;
     ceres::Solve(so, &problem, &summary);
     if (!summary.IsSolutionUsable()) return false;
@@ -593,13 +598,9 @@ class PersonFitter {
     if (root_target)
       problem.AddResidualBlock(new RootPriorCost(*root_target - start.root, opt_.single_view_root_weight), nullptr,
                                x.data());
-    ceres::Solver::Options so;
-    so.linear_solver_type = opt_.normal_cholesky ? ceres::DENSE_NORMAL_CHOLESKY : ceres::DENSE_QR;
-    so.max_num_iterations = opt_.max_iterations;
-    so.function_tolerance = opt_.function_tolerance;
-    so.num_threads = 1;
-    so.logging_type = ceres::SILENT;
-    so.minimizer_progress_to_stdout = false;
+    const ceres::Solver::Options so = SolverOptions(
+        opt_.normal_cholesky ? ceres::DENSE_NORMAL_CHOLESKY : ceres::DENSE_QR, opt_.max_iterations,
+        opt_.function_tolerance);
     ceres::Solver::Summary summary;
     ceres::Solve(so, &problem, &summary);
     *iterations = static_cast<int>(summary.iterations.size());

@@ -174,23 +174,24 @@ TEST(Settings, PaperDefaults) {
   EXPECT_EQ(SettingsToJson(SettingsFromJson(JsonCursor(j, "mem"))), j);
 }
 
-TEST(Settings, ValidationNamesTheSetting) {
-  const Json j = Json::parse(R"({"skeleton": {"trim_fraction": 0.7}})");
+// The error SettingsFromJson gives for `text` read as p.json's /settings.
+std::string SettingsError(const char* text) {
+  const Json j = Json::parse(text);
   try {
     SettingsFromJson(JsonCursor(j, "p.json", "/settings"));
-    FAIL();
   } catch (const Error& e) {
-    EXPECT_THAT(e.what(), HasSubstr("p.json: /settings/skeleton/trim_fraction: must be in [0, 0.5)"));
+    return e.what();
   }
+  return "(no error)";
+}
+
+TEST(Settings, ValidationNamesTheSetting) {
+  EXPECT_THAT(SettingsError(R"({"skeleton": {"trim_fraction": 0.7}})"),
+              HasSubstr("p.json: /settings/skeleton/trim_fraction: must be in [0, 0.5)"));
   const Json k = Json::parse(R"({"fit": {"sigma": 1}})");
   EXPECT_THROW(SettingsFromJson(JsonCursor(k, "p.json")), Error);
-  const Json w = Json::parse(R"({"fit": {"smoother_window": -2}})");
-  try {
-    SettingsFromJson(JsonCursor(w, "p.json", "/settings"));
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_THAT(e.what(), HasSubstr("p.json: /settings/fit/smoother_window: must be 0 (off) or a frame count"));
-  }
+  EXPECT_THAT(SettingsError(R"({"fit": {"smoother_window": -2}})"),
+              HasSubstr("p.json: /settings/fit/smoother_window: must be 0 (off) or a frame count"));
 }
 
 // The smoother's window is a project setting: default on, 0 turns it off, and it
