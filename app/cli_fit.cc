@@ -60,12 +60,15 @@ void ApplyOverride(const std::string& kv, FitOptions* o) {
   else if (k == "refine_bone_lengths") o->refine_bone_lengths = num() != 0;
   else if (k == "damping_translation") o->damping_translation = num();
   else if (k == "damping_rotation") o->damping_rotation = num();
+  else if (k == "damping_reference_px") o->damping_reference_px = num();
+  else if (k == "smoother_damping_scale") o->smoother_damping_scale = num();
   else if (k == "swap_check") o->swap_check = num() != 0;
   else if (k == "branch_check") o->branch_check = num() != 0;
   else if (k == "smoother_window") o->smoother_window = static_cast<int>(num());
   else if (k == "smoother_temporal_scale") o->smoother_temporal_scale = num();
   else if (k == "smoother_iterations") o->smoother_iterations = static_cast<int>(num());
   else if (k == "smoother_banded") o->smoother_banded = num() != 0;
+  else if (k == "per_frame_banded") o->per_frame_banded = num() != 0;
   else if (k == "smoother_initial_radius") o->smoother_initial_radius = num();
   else if (k == "mirror_skeleton") o->mirror_skeleton = num() != 0;
   else if (k == "limb_ac_other_cameras") o->limb_ac_other_cameras = num() != 0;

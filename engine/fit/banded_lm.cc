@@ -65,16 +65,20 @@ double SquaredNorm(const std::vector<double>& v) {
   return s;
 }
 
+double CostWith(const BandedProblem& p, const std::vector<double>& x, TermScratch* s) {
+  double c = 0;
+  for (const BandedProblem::Term& t : p.terms()) {
+    if (!EvaluateTerm(t, p.block_size(), x.data(), false, s)) return -1.0;
+    c += SquaredNorm(s->residuals);
+  }
+  return 0.5 * c;
+}
+
 }  // namespace
 
 double BandedProblem::Cost(const std::vector<double>& x) const {
   TermScratch s;
-  double c = 0;
-  for (const Term& t : terms_) {
-    if (!EvaluateTerm(t, block_size_, x.data(), false, &s)) return -1.0;
-    c += SquaredNorm(s.residuals);
-  }
-  return 0.5 * c;
+  return CostWith(*this, x, &s);
 }
 
 BlockBandedMatrix::BlockBandedMatrix(int num_blocks, int block_size, int bandwidth)
@@ -138,14 +142,10 @@ bool BlockBandedMatrix::Solve(Eigen::VectorXd* b) const {
 
 namespace {
 
-// J^T J (lower band) and g = J^T r at x; returns 0.5 |r|^2, or < 0 on failure.
-// Each residual row is walked over its non-zero Jacobian entries only.
-double Linearise(const BandedProblem& p, const std::vector<double>& x, BlockBandedMatrix* h, Eigen::VectorXd* g) {
-  const int bs = p.block_size();
-  h->SetZero();
-  g->setZero(static_cast<Eigen::Index>(p.num_blocks()) * bs);
+// Buffers reused across one solve's linearisations and cost evaluations (a fresh
+// allocation per call cost more than the arithmetic on small problems).
+struct Workspace {
   TermScratch s;
-  double cost = 0;
   struct Nz {
     int col;
     double v;
@@ -153,6 +153,21 @@ double Linearise(const BandedProblem& p, const std::vector<double>& x, BlockBand
   std::vector<Nz> nz;
   std::vector<int> seg_begin, seg_block;  // per row: runs of nz in one block, ascending block
   std::vector<int> order;
+};
+
+// J^T J (lower band) and g = J^T r at x; returns 0.5 |r|^2, or < 0 on failure.
+// Each residual row is walked over its non-zero Jacobian entries only.
+double Linearise(const BandedProblem& p, const std::vector<double>& x, BlockBandedMatrix* h, Eigen::VectorXd* g,
+                 Workspace* ws) {
+  const int bs = p.block_size();
+  h->SetZero();
+  g->setZero(static_cast<Eigen::Index>(p.num_blocks()) * bs);
+  TermScratch& s = ws->s;
+  double cost = 0;
+  auto& nz = ws->nz;
+  auto& seg_begin = ws->seg_begin;
+  auto& seg_block = ws->seg_block;
+  auto& order = ws->order;
   for (const BandedProblem::Term& t : p.terms()) {
     if (!EvaluateTerm(t, bs, x.data(), true, &s)) return -1.0;
     cost += SquaredNorm(s.residuals);
@@ -212,7 +227,8 @@ BandedLmSummary SolveBandedLm(const BandedProblem& problem, const BandedLmOption
   if (static_cast<Eigen::Index>(x->size()) != dim) throw std::invalid_argument("SolveBandedLm: x has the wrong size");
   BlockBandedMatrix h(n, bs, w), a(n, bs, w);
   Eigen::VectorXd g, dx;
-  double cost = Linearise(problem, *x, &h, &g);
+  Workspace ws;
+  double cost = Linearise(problem, *x, &h, &g, &ws);
   sum.initial_cost = sum.final_cost = cost;
   if (cost < 0) {
     sum.message = "the cost cannot be evaluated at the start";
@@ -247,7 +263,7 @@ BandedLmSummary SolveBandedLm(const BandedProblem& problem, const BandedLmOption
         }
       model_decrease = -(g.dot(dx) + 0.5 * dx.dot(hdx));
       for (Eigen::Index k = 0; k < dim; ++k) trial[k] = (*x)[k] + dx[k];
-      new_cost = problem.Cost(trial);
+      new_cost = CostWith(problem, trial, &ws.s);
     }
     const double rho = (solved && new_cost >= 0 && model_decrease > 0) ? (cost - new_cost) / model_decrease : -1.0;
     if (rho > 1e-3) {
@@ -256,7 +272,7 @@ BandedLmSummary SolveBandedLm(const BandedProblem& problem, const BandedLmOption
       ++sum.successful_steps;
       radius /= std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3));
       decrease_factor = 2.0;
-      const double lin = Linearise(problem, *x, &h, &g);
+      const double lin = Linearise(problem, *x, &h, &g, &ws);
       if (lin < 0) {  // cannot happen after a successful Cost(), but never keep a bad state
         sum.message = "the Jacobian cannot be evaluated";
         break;

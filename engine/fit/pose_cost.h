@@ -3,7 +3,9 @@
 // builds the AutoDiffCostFunction).
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <memory>
 #include <vector>
 
@@ -202,24 +204,29 @@ class SkeletonLengthsProjectionCost {
 // compensate), keeps the normal equations regular, and holds the depth of a person
 // seen by one camera only; its weights are far below the pixel terms
 // (docs/fitting.md). Residuals: sqrt(w_t) * translation (3), sqrt(w_r) * rotations.
-class IncrementDampingCost {
+class IncrementDampingCost : public ceres::SizedCostFunction<kNumPoseParams, kNumPoseParams> {
  public:
   IncrementDampingCost(double translation_weight, double rotation_weight)
       : sqrt_t_(std::sqrt(translation_weight)), sqrt_r_(std::sqrt(rotation_weight)) {}
 
-  template <typename T>
-  bool operator()(const T* x, T* residuals) const {
-    for (int i = 0; i < 3; ++i) residuals[i] = T(sqrt_t_) * x[i];
-    for (int i = 3; i < kNumPoseParams; ++i) residuals[i] = T(sqrt_r_) * x[i];
+  // Closed form (the Jacobian is diagonal and constant; tests check it against
+  // numeric differentiation).
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const double* x = parameters[0];
+    for (int i = 0; i < kNumPoseParams; ++i) residuals[i] = Weight(i) * x[i];
+    if (jacobians && jacobians[0]) {
+      std::fill(jacobians[0], jacobians[0] + kNumPoseParams * kNumPoseParams, 0.0);
+      for (int i = 0; i < kNumPoseParams; ++i) jacobians[0][i * kNumPoseParams + i] = Weight(i);
+    }
     return true;
   }
 
   static ceres::CostFunction* Create(double translation_weight, double rotation_weight) {
-    return new ceres::AutoDiffCostFunction<IncrementDampingCost, kNumPoseParams, kNumPoseParams>(
-        new IncrementDampingCost(translation_weight, rotation_weight));
+    return new IncrementDampingCost(translation_weight, rotation_weight);
   }
 
  private:
+  double Weight(int i) const { return i < 3 ? sqrt_t_ : sqrt_r_; }
   double sqrt_t_, sqrt_r_;
 };
 

@@ -386,8 +386,7 @@ class PersonFitter {
         terms.emplace_back(std::make_unique<SkeletonProjectionAnalyticCost>(m, pass_cv_[f], shaping_),
                            std::vector<int>{i});
       terms.emplace_back(std::unique_ptr<ceres::CostFunction>(
-                             IncrementDampingCost::Create(opt_.damping_translation, opt_.damping_rotation)),
-                         std::vector<int>{i});
+                             DampingCost(opt_.smoother_damping_scale)), std::vector<int>{i});
       if (pass_root_target_[f])
         terms.emplace_back(std::make_unique<RootPriorCost>(*pass_root_target_[f] - pass_states_[f]->root,
                                                            opt_.single_view_root_weight),
@@ -493,8 +492,7 @@ class PersonFitter {
       model->cameras = cams_;
       problem.AddResidualBlock(SkeletonLengthsProjectionCost::Create(model, solved_cv_[pick[i]], shaping_), nullptr,
                                xs[i].data(), lengths.data());
-      problem.AddResidualBlock(IncrementDampingCost::Create(opt_.damping_translation, opt_.damping_rotation), nullptr,
-                               xs[i].data());
+      problem.AddResidualBlock(DampingCost(1.0), nullptr, xs[i].data());
       ordering->AddElementToGroup(xs[i].data(), 0);
     }
     ordering->AddElementToGroup(lengths.data(), 1);
@@ -578,6 +576,12 @@ class PersonFitter {
     }
   }
 
+  // The increment prior at this fit's exponent, times `scale`.
+  ceres::CostFunction* DampingCost(double scale) const {
+    const double k = scale * DampingExponentScale(opt_.s, opt_.damping_reference_px);
+    return IncrementDampingCost::Create(k * opt_.damping_translation, k * opt_.damping_rotation);
+  }
+
   // One LM solve of the increments from `start`; never returns a non-finite state.
   SkeletonState Solve(const SkeletonState& start, const std::vector<ProjectionEntry>& entries, int* iterations,
                       const std::optional<Eigen::Vector3d>& root_target = std::nullopt) const {
@@ -585,25 +589,33 @@ class PersonFitter {
     model->SetBase(start);
     model->lengths = lengths_;
     model->cameras = cams_;
-    std::array<double, kNumPoseParams> x{};
-    ceres::Problem problem;
+    std::vector<std::unique_ptr<ceres::CostFunction>> costs;
     if (!entries.empty())
-      problem.AddResidualBlock(opt_.analytic_jacobian
-                                   ? static_cast<ceres::CostFunction*>(
-                                         new SkeletonProjectionAnalyticCost(model, entries, shaping_))
-                                   : SkeletonProjectionCost::Create(model, entries, shaping_),
-                               nullptr, x.data());
-    problem.AddResidualBlock(IncrementDampingCost::Create(opt_.damping_translation, opt_.damping_rotation), nullptr,
-                             x.data());
-    if (root_target)
-      problem.AddResidualBlock(new RootPriorCost(*root_target - start.root, opt_.single_view_root_weight), nullptr,
-                               x.data());
-    const ceres::Solver::Options so = SolverOptions(
-        opt_.normal_cholesky ? ceres::DENSE_NORMAL_CHOLESKY : ceres::DENSE_QR, opt_.max_iterations,
-        opt_.function_tolerance);
-    ceres::Solver::Summary summary;
-    ceres::Solve(so, &problem, &summary);
-    *iterations = static_cast<int>(summary.iterations.size());
+      costs.emplace_back(opt_.analytic_jacobian
+                             ? static_cast<ceres::CostFunction*>(new SkeletonProjectionAnalyticCost(model, entries, shaping_))
+                             : SkeletonProjectionCost::Create(model, entries, shaping_));
+    costs.emplace_back(DampingCost(1.0));
+    if (root_target) costs.emplace_back(new RootPriorCost(*root_target - start.root, opt_.single_view_root_weight));
+    std::vector<double> x(kNumPoseParams, 0.0);
+    if (opt_.per_frame_banded) {
+      BandedProblem problem(1, kNumPoseParams);
+      for (auto& c : costs) problem.AddResidualBlock(std::move(c), {0});
+      BandedLmOptions lo;
+      lo.max_iterations = opt_.max_iterations;
+      lo.function_tolerance = opt_.function_tolerance;
+      const BandedLmSummary summary = SolveBandedLm(problem, lo, &x);
+      *iterations = summary.iterations + 1;  // counted as Ceres does: the start is iteration 0
+      if (!summary.usable) return start;
+    } else {
+      ceres::Problem problem;
+      for (auto& c : costs) problem.AddResidualBlock(c.release(), nullptr, x.data());
+      const ceres::Solver::Options so = SolverOptions(
+          opt_.normal_cholesky ? ceres::DENSE_NORMAL_CHOLESKY : ceres::DENSE_QR, opt_.max_iterations,
+          opt_.function_tolerance);
+      ceres::Solver::Summary summary;
+      ceres::Solve(so, &problem, &summary);
+      *iterations = static_cast<int>(summary.iterations.size());
+    }
     const SkeletonState solved = ApplyIncrement(start, x.data());
     const Pose3D pose = StatePose(solved, lengths_);
     for (const auto& j : pose.joints)
@@ -1115,6 +1127,10 @@ FitOptions FitOptions::FromSettings(const Settings& settings) {
   return o;
 }
 
+double DampingExponentScale(double s, double reference_px) {
+  return s * s / 4.0 * std::pow(reference_px, s - 2.0);
+}
+
 void FitOptions::Check() const {
   auto need = [](bool ok, const char* what) {
     if (!ok) throw Error(std::string("fit options: ") + what);
@@ -1124,6 +1140,8 @@ void FitOptions::Check() const {
   need(max_iterations >= 1, "max_iterations must be at least 1");
   need(trim_fraction >= 0 && trim_fraction < 0.5, "trim_fraction must be in [0, 0.5)");
   need(damping_translation > 0 && damping_rotation > 0, "damping weights must be positive");
+  need(damping_reference_px > 0, "damping_reference_px must be positive");
+  need(smoother_damping_scale > 0, "smoother_damping_scale must be positive");
   need(min_init_joints >= 1, "min_init_joints must be at least 1");
 }
 
@@ -1140,10 +1158,12 @@ std::string ResumeKey(const Rig& rig, const FitOptions& o) {
   k << RigToJson(rig).dump() << '|' << o.s << ' ' << o.weight_cv << ' ' << o.weight_mv << ' ' << o.weight_ac << ' '
     << static_cast<int>(o.unobserved_temporal) << ' ' << o.limb_ac_other_cameras << ' ' << o.limb_ac_scale << ' '
     << o.limb_ac_min_views << ' ' << o.robust_loss_px << ' ' << o.min_confidence << ' ' << o.max_iterations << ' '
-    << o.merge_temporal << ' ' << o.normal_cholesky << ' ' << o.analytic_jacobian << ' ' << o.function_tolerance
+    << o.merge_temporal << ' ' << o.normal_cholesky << ' ' << o.analytic_jacobian << ' ' << o.per_frame_banded << ' '
+    << o.function_tolerance
     << ' ' << o.trim_fraction << ' ' << o.symmetric_bones << ' ' << o.debias_bone_lengths << ' '
     << o.bone_prior_relative_sd << ' ' << o.refine_bone_lengths << ' ' << o.refine_frames << ' '
     << o.refine_min_frames << ' ' << o.damping_translation << ' ' << o.damping_rotation << ' '
+    << o.damping_reference_px << ' ' << o.smoother_damping_scale << ' '
     << o.min_joints_per_view << ' ' << o.min_init_joints << ' ' << o.reinit_after_frames << ' ' << o.coast_decay
     << ' ' << o.constant_velocity_init << ' ' << o.swap_check << ' ' << o.restart_residual_px << ' '
     << o.restart_distance_m << ' ' << o.single_view_root_weight << ' ' << o.single_view_velocity_decay << ' '

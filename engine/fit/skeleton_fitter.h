@@ -85,6 +85,10 @@ struct FitOptions {
   bool merge_temporal = true;
   bool normal_cholesky = true;
   bool analytic_jacobian = true;  // SkeletonProjectionAnalyticCost instead of autodiff
+  // The per-frame solve by SolveBandedLm (engine/fit/banded_lm.h, one block: J^T J
+  // over each row's non-zero entries) instead of ceres::Solve with a dense J^T J;
+  // the same LM rule (docs/fitting.md "Per-frame solver").
+  bool per_frame_banded = true;
   double function_tolerance = 1e-6;
   // Bone lengths
   double trim_fraction = 0.10;
@@ -99,9 +103,16 @@ struct FitOptions {
   bool refine_bone_lengths = false;
   int refine_frames = 40;
   int refine_min_frames = 5;
-  // Gauge / regularity (IncrementDampingCost)
-  double damping_translation = 0.1;  // cost units per m^2
-  double damping_rotation = 0.1;     // cost units per rad^2
+  // Gauge / regularity (IncrementDampingCost): a prior on each solve's increments
+  // from its start (the predicted skeleton), in cost units per m^2 / rad^2 at s = 2.
+  // At another exponent s both are multiplied by (s^2 / 4) r0^(s - 2), r0 =
+  // damping_reference_px: the ratio of the shaped reprojection term's Gauss-Newton
+  // curvature at a residual of r0 pixels to its curvature at s = 2, so the prior
+  // weighs the same against the data whatever s (docs/fitting.md "Damping").
+  double damping_translation = 0.1;
+  double damping_rotation = 10.0;
+  double damping_reference_px = 5.0;
+  double smoother_damping_scale = 1.0;  // the smoother's damping (towards the per-frame pass) x this
   // Starting and holding
   int min_joints_per_view = 3;     // a camera counts as seeing the person from here
   int min_init_joints = 6;         // triangulated joints needed to start (neck included)
@@ -260,6 +271,9 @@ int FirstDifferentFrame(const PersonObservations& a, const PersonObservations& b
 std::string ResumeKey(const Rig& rig, const FitOptions& options);
 
 // Per-frame poses of a fit; kMissing frames are all-invalid.
+// FitOptions' damping at exponent s: (s^2 / 4) reference_px^(s - 2), 1 at s = 2.
+double DampingExponentScale(double s, double reference_px);
+
 std::vector<Pose3D> FittedPoses(const PersonFit& fit);
 
 // Fits everyone; people run in parallel on `num_threads` workers (0: hardware

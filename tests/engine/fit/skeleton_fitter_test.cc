@@ -594,6 +594,48 @@ TEST(FitPerson, RejectsRigWithOneInputCamera) {
 namespace panopose {
 namespace {
 
+// The per-frame solve by SolveBandedLm (FitOptions::per_frame_banded, default) and by
+// ceres::Solve: the same LM rule on the same costs, so the same fit up to the linear
+// algebra's rounding and Ceres's extra stopping rules; exact on clean data.
+TEST(FitPerson, PerFrameBandedSolverMatchesCeres) {
+  const Rig rig = StereoRig();
+  SyntheticSceneSpec spec = OneWalker(80, Noise2DSpec::OpenPoseLike());
+  spec.hide_person = 0, spec.hide_from = 40, spec.hide_to = 46;
+  const SyntheticScene scene = MakeSyntheticScene(rig, spec);
+  FitOptions banded;
+  banded.smoother_window = 0;
+  ASSERT_TRUE(banded.per_frame_banded);
+  FitOptions with_ceres = banded;
+  with_ceres.per_frame_banded = false;
+  const PersonFit a = FitPerson(rig, scene.observed[0], banded);
+  const PersonFit b = FitPerson(rig, scene.observed[0], with_ceres);
+  ExpectFinite(a);
+  for (size_t f = 0; f < a.frames.size(); ++f) ASSERT_EQ(a.frames[f].status, b.frames[f].status) << f;
+  const double ea = ComputePoseErrors(FittedPoses(a), scene.gt[0]).mpjpe_mm;
+  const double eb = ComputePoseErrors(FittedPoses(b), scene.gt[0]).mpjpe_mm;
+  // Per frame: where the noisy problem is well determined both land on one point; in
+  // a few flat stretches (a limb seen by one camera) both stop at the iteration limit
+  // at different points of the valley, and later frames start from there.
+  std::vector<double> diff;
+  for (size_t f = 0; f < a.frames.size(); ++f) {
+    double d = 0;
+    for (int j = 0; j < kNumJoints; ++j) d = std::max(d, (a.frames[f].pose.joints[j] - b.frames[f].pose.joints[j]).norm());
+    diff.push_back(d);
+  }
+  std::nth_element(diff.begin(), diff.begin() + diff.size() / 2, diff.end());
+  std::printf("per-frame pass: banded %.2f mm, ceres %.2f mm, median max joint difference %.4f m\n", ea, eb,
+              diff[diff.size() / 2]);
+  EXPECT_NEAR(ea, eb, 2.0);
+  EXPECT_LT(diff[diff.size() / 2], 0.005);
+  EXPECT_GT(a.summary.mean_iterations, 1.0);
+
+  const SyntheticScene clean = MakeSyntheticScene(rig, OneWalker(30, Noise2DSpec::Clean()));
+  FitOptions clean_opts = CvOnly();
+  ASSERT_TRUE(clean_opts.per_frame_banded);
+  const PersonFit c = FitPerson(rig, clean.observed[0], clean_opts);
+  EXPECT_LT(ComputePoseErrors(FittedPoses(c), clean.gt[0]).mpjpe_mm, 1.0);
+}
+
 // The windowed smoother (FitOptions::smoother_window) on the test bed: more accurate
 // than the per-frame pass under OpenPose-like noise, never NaN, same statuses; the
 // banded solver and Ceres agree; a resume re-smooths from the edited block on and
@@ -653,6 +695,31 @@ TEST(FitPerson, WindowedSmootherBeatsThePerFramePass) {
         before_n = std::max(before_n, (full.frames[f].pose.joints[j] - b.frames[f].pose.joints[j]).norm());
     if (block_start < n) EXPECT_GT(before_n, 1e-9) << n;
   }
+}
+
+}  // namespace
+}  // namespace panopose
+
+namespace panopose {
+namespace {
+
+// FitOptions' damping is given at s = 2 and carried to other exponents by the shaped
+// reprojection term's Gauss-Newton curvature at the reference residual: the squared
+// derivative of e^(s/2) at e = r0, relative to s = 2.
+TEST(FitOptions, DampingFollowsTheExponentsCurvature) {
+  EXPECT_DOUBLE_EQ(DampingExponentScale(2.0, 5.0), 1.0);
+  for (double s : {0.5, 1.0, 3.0})
+    for (double r0 : {2.0, 5.0}) {
+      const double h = 1e-6;
+      const double d = (std::pow(r0 + h, s / 2) - std::pow(r0 - h, s / 2)) / (2 * h);  // d e^(s/2) / de
+      EXPECT_NEAR(DampingExponentScale(s, r0), d * d, 1e-6) << s << " " << r0;
+    }
+  FitOptions o;
+  o.damping_reference_px = 0;
+  EXPECT_THROW(o.Check(), Error);
+  o = FitOptions{};
+  o.smoother_damping_scale = -1;
+  EXPECT_THROW(o.Check(), Error);
 }
 
 }  // namespace
