@@ -1,6 +1,7 @@
 // The temporally consistent 3D skeleton fit (section 3.3, eq. 7): per person,
-// bone lengths from the naive triangulation (10 %-trimmed mean), then one Ceres
-// solve per frame, initialised from the previous frame's skeleton.
+// bone lengths from the naive triangulation (10 %-trimmed mean), then one LM solve
+// of eq. 7's Ceres cost functions per frame (SolveBandedLm or ceres::Solve),
+// initialised from the previous frame's skeleton, then the windowed smoother.
 // Works for any rig with >= 2 input cameras of either model; evaluation cameras
 // are ignored. Output is never NaN: frames without observations hold/coast and are
 // flagged.
