@@ -199,11 +199,13 @@ class SkeletonLengthsProjectionCost {
   SkeletonProjectionCost inner_;
 };
 
-// A weak pull of the increments towards zero (the previous frame's skeleton).
-// It fixes the gauge (twist about a bone moves nothing but its children, which can
-// compensate), keeps the normal equations regular, and holds the depth of a person
-// seen by one camera only; its weights are far below the pixel terms
-// (docs/fitting.md). Residuals: sqrt(w_t) * translation (3), sqrt(w_r) * rotations.
+// A pull of the increments towards zero (the solve's start: the previous frame's
+// skeleton). It fixes the gauge (twist about a bone moves nothing but its children,
+// which can compensate), keeps the normal equations regular, holds the depth of a
+// person seen by one camera only, and, at FitOptions' rotation weight, is a prior on
+// each bone's rotation change per frame that holds limbs no camera sees
+// (docs/fitting.md "Per-frame solver and increment damping").
+// Residuals: sqrt(w_t) * translation (3), sqrt(w_r) * rotations.
 class IncrementDampingCost : public ceres::SizedCostFunction<kNumPoseParams, kNumPoseParams> {
  public:
   IncrementDampingCost(double translation_weight, double rotation_weight)

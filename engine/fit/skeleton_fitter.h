@@ -88,7 +88,7 @@ struct FitOptions {
   bool analytic_jacobian = true;  // SkeletonProjectionAnalyticCost instead of autodiff
   // The per-frame solve by SolveBandedLm (engine/fit/banded_lm.h, one block: J^T J
   // over each row's non-zero entries) instead of ceres::Solve with a dense J^T J;
-  // the same LM rule (docs/fitting.md "Per-frame solver").
+  // the same LM rule (docs/fitting.md "Per-frame solver and increment damping").
   bool per_frame_banded = true;
   double function_tolerance = 1e-6;
   // Bone lengths
@@ -109,7 +109,8 @@ struct FitOptions {
   // At another exponent s both are multiplied by (s^2 / 4) r0^(s - 2), r0 =
   // damping_reference_px: the ratio of the shaped reprojection term's Gauss-Newton
   // curvature at a residual of r0 pixels to its curvature at s = 2, so the prior
-  // weighs the same against the data whatever s (docs/fitting.md "Damping").
+  // weighs the same against the data whatever s (docs/fitting.md "Per-frame solver
+  // and increment damping").
   double damping_translation = 0.1;
   double damping_rotation = 10.0;
   double damping_reference_px = 5.0;
@@ -271,10 +272,10 @@ int FirstDifferentFrame(const PersonObservations& a, const PersonObservations& b
 // as a string: a resume needs the same key.
 std::string ResumeKey(const Rig& rig, const FitOptions& options);
 
-// Per-frame poses of a fit; kMissing frames are all-invalid.
 // FitOptions' damping at exponent s: (s^2 / 4) reference_px^(s - 2), 1 at s = 2.
 double DampingExponentScale(double s, double reference_px);
 
+// Per-frame poses of a fit; kMissing frames are all-invalid.
 std::vector<Pose3D> FittedPoses(const PersonFit& fit);
 
 // Fits everyone; people run in parallel on `num_threads` workers (0: hardware

@@ -613,9 +613,9 @@ TEST(FitPerson, PerFrameBandedSolverMatchesCeres) {
   for (size_t f = 0; f < a.frames.size(); ++f) ASSERT_EQ(a.frames[f].status, b.frames[f].status) << f;
   const double ea = ComputePoseErrors(FittedPoses(a), scene.gt[0]).mpjpe_mm;
   const double eb = ComputePoseErrors(FittedPoses(b), scene.gt[0]).mpjpe_mm;
-  // Per frame: where the noisy problem is well determined both land on one point; in
-  // a few flat stretches (a limb seen by one camera) both stop at the iteration limit
-  // at different points of the valley, and later frames start from there.
+  // Per frame both land on one point up to the stopping rule. (With the damping at
+  // 0.1 some flat stretches, a limb seen by one camera, stopped at the iteration
+  // limit at different points of the valley: median 2.6 mm, max 0.22 m; docs/fitting.md.)
   std::vector<double> diff;
   for (size_t f = 0; f < a.frames.size(); ++f) {
     double d = 0;
@@ -623,10 +623,11 @@ TEST(FitPerson, PerFrameBandedSolverMatchesCeres) {
     diff.push_back(d);
   }
   std::nth_element(diff.begin(), diff.begin() + diff.size() / 2, diff.end());
-  std::printf("per-frame pass: banded %.2f mm, ceres %.2f mm, median max joint difference %.4f m\n", ea, eb,
-              diff[diff.size() / 2]);
-  EXPECT_NEAR(ea, eb, 2.0);
-  EXPECT_LT(diff[diff.size() / 2], 0.005);
+  std::printf("per-frame pass: banded %.2f mm, ceres %.2f mm, median max joint difference %.4f m, max %.4f m\n",
+              ea, eb, diff[diff.size() / 2], MaxJointDifference(a, b, 0));
+  EXPECT_NEAR(ea, eb, 0.5);
+  EXPECT_LT(diff[diff.size() / 2], 0.003);
+  EXPECT_LT(MaxJointDifference(a, b, 0), 0.05);
   EXPECT_GT(a.summary.mean_iterations, 1.0);
 
   const SyntheticScene clean = MakeSyntheticScene(rig, OneWalker(30, Noise2DSpec::Clean()));
