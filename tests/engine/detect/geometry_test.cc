@@ -18,7 +18,7 @@ TEST(GnomonicCrop, CentreMapsToTheBearingAndRoundTrips) {
   const Eigen::Vector2d src = *crop.ToSource(centre);
   EXPECT_NEAR(cam.XToAzimuth(src.x()), DegToRad(170.0), 1e-9);
   EXPECT_NEAR(cam.YToElevation(src.y()), DegToRad(-20.0), 1e-9);
-  for (const Eigen::Vector2d p : {Eigen::Vector2d(3, 250), Eigen::Vector2d(200, 10), Eigen::Vector2d(255, 255)}) {
+  for (const Eigen::Vector2d& p : {Eigen::Vector2d(3, 250), Eigen::Vector2d(200, 10), Eigen::Vector2d(255, 255)}) {
     const Eigen::Vector2d back = *crop.FromSource(*crop.ToSource(p));
     EXPECT_NEAR((back - p).norm(), 0.0, 1e-6);
   }

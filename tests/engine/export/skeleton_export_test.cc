@@ -113,7 +113,9 @@ TEST(FitResultsIo, RoundTrip) {
     EXPECT_EQ(b.frames[f].status, a.frames[f].status);
     for (int j = 0; j < kNumJoints; ++j) {
       EXPECT_EQ(b.frames[f].pose.valid[j], a.frames[f].pose.valid[j]);
-      if (a.frames[f].pose.valid[j]) EXPECT_NEAR((b.frames[f].pose.joints[j] - a.frames[f].pose.joints[j]).norm(), 0, 1e-12);
+      if (a.frames[f].pose.valid[j]) {
+        EXPECT_NEAR((b.frames[f].pose.joints[j] - a.frames[f].pose.joints[j]).norm(), 0, 1e-12);
+      }
       EXPECT_EQ(b.naive[f].valid[j], a.naive[f].valid[j]);
     }
   }

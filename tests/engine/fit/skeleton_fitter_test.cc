@@ -694,7 +694,9 @@ TEST(FitPerson, WindowedSmootherBeatsThePerFramePass) {
     for (int f = block_start; f < n; ++f)
       for (int j = 0; j < kNumJoints; ++j)
         before_n = std::max(before_n, (full.frames[f].pose.joints[j] - b.frames[f].pose.joints[j]).norm());
-    if (block_start < n) EXPECT_GT(before_n, 1e-9) << n;
+    if (block_start < n) {
+      EXPECT_GT(before_n, 1e-9) << n;
+    }
   }
 }
 

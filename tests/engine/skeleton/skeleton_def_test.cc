@@ -16,7 +16,9 @@ TEST(SkeletonDef, OpenPoseOrderAndTree) {
   std::set<int> seen;
   EXPECT_EQ(kJointTopologicalOrder[0], kNeck);
   for (int j : kJointTopologicalOrder) {
-    if (kJointParent[j] >= 0) EXPECT_TRUE(seen.count(kJointParent[j])) << JointName(j);
+    if (kJointParent[j] >= 0) {
+      EXPECT_TRUE(seen.count(kJointParent[j])) << JointName(j);
+    }
     seen.insert(j);
   }
   EXPECT_EQ(seen.size(), size_t(kNumJoints));
