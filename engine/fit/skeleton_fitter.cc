@@ -605,7 +605,6 @@ class PersonFitter {
       lo.function_tolerance = opt_.function_tolerance;
       const BandedLmSummary summary = SolveBandedLm(problem, lo, &x);
       *iterations = summary.iterations + 1;  // counted as Ceres does: the start is iteration 0
-      if (!summary.usable) return start;
     } else {
       ceres::Problem problem;
       for (auto& c : costs) problem.AddResidualBlock(c.release(), nullptr, x.data());

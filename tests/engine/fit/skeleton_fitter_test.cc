@@ -323,12 +323,20 @@ void ExpectSameFrames(const PersonFit& a, const PersonFit& b, int from, int to, 
   }
 }
 
+// Per frame, the largest joint distance between two fits (metres).
+std::vector<double> FrameJointDifferences(const PersonFit& a, const PersonFit& b) {
+  std::vector<double> diff;
+  for (size_t f = 0; f < std::min(a.frames.size(), b.frames.size()); ++f) {
+    double d = 0;
+    for (int j = 0; j < kNumJoints; ++j) d = std::max(d, (a.frames[f].pose.joints[j] - b.frames[f].pose.joints[j]).norm());
+    diff.push_back(d);
+  }
+  return diff;
+}
+
 double MaxJointDifference(const PersonFit& a, const PersonFit& b, int from) {
-  double d = 0;
-  for (size_t f = from; f < a.frames.size(); ++f)
-    for (int j = 0; j < kNumJoints; ++j)
-      d = std::max(d, (a.frames[f].pose.joints[j] - b.frames[f].pose.joints[j]).norm());
-  return d;
+  const std::vector<double> d = FrameJointDifferences(a, b);
+  return from < static_cast<int>(d.size()) ? *std::max_element(d.begin() + from, d.end()) : 0.0;
 }
 
 // An edit of frames >= n that leaves the bone lengths and psi as they are: the
@@ -594,14 +602,24 @@ TEST(FitPerson, RejectsRigWithOneInputCamera) {
 namespace panopose {
 namespace {
 
+// One walker under OpenPose-like noise, hidden from every camera over [from, to).
+SyntheticScene NoisyWalkerHidden(const Rig& rig, int frames, int from, int to) {
+  SyntheticSceneSpec spec = OneWalker(frames, Noise2DSpec::OpenPoseLike());
+  spec.hide_person = 0, spec.hide_from = from, spec.hide_to = to;
+  return MakeSyntheticScene(rig, spec);
+}
+
+void ExpectSameStatuses(const PersonFit& a, const PersonFit& b) {
+  ASSERT_EQ(a.frames.size(), b.frames.size());
+  for (size_t f = 0; f < a.frames.size(); ++f) ASSERT_EQ(a.frames[f].status, b.frames[f].status) << f;
+}
+
 // The per-frame solve by SolveBandedLm (FitOptions::per_frame_banded, default) and by
 // ceres::Solve: the same LM rule on the same costs, so the same fit up to the linear
 // algebra's rounding and Ceres's extra stopping rules; exact on clean data.
 TEST(FitPerson, PerFrameBandedSolverMatchesCeres) {
   const Rig rig = StereoRig();
-  SyntheticSceneSpec spec = OneWalker(80, Noise2DSpec::OpenPoseLike());
-  spec.hide_person = 0, spec.hide_from = 40, spec.hide_to = 46;
-  const SyntheticScene scene = MakeSyntheticScene(rig, spec);
+  const SyntheticScene scene = NoisyWalkerHidden(rig, 80, 40, 46);
   FitOptions banded;
   banded.smoother_window = 0;
   ASSERT_TRUE(banded.per_frame_banded);
@@ -610,18 +628,13 @@ TEST(FitPerson, PerFrameBandedSolverMatchesCeres) {
   const PersonFit a = FitPerson(rig, scene.observed[0], banded);
   const PersonFit b = FitPerson(rig, scene.observed[0], with_ceres);
   ExpectFinite(a);
-  for (size_t f = 0; f < a.frames.size(); ++f) ASSERT_EQ(a.frames[f].status, b.frames[f].status) << f;
+  ExpectSameStatuses(a, b);
   const double ea = ComputePoseErrors(FittedPoses(a), scene.gt[0]).mpjpe_mm;
   const double eb = ComputePoseErrors(FittedPoses(b), scene.gt[0]).mpjpe_mm;
   // Per frame both land on one point up to the stopping rule. (With the damping at
   // 0.1 some flat stretches, a limb seen by one camera, stopped at the iteration
   // limit at different points of the valley: median 2.6 mm, max 0.22 m; docs/fitting.md.)
-  std::vector<double> diff;
-  for (size_t f = 0; f < a.frames.size(); ++f) {
-    double d = 0;
-    for (int j = 0; j < kNumJoints; ++j) d = std::max(d, (a.frames[f].pose.joints[j] - b.frames[f].pose.joints[j]).norm());
-    diff.push_back(d);
-  }
+  std::vector<double> diff = FrameJointDifferences(a, b);
   std::nth_element(diff.begin(), diff.begin() + diff.size() / 2, diff.end());
   std::printf("per-frame pass: banded %.2f mm, ceres %.2f mm, median max joint difference %.4f m, max %.4f m\n",
               ea, eb, diff[diff.size() / 2], MaxJointDifference(a, b, 0));
@@ -643,9 +656,7 @@ TEST(FitPerson, PerFrameBandedSolverMatchesCeres) {
 // equals a full fit of the edited observations.
 TEST(FitPerson, WindowedSmootherBeatsThePerFramePass) {
   const Rig rig = StereoRig();
-  SyntheticSceneSpec spec = OneWalker(120, Noise2DSpec::OpenPoseLike());
-  spec.hide_person = 0, spec.hide_from = 50, spec.hide_to = 56;
-  const SyntheticScene scene = MakeSyntheticScene(rig, spec);
+  const SyntheticScene scene = NoisyWalkerHidden(rig, 120, 50, 56);
   FitOptions off;
   off.smoother_window = 0;
   FitOptions on = off;
@@ -654,7 +665,7 @@ TEST(FitPerson, WindowedSmootherBeatsThePerFramePass) {
   const PersonFit a = FitPerson(rig, scene.observed[0], off);
   const PersonFit b = FitPerson(rig, scene.observed[0], on);
   ExpectFinite(b);
-  for (size_t f = 0; f < a.frames.size(); ++f) ASSERT_EQ(a.frames[f].status, b.frames[f].status) << f;
+  ExpectSameStatuses(a, b);
   const double ea = ComputePoseErrors(FittedPoses(a), scene.gt[0]).mpjpe_mm;
   const double eb = ComputePoseErrors(FittedPoses(b), scene.gt[0]).mpjpe_mm;
   FitOptions with_ceres = on;
