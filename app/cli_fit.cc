@@ -62,6 +62,7 @@ void ApplyOverride(const std::string& kv, FitOptions* o) {
   else if (k == "damping_rotation") o->damping_rotation = num();
   else if (k == "damping_reference_px") o->damping_reference_px = num();
   else if (k == "smoother_damping_scale") o->smoother_damping_scale = num();
+  else if (k == "damping_reference_ppm") o->damping_reference_ppm = num();
   else if (k == "swap_check") o->swap_check = num() != 0;
   else if (k == "branch_check") o->branch_check = num() != 0;
   else if (k == "smoother_window") o->smoother_window = static_cast<int>(num());

@@ -40,6 +40,9 @@ ceres::Solver::Options SolverOptions(ceres::LinearSolverType solver, int max_ite
   return so;
 }
 
+// DampingImageScale's distance floor (metres): a root at a camera's centre.
+constexpr double kDampingMinDistance = 0.3;
+
 // Limb groups whose left/right labels detectors swap together.
 constexpr std::array<std::array<int, 3>, 3> kSwapGroups = {{
     {kRShoulder, kRElbow, kRWrist}, {kRHip, kRKnee, kRAnkle}, {kREye, kREar, -1}}};
@@ -386,7 +389,9 @@ class PersonFitter {
         terms.emplace_back(std::make_unique<SkeletonProjectionAnalyticCost>(m, pass_cv_[f], shaping_),
                            std::vector<int>{i});
       terms.emplace_back(std::unique_ptr<ceres::CostFunction>(
-                             DampingCost(opt_.smoother_damping_scale)), std::vector<int>{i});
+                             DampingCost(opt_.smoother_damping_scale *
+                                         DampingImageScale(*pass_states_[f], pass_cv_[f]))),
+                         std::vector<int>{i});
       if (pass_root_target_[f])
         terms.emplace_back(std::make_unique<RootPriorCost>(*pass_root_target_[f] - pass_states_[f]->root,
                                                            opt_.single_view_root_weight),
@@ -492,7 +497,8 @@ class PersonFitter {
       model->cameras = cams_;
       problem.AddResidualBlock(SkeletonLengthsProjectionCost::Create(model, solved_cv_[pick[i]], shaping_), nullptr,
                                xs[i].data(), lengths.data());
-      problem.AddResidualBlock(DampingCost(1.0), nullptr, xs[i].data());
+      problem.AddResidualBlock(DampingCost(DampingImageScale(*solved_states_[pick[i]], solved_cv_[pick[i]])), nullptr,
+                               xs[i].data());
       ordering->AddElementToGroup(xs[i].data(), 0);
     }
     ordering->AddElementToGroup(lengths.data(), 1);
@@ -576,6 +582,16 @@ class PersonFitter {
     }
   }
 
+  // FitOptions::damping_reference_ppm's factor for a solve from `s` over `entries`
+  // (the cameras with entries, else the input cameras).
+  double DampingImageScale(const SkeletonState& s, const std::vector<ProjectionEntry>& entries) const {
+    std::vector<int> cameras;
+    for (const ProjectionEntry& e : entries)
+      if (std::find(cameras.begin(), cameras.end(), e.camera) == cameras.end()) cameras.push_back(e.camera);
+    if (cameras.empty()) cameras = inputs_;
+    return panopose::DampingImageScale(cams_, cameras, s.root, opt_.damping_reference_ppm);
+  }
+
   // The increment prior at this fit's exponent, times `scale`.
   ceres::CostFunction* DampingCost(double scale) const {
     const double k = scale * DampingExponentScale(opt_.s, opt_.damping_reference_px);
@@ -594,7 +610,7 @@ class PersonFitter {
       costs.emplace_back(opt_.analytic_jacobian
                              ? static_cast<ceres::CostFunction*>(new SkeletonProjectionAnalyticCost(model, entries, shaping_))
                              : SkeletonProjectionCost::Create(model, entries, shaping_));
-    costs.emplace_back(DampingCost(1.0));
+    costs.emplace_back(DampingCost(DampingImageScale(start, entries)));
     if (root_target) costs.emplace_back(new RootPriorCost(*root_target - start.root, opt_.single_view_root_weight));
     std::vector<double> x(kNumPoseParams, 0.0);
     if (opt_.per_frame_banded) {
@@ -1130,6 +1146,18 @@ double DampingExponentScale(double s, double reference_px) {
   return s * s / 4.0 * std::pow(reference_px, s - 2.0);
 }
 
+double DampingImageScale(const std::vector<CameraProjector>& cams, const std::vector<int>& cameras,
+                         const Eigen::Vector3d& root, double reference_ppm) {
+  if (reference_ppm <= 0 || cameras.empty()) return 1.0;
+  double sum = 0;
+  for (int c : cameras) {
+    const double d = std::max((root - cams.at(c).position).norm(), kDampingMinDistance);
+    const double ppm = cams.at(c).PixelsPerRadian() / d;
+    sum += ppm * ppm;
+  }
+  return sum / static_cast<double>(cameras.size()) / (reference_ppm * reference_ppm);
+}
+
 void FitOptions::Check() const {
   auto need = [](bool ok, const char* what) {
     if (!ok) throw Error(std::string("fit options: ") + what);
@@ -1162,7 +1190,7 @@ std::string ResumeKey(const Rig& rig, const FitOptions& o) {
     << ' ' << o.trim_fraction << ' ' << o.symmetric_bones << ' ' << o.debias_bone_lengths << ' '
     << o.bone_prior_relative_sd << ' ' << o.refine_bone_lengths << ' ' << o.refine_frames << ' '
     << o.refine_min_frames << ' ' << o.damping_translation << ' ' << o.damping_rotation << ' '
-    << o.damping_reference_px << ' ' << o.smoother_damping_scale << ' '
+    << o.damping_reference_px << ' ' << o.smoother_damping_scale << ' ' << o.damping_reference_ppm << ' '
     << o.min_joints_per_view << ' ' << o.min_init_joints << ' ' << o.reinit_after_frames << ' ' << o.coast_decay
     << ' ' << o.constant_velocity_init << ' ' << o.swap_check << ' ' << o.restart_residual_px << ' '
     << o.restart_distance_m << ' ' << o.single_view_root_weight << ' ' << o.single_view_velocity_decay << ' '

@@ -8,6 +8,7 @@
 
 #include "engine/camera/pinhole_camera.h"
 #include "engine/core/error.h"
+#include "engine/fit/camera_projector.h"
 #include "engine/eval/pose_metrics.h"
 #include "engine/fit/synthetic_walker.h"
 
@@ -734,6 +735,32 @@ TEST(FitOptions, DampingFollowsTheExponentsCurvature) {
   o = FitOptions{};
   o.smoother_damping_scale = -1;
   EXPECT_THROW(o.Check(), Error);
+}
+
+// FitOptions::damping_reference_ppm: the factor is (pixels per metre / reference)^2,
+// pixels per metre = pixels per radian / distance, averaged over the cameras.
+TEST(FitOptions, DampingFollowsTheImageScale) {
+  Rig rig = MakeStereo360Rig(Stereo360RigOptions{});
+  const std::vector<CameraProjector> cams = MakeProjectors(rig);
+  const double f = cams[0].PixelsPerRadian();
+  const Eigen::Vector3d at = cams[0].position + Eigen::Vector3d(f / 100.0, 0, 0);  // 100 px/m from camera 0
+  EXPECT_NEAR(DampingImageScale(cams, {0}, at, 100.0), 1.0, 1e-12);
+  EXPECT_NEAR(DampingImageScale(cams, {0}, at, 50.0), 4.0, 1e-12);
+  const Eigen::Vector3d twice = cams[0].position + 2.0 * (at - cams[0].position);
+  EXPECT_NEAR(DampingImageScale(cams, {0}, twice, 100.0), 0.25, 1e-12);
+  const double d1 = (at - cams[1].position).norm();
+  const double expected = 0.5 * (1.0 + std::pow(f / d1 / 100.0, 2));
+  EXPECT_NEAR(DampingImageScale(cams, {0, 1}, at, 100.0), expected, 1e-12);
+  // Twice the image width: four times the weight (pixel residuals double).
+  Stereo360RigOptions wide;
+  wide.width *= 2;
+  wide.height *= 2;
+  const std::vector<CameraProjector> cams2 = MakeProjectors(MakeStereo360Rig(wide));
+  EXPECT_NEAR(DampingImageScale(cams2, {0}, at, 100.0), 4.0, 1e-9);
+  // Off, no cameras, a root at the camera (floored at 0.3 m, finite).
+  EXPECT_EQ(DampingImageScale(cams, {0}, at, 0.0), 1.0);
+  EXPECT_EQ(DampingImageScale(cams, {}, at, 100.0), 1.0);
+  EXPECT_TRUE(std::isfinite(DampingImageScale(cams, {0}, cams[0].position, 100.0)));
 }
 
 }  // namespace
