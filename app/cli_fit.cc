@@ -62,7 +62,9 @@ void ApplyOverride(const std::string& kv, FitOptions* o) {
   else if (k == "damping_rotation") o->damping_rotation = num();
   else if (k == "damping_reference_px") o->damping_reference_px = num();
   else if (k == "smoother_damping_scale") o->smoother_damping_scale = num();
-  else if (k == "damping_reference_ppm") o->damping_reference_ppm = num();
+  else if (k == "damping_reference_px_per_rad") o->damping_reference_px_per_rad = num();
+  else if (k == "damping_reference_distance_m") o->damping_reference_distance_m = num();
+  else if (k == "damping_distance_exponent") o->damping_distance_exponent = num();
   else if (k == "swap_check") o->swap_check = num() != 0;
   else if (k == "branch_check") o->branch_check = num() != 0;
   else if (k == "smoother_window") o->smoother_window = static_cast<int>(num());

@@ -582,14 +582,14 @@ class PersonFitter {
     }
   }
 
-  // FitOptions::damping_reference_ppm's factor for a solve from `s` over `entries`
+  // FitOptions' image-scale factor on the damping for a solve from `s` over `entries`
   // (the cameras with entries, else the input cameras).
   double DampingImageScale(const SkeletonState& s, const std::vector<ProjectionEntry>& entries) const {
     std::vector<int> cameras;
     for (const ProjectionEntry& e : entries)
       if (std::find(cameras.begin(), cameras.end(), e.camera) == cameras.end()) cameras.push_back(e.camera);
     if (cameras.empty()) cameras = inputs_;
-    return panopose::DampingImageScale(cams_, cameras, s.root, opt_.damping_reference_ppm);
+    return panopose::DampingImageScale(cams_, cameras, s.root, opt_);
   }
 
   // The increment prior at this fit's exponent, times `scale`.
@@ -1147,15 +1147,19 @@ double DampingExponentScale(double s, double reference_px) {
 }
 
 double DampingImageScale(const std::vector<CameraProjector>& cams, const std::vector<int>& cameras,
-                         const Eigen::Vector3d& root, double reference_ppm) {
-  if (reference_ppm <= 0 || cameras.empty()) return 1.0;
+                         const Eigen::Vector3d& root, const FitOptions& o) {
+  if (cameras.empty()) return 1.0;
   double sum = 0;
   for (int c : cameras) {
-    const double d = std::max((root - cams.at(c).position).norm(), kDampingMinDistance);
-    const double ppm = cams.at(c).PixelsPerRadian() / d;
-    sum += ppm * ppm;
+    double k = 1.0;
+    if (o.damping_reference_px_per_rad > 0) k = std::pow(cams.at(c).PixelsPerRadian() / o.damping_reference_px_per_rad, 2);
+    if (o.damping_reference_distance_m > 0) {
+      const double d = std::max((root - cams.at(c).position).norm(), kDampingMinDistance);
+      k *= std::pow(o.damping_reference_distance_m / d, o.damping_distance_exponent);
+    }
+    sum += k;
   }
-  return sum / static_cast<double>(cameras.size()) / (reference_ppm * reference_ppm);
+  return sum / static_cast<double>(cameras.size());
 }
 
 void FitOptions::Check() const {
@@ -1169,6 +1173,9 @@ void FitOptions::Check() const {
   need(damping_translation > 0 && damping_rotation > 0, "damping weights must be positive");
   need(damping_reference_px > 0, "damping_reference_px must be positive");
   need(smoother_damping_scale > 0, "smoother_damping_scale must be positive");
+  need(std::isfinite(damping_distance_exponent) && damping_distance_exponent >= 0 &&
+           damping_distance_exponent <= 8,
+       "damping_distance_exponent must be in [0, 8]");
   need(min_init_joints >= 1, "min_init_joints must be at least 1");
 }
 
@@ -1190,7 +1197,8 @@ std::string ResumeKey(const Rig& rig, const FitOptions& o) {
     << ' ' << o.trim_fraction << ' ' << o.symmetric_bones << ' ' << o.debias_bone_lengths << ' '
     << o.bone_prior_relative_sd << ' ' << o.refine_bone_lengths << ' ' << o.refine_frames << ' '
     << o.refine_min_frames << ' ' << o.damping_translation << ' ' << o.damping_rotation << ' '
-    << o.damping_reference_px << ' ' << o.smoother_damping_scale << ' ' << o.damping_reference_ppm << ' '
+    << o.damping_reference_px << ' ' << o.smoother_damping_scale << ' ' << o.damping_reference_px_per_rad << ' '
+    << o.damping_reference_distance_m << ' ' << o.damping_distance_exponent << ' '
     << o.min_joints_per_view << ' ' << o.min_init_joints << ' ' << o.reinit_after_frames << ' ' << o.coast_decay
     << ' ' << o.constant_velocity_init << ' ' << o.swap_check << ' ' << o.restart_residual_px << ' '
     << o.restart_distance_m << ' ' << o.single_view_root_weight << ' ' << o.single_view_velocity_decay << ' '

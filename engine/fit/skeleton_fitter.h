@@ -117,13 +117,15 @@ struct FitOptions {
   double damping_rotation = 10.0;
   double damping_reference_px = 5.0;
   double smoother_damping_scale = 1.0;  // the smoother's damping (towards the per-frame pass) x this
-  // The weights above hold for a person imaged at this many pixels per metre (pixels
-  // per radian / distance); elsewhere they are multiplied by (ppm / this)^2, the mean
-  // over the cameras in the solve, so the prior keeps its weight against pixel
-  // residuals whatever the image width and the person's distance (2D noise grows
-  // with the person's image size). <= 0: unscaled (docs/fitting.md "Damping in
-  // image units").
-  double damping_reference_ppm = 60.0;
+  // Image scale (docs/fitting.md "Damping in image units"): the weights above hold
+  // for a camera of damping_reference_px_per_rad pixels per radian (1920-px-wide
+  // equirect) and a person damping_reference_distance_m from it; elsewhere they are
+  // multiplied by (pixels per radian / reference)^2 (pixel residuals grow with the
+  // image) x (reference distance / distance)^damping_distance_exponent, the mean over
+  // the cameras in the solve. A reference <= 0 switches its factor off.
+  double damping_reference_px_per_rad = 1920.0 / 6.283185307179586;
+  double damping_reference_distance_m = 5.0;
+  double damping_distance_exponent = 4.0;
   // Starting and holding
   int min_joints_per_view = 3;     // a camera counts as seeing the person from here
   int min_init_joints = 6;         // triangulated joints needed to start (neck included)
@@ -284,11 +286,13 @@ std::string ResumeKey(const Rig& rig, const FitOptions& options);
 // FitOptions' damping at exponent s: (s^2 / 4) reference_px^(s - 2), 1 at s = 2.
 double DampingExponentScale(double s, double reference_px);
 
-// FitOptions::damping_reference_ppm's factor: the mean over `cameras` (indices into
-// `cams`) of (pixels per radian / distance from the camera to `root`, floored at
-// 0.3 m)^2, over reference_ppm^2; 1 when reference_ppm <= 0 or no cameras.
+// FitOptions' image-scale factor on the damping for a solve whose start skeleton has
+// its root at `root`, over `cameras` (indices into `cams`): the mean over them of
+// (pixels per radian / damping_reference_px_per_rad)^2 x (damping_reference_distance_m
+// / distance from the camera, floored at 0.3 m)^damping_distance_exponent; 1 for no
+// cameras.
 double DampingImageScale(const std::vector<CameraProjector>& cams, const std::vector<int>& cameras,
-                         const Eigen::Vector3d& root, double reference_ppm);
+                         const Eigen::Vector3d& root, const FitOptions& options);
 
 // Per-frame poses of a fit; kMissing frames are all-invalid.
 std::vector<Pose3D> FittedPoses(const PersonFit& fit);

@@ -737,30 +737,43 @@ TEST(FitOptions, DampingFollowsTheExponentsCurvature) {
   EXPECT_THROW(o.Check(), Error);
 }
 
-// FitOptions::damping_reference_ppm: the factor is (pixels per metre / reference)^2,
-// pixels per metre = pixels per radian / distance, averaged over the cameras.
+// FitOptions' image-scale factor on the damping: (pixels per radian / reference)^2 x
+// (reference distance / distance)^exponent, averaged over the cameras.
 TEST(FitOptions, DampingFollowsTheImageScale) {
-  Rig rig = MakeStereo360Rig(Stereo360RigOptions{});
+  const Rig rig = MakeStereo360Rig(Stereo360RigOptions{});  // 1920 x 960: the reference resolution
   const std::vector<CameraProjector> cams = MakeProjectors(rig);
-  const double f = cams[0].PixelsPerRadian();
-  const Eigen::Vector3d at = cams[0].position + Eigen::Vector3d(f / 100.0, 0, 0);  // 100 px/m from camera 0
-  EXPECT_NEAR(DampingImageScale(cams, {0}, at, 100.0), 1.0, 1e-12);
-  EXPECT_NEAR(DampingImageScale(cams, {0}, at, 50.0), 4.0, 1e-12);
-  const Eigen::Vector3d twice = cams[0].position + 2.0 * (at - cams[0].position);
-  EXPECT_NEAR(DampingImageScale(cams, {0}, twice, 100.0), 0.25, 1e-12);
+  FitOptions o;
+  ASSERT_NEAR(cams[0].PixelsPerRadian(), o.damping_reference_px_per_rad, 1e-9);
+  const Eigen::Vector3d dir(0.6, 0.8, 0.0);
+  const Eigen::Vector3d at = cams[0].position + o.damping_reference_distance_m * dir;
+  EXPECT_NEAR(DampingImageScale(cams, {0}, at, o), 1.0, 1e-12);
+  const Eigen::Vector3d twice = cams[0].position + 2 * o.damping_reference_distance_m * dir;
+  EXPECT_NEAR(DampingImageScale(cams, {0}, twice, o), std::pow(0.5, o.damping_distance_exponent), 1e-12);
+  o.damping_distance_exponent = 2;
+  EXPECT_NEAR(DampingImageScale(cams, {0}, twice, o), 0.25, 1e-12);
   const double d1 = (at - cams[1].position).norm();
-  const double expected = 0.5 * (1.0 + std::pow(f / d1 / 100.0, 2));
-  EXPECT_NEAR(DampingImageScale(cams, {0, 1}, at, 100.0), expected, 1e-12);
-  // Twice the image width: four times the weight (pixel residuals double).
+  EXPECT_NEAR(DampingImageScale(cams, {0, 1}, at, o), 0.5 * (1.0 + std::pow(o.damping_reference_distance_m / d1, 2)),
+              1e-12);
+  // Twice the image width: four times the weight (pixel residuals double), whatever
+  // the distance exponent.
   Stereo360RigOptions wide;
   wide.width *= 2;
   wide.height *= 2;
   const std::vector<CameraProjector> cams2 = MakeProjectors(MakeStereo360Rig(wide));
-  EXPECT_NEAR(DampingImageScale(cams2, {0}, at, 100.0), 4.0, 1e-9);
-  // Off, no cameras, a root at the camera (floored at 0.3 m, finite).
-  EXPECT_EQ(DampingImageScale(cams, {0}, at, 0.0), 1.0);
-  EXPECT_EQ(DampingImageScale(cams, {}, at, 100.0), 1.0);
-  EXPECT_TRUE(std::isfinite(DampingImageScale(cams, {0}, cams[0].position, 100.0)));
+  for (double e : {2.0, 4.0}) {
+    o.damping_distance_exponent = e;
+    EXPECT_NEAR(DampingImageScale(cams2, {0}, twice, o), 4.0 * DampingImageScale(cams, {0}, twice, o), 1e-9);
+  }
+  // Each factor off; no cameras; a root at the camera (floored at 0.3 m, finite).
+  FitOptions off = o;
+  off.damping_reference_distance_m = 0;
+  EXPECT_NEAR(DampingImageScale(cams2, {0}, twice, off), 4.0, 1e-9);
+  off.damping_reference_px_per_rad = 0;
+  EXPECT_EQ(DampingImageScale(cams2, {0}, twice, off), 1.0);
+  EXPECT_EQ(DampingImageScale(cams, {}, at, o), 1.0);
+  EXPECT_TRUE(std::isfinite(DampingImageScale(cams, {0}, cams[0].position, o)));
+  o.damping_distance_exponent = -1;
+  EXPECT_THROW(o.Check(), Error);
 }
 
 }  // namespace
