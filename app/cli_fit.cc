@@ -73,6 +73,7 @@ void ApplyOverride(const std::string& kv, FitOptions* o) {
   else if (k == "smoother_banded") o->smoother_banded = num() != 0;
   else if (k == "per_frame_banded") o->per_frame_banded = num() != 0;
   else if (k == "smoother_initial_radius") o->smoother_initial_radius = num();
+  else if (k == "smoother_function_tolerance") o->smoother_function_tolerance = num();
   else if (k == "mirror_skeleton") o->mirror_skeleton = num() != 0;
   else if (k == "limb_ac_other_cameras") o->limb_ac_other_cameras = num() != 0;
   else if (k == "limb_ac_scale") o->limb_ac_scale = num();

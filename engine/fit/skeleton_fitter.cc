@@ -427,7 +427,7 @@ class PersonFitter {
       for (auto& t : terms) problem.AddResidualBlock(std::move(t.first), std::move(t.second));
       BandedLmOptions lo;
       lo.max_iterations = opt_.smoother_iterations;
-      lo.function_tolerance = opt_.function_tolerance;
+      lo.function_tolerance = opt_.smoother_function_tolerance;
       lo.initial_trust_region_radius = opt_.smoother_initial_radius;
       const BandedLmSummary summary = SolveBandedLm(problem, lo, &x);
       usable = summary.usable;
@@ -440,7 +440,7 @@ class PersonFitter {
         problem.AddResidualBlock(t.first.release(), nullptr, blocks);
       }
       ceres::Solver::Options so =
-          SolverOptions(ceres::SPARSE_NORMAL_CHOLESKY, opt_.smoother_iterations, opt_.function_tolerance);
+          SolverOptions(ceres::SPARSE_NORMAL_CHOLESKY, opt_.smoother_iterations, opt_.smoother_function_tolerance);
       so.initial_trust_region_radius = opt_.smoother_initial_radius;
       ceres::Solver::Summary summary;
       ceres::Solve(so, &problem, &summary);
@@ -1177,6 +1177,7 @@ void FitOptions::Check() const {
            damping_distance_exponent <= 8,
        "damping_distance_exponent must be in [0, 8]");
   need(min_init_joints >= 1, "min_init_joints must be at least 1");
+  need(function_tolerance > 0 && smoother_function_tolerance > 0, "function tolerances must be positive");
 }
 
 std::vector<Pose3D> FittedPoses(const PersonFit& fit) {
@@ -1205,7 +1206,7 @@ std::string ResumeKey(const Rig& rig, const FitOptions& o) {
     << o.anchor_window << ' ' << o.swap_ratio << ' ' << o.mirror_skeleton << ' ' << o.mirror_min_views << ' '
     << o.mirror_cost_ratio << ' ' << o.branch_check << ' ' << o.smoother_window << ' '
     << o.smoother_temporal_scale << ' ' << o.smoother_iterations << ' ' << o.smoother_banded << ' '
-    << o.smoother_initial_radius;
+    << o.smoother_initial_radius << ' ' << o.smoother_function_tolerance;
   return k.str();
 }
 

@@ -174,6 +174,10 @@ struct FitOptions {
   int smoother_window = 40;
   double smoother_temporal_scale = 1.0;
   int smoother_iterations = 5;
+  // The smoother's stop on the relative cost decrease (function_tolerance is the
+  // per-frame pass's): 1e-4 stops ~2 of its iterations earlier than 1e-6 at the same
+  // MPJPE (55-person ablation within 0.2 mm; docs/fitting.md "Smoother tolerance").
+  double smoother_function_tolerance = 1e-4;
   // The smoother's solver: our block-banded LM (engine/fit/banded_lm.h; true) or
   // ceres::Solve with SPARSE_NORMAL_CHOLESKY (false). Same problem, same LM rule.
   bool smoother_banded = true;

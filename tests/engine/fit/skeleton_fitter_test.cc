@@ -663,6 +663,9 @@ TEST(FitPerson, WindowedSmootherBeatsThePerFramePass) {
   FitOptions on = off;
   on.smoother_window = 10;
   on.keep_loop_states = true;
+  // The solvers agree where both run to a tight stop; at the default 1e-4 each stops
+  // somewhere along the last steps (measured: joints within 3.7 cm, same MPJPE).
+  on.smoother_function_tolerance = 1e-6;
   const PersonFit a = FitPerson(rig, scene.observed[0], off);
   const PersonFit b = FitPerson(rig, scene.observed[0], on);
   ExpectFinite(b);
@@ -735,6 +738,29 @@ TEST(FitOptions, DampingFollowsTheExponentsCurvature) {
   o = FitOptions{};
   o.smoother_damping_scale = -1;
   EXPECT_THROW(o.Check(), Error);
+}
+
+// FitOptions::smoother_function_tolerance: the smoother's own stop. Stopping earlier
+// changes the result (the option is wired) but not its accuracy.
+TEST(FitPerson, SmootherToleranceStopsEarlierAtTheSameAccuracy) {
+  const Rig rig = StereoRig();
+  const SyntheticScene scene = NoisyWalkerHidden(rig, 60, 30, 34);
+  FitOptions loose;
+  loose.smoother_window = 10;
+  loose.smoother_function_tolerance = 1e-2;
+  FitOptions tight = loose;
+  tight.smoother_function_tolerance = 1e-10;
+  const PersonFit a = FitPerson(rig, scene.observed[0], loose);
+  const PersonFit b = FitPerson(rig, scene.observed[0], tight);
+  ExpectSameStatuses(a, b);
+  EXPECT_GT(MaxJointDifference(a, b, 0), 1e-6);
+  const double ea = ComputePoseErrors(FittedPoses(a), scene.gt[0]).mpjpe_mm;
+  const double eb = ComputePoseErrors(FittedPoses(b), scene.gt[0]).mpjpe_mm;
+  std::printf("smoother tolerance 1e-2: %.2f mm, 1e-10: %.2f mm\n", ea, eb);
+  EXPECT_NEAR(ea, eb, 1.0);
+  FitOptions bad;
+  bad.smoother_function_tolerance = 0;
+  EXPECT_THROW(bad.Check(), Error);
 }
 
 // FitOptions' image-scale factor on the damping: (pixels per radian / reference)^2 x
