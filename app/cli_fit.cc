@@ -65,6 +65,7 @@ void ApplyOverride(const std::string& kv, FitOptions* o) {
   else if (k == "damping_reference_px_per_rad") o->damping_reference_px_per_rad = num();
   else if (k == "damping_reference_distance_m") o->damping_reference_distance_m = num();
   else if (k == "damping_distance_exponent") o->damping_distance_exponent = num();
+  else if (k == "damping_distance_exponent_near") o->damping_distance_exponent_near = num();
   else if (k == "swap_check") o->swap_check = num() != 0;
   else if (k == "branch_check") o->branch_check = num() != 0;
   else if (k == "smoother_window") o->smoother_window = static_cast<int>(num());

@@ -1155,7 +1155,8 @@ double DampingImageScale(const std::vector<CameraProjector>& cams, const std::ve
     if (o.damping_reference_px_per_rad > 0) k = std::pow(cams.at(c).PixelsPerRadian() / o.damping_reference_px_per_rad, 2);
     if (o.damping_reference_distance_m > 0) {
       const double d = std::max((root - cams.at(c).position).norm(), kDampingMinDistance);
-      k *= std::pow(o.damping_reference_distance_m / d, o.damping_distance_exponent);
+      const double e = d < o.damping_reference_distance_m ? o.damping_distance_exponent_near : o.damping_distance_exponent;
+      k *= std::pow(o.damping_reference_distance_m / d, e);
     }
     sum += k;
   }
@@ -1173,9 +1174,8 @@ void FitOptions::Check() const {
   need(damping_translation > 0 && damping_rotation > 0, "damping weights must be positive");
   need(damping_reference_px > 0, "damping_reference_px must be positive");
   need(smoother_damping_scale > 0, "smoother_damping_scale must be positive");
-  need(std::isfinite(damping_distance_exponent) && damping_distance_exponent >= 0 &&
-           damping_distance_exponent <= 8,
-       "damping_distance_exponent must be in [0, 8]");
+  for (double e : {damping_distance_exponent, damping_distance_exponent_near})
+    need(std::isfinite(e) && e >= 0 && e <= 8, "damping distance exponents must be in [0, 8]");
   need(min_init_joints >= 1, "min_init_joints must be at least 1");
   need(function_tolerance > 0 && smoother_function_tolerance > 0, "function tolerances must be positive");
 }
@@ -1200,6 +1200,7 @@ std::string ResumeKey(const Rig& rig, const FitOptions& o) {
     << o.refine_min_frames << ' ' << o.damping_translation << ' ' << o.damping_rotation << ' '
     << o.damping_reference_px << ' ' << o.smoother_damping_scale << ' ' << o.damping_reference_px_per_rad << ' '
     << o.damping_reference_distance_m << ' ' << o.damping_distance_exponent << ' '
+    << o.damping_distance_exponent_near << ' '
     << o.min_joints_per_view << ' ' << o.min_init_joints << ' ' << o.reinit_after_frames << ' ' << o.coast_decay
     << ' ' << o.constant_velocity_init << ' ' << o.swap_check << ' ' << o.restart_residual_px << ' '
     << o.restart_distance_m << ' ' << o.single_view_root_weight << ' ' << o.single_view_velocity_decay << ' '

@@ -121,11 +121,14 @@ struct FitOptions {
   // for a camera of damping_reference_px_per_rad pixels per radian (1920-px-wide
   // equirect) and a person damping_reference_distance_m from it; elsewhere they are
   // multiplied by (pixels per radian / reference)^2 (pixel residuals grow with the
-  // image) x (reference distance / distance)^damping_distance_exponent, the mean over
-  // the cameras in the solve. A reference <= 0 switches its factor off.
+  // image) x (reference distance / distance)^e, e = damping_distance_exponent_near
+  // nearer than the reference (2: the pixel-residual argument) and
+  // damping_distance_exponent beyond it (4: the ablation), the mean over the cameras
+  // in the solve. A reference <= 0 switches its factor off.
   double damping_reference_px_per_rad = 1920.0 / 6.283185307179586;
   double damping_reference_distance_m = 5.0;
   double damping_distance_exponent = 4.0;
+  double damping_distance_exponent_near = 2.0;
   // Starting and holding
   int min_joints_per_view = 3;     // a camera counts as seeing the person from here
   int min_init_joints = 6;         // triangulated joints needed to start (neck included)
@@ -293,8 +296,8 @@ double DampingExponentScale(double s, double reference_px);
 // FitOptions' image-scale factor on the damping for a solve whose start skeleton has
 // its root at `root`, over `cameras` (indices into `cams`): the mean over them of
 // (pixels per radian / damping_reference_px_per_rad)^2 x (damping_reference_distance_m
-// / distance from the camera, floored at 0.3 m)^damping_distance_exponent; 1 for no
-// cameras.
+// / distance from the camera, floored at 0.3 m)^e, e = damping_distance_exponent_near
+// within the reference distance, damping_distance_exponent beyond; 1 for no cameras.
 double DampingImageScale(const std::vector<CameraProjector>& cams, const std::vector<int>& cameras,
                          const Eigen::Vector3d& root, const FitOptions& options);
 

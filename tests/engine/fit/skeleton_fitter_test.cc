@@ -740,6 +740,33 @@ TEST(FitOptions, DampingFollowsTheExponentsCurvature) {
   EXPECT_THROW(o.Check(), Error);
 }
 
+// A person walking past 0.8 m in front of a camera: the image-scale damping (strong
+// at small distances) must not freeze the skeleton there.
+TEST(FitPerson, PassingCloseToACamera) {
+  const Rig rig = StereoRig();
+  SyntheticSceneSpec spec = OneWalker(90, Noise2DSpec::OpenPoseLike());
+  spec.people[0].radius_m = 0;
+  spec.people[0].from = Eigen::Vector2d(-3.5, 0.8);
+  spec.people[0].to = Eigen::Vector2d(-0.1, 0.8);
+  const SyntheticScene scene = MakeSyntheticScene(rig, spec);
+  FitOptions off;
+  off.damping_reference_distance_m = 0;
+  FitOptions square;
+  square.damping_distance_exponent = 2;
+  const PersonFit a = FitPerson(rig, scene.observed[0], FitOptions{});
+  const PersonFit b = FitPerson(rig, scene.observed[0], off);
+  const PersonFit c = FitPerson(rig, scene.observed[0], square);
+  ExpectFinite(a);
+  const double ea = ComputePoseErrors(FittedPoses(a), scene.gt[0]).mpjpe_mm;
+  const double eb = ComputePoseErrors(FittedPoses(b), scene.gt[0]).mpjpe_mm;
+  const double ec = ComputePoseErrors(FittedPoses(c), scene.gt[0]).mpjpe_mm;
+  const double en = ComputePoseErrors(a.naive, scene.gt[0]).mpjpe_mm;
+  std::printf("close to a camera: default %.1f mm, distance factor off %.1f, exponent 2 %.1f, naive %.1f\n", ea, eb,
+              ec, en);
+  EXPECT_LT(ea, 1.15 * eb + 2.0);
+  EXPECT_LT(ea, 0.8 * en);
+}
+
 // FitOptions::smoother_function_tolerance: the smoother's own stop. Stopping earlier
 // changes the result (the option is wired) but not its accuracy.
 TEST(FitPerson, SmootherToleranceStopsEarlierAtTheSameAccuracy) {
@@ -775,6 +802,13 @@ TEST(FitOptions, DampingFollowsTheImageScale) {
   EXPECT_NEAR(DampingImageScale(cams, {0}, at, o), 1.0, 1e-12);
   const Eigen::Vector3d twice = cams[0].position + 2 * o.damping_reference_distance_m * dir;
   EXPECT_NEAR(DampingImageScale(cams, {0}, twice, o), std::pow(0.5, o.damping_distance_exponent), 1e-12);
+  // Nearer than the reference: the near exponent (2 by default).
+  const Eigen::Vector3d half = cams[0].position + 0.5 * o.damping_reference_distance_m * dir;
+  EXPECT_NEAR(DampingImageScale(cams, {0}, half, o), std::pow(2.0, o.damping_distance_exponent_near), 1e-12);
+  EXPECT_NEAR(o.damping_distance_exponent_near, 2.0, 0.0);
+  o.damping_distance_exponent_near = 4;
+  EXPECT_NEAR(DampingImageScale(cams, {0}, half, o), 16.0, 1e-12);
+  o.damping_distance_exponent_near = 2;
   o.damping_distance_exponent = 2;
   EXPECT_NEAR(DampingImageScale(cams, {0}, twice, o), 0.25, 1e-12);
   const double d1 = (at - cams[1].position).norm();
@@ -799,6 +833,9 @@ TEST(FitOptions, DampingFollowsTheImageScale) {
   EXPECT_EQ(DampingImageScale(cams, {}, at, o), 1.0);
   EXPECT_TRUE(std::isfinite(DampingImageScale(cams, {0}, cams[0].position, o)));
   o.damping_distance_exponent = -1;
+  EXPECT_THROW(o.Check(), Error);
+  o = FitOptions{};
+  o.damping_distance_exponent_near = 9;
   EXPECT_THROW(o.Check(), Error);
 }
 
