@@ -8,8 +8,8 @@
 
 #include "engine/camera/pinhole_camera.h"
 #include "engine/core/error.h"
-#include "engine/fit/camera_projector.h"
 #include "engine/eval/pose_metrics.h"
+#include "engine/fit/camera_projector.h"
 #include "engine/fit/synthetic_walker.h"
 
 namespace panopose {
@@ -740,8 +740,10 @@ TEST(FitOptions, DampingFollowsTheExponentsCurvature) {
   EXPECT_THROW(o.Check(), Error);
 }
 
-// A person walking past 0.8 m in front of a camera: the image-scale damping (strong
-// at small distances) must not freeze the skeleton there.
+// A person walking past 0.8 m in front of a camera: the image-scale damping grows as
+// the person nears a camera and must not freeze the skeleton there (with exponent 4
+// near the cameras as well as beyond 5 m this walker measured 40.1 mm, against 25.5
+// with the distance factor off; docs/fitting.md "Damping in image units").
 TEST(FitPerson, PassingCloseToACamera) {
   const Rig rig = StereoRig();
   SyntheticSceneSpec spec = OneWalker(90, Noise2DSpec::OpenPoseLike());
@@ -751,18 +753,13 @@ TEST(FitPerson, PassingCloseToACamera) {
   const SyntheticScene scene = MakeSyntheticScene(rig, spec);
   FitOptions off;
   off.damping_reference_distance_m = 0;
-  FitOptions square;
-  square.damping_distance_exponent = 2;
   const PersonFit a = FitPerson(rig, scene.observed[0], FitOptions{});
   const PersonFit b = FitPerson(rig, scene.observed[0], off);
-  const PersonFit c = FitPerson(rig, scene.observed[0], square);
   ExpectFinite(a);
   const double ea = ComputePoseErrors(FittedPoses(a), scene.gt[0]).mpjpe_mm;
   const double eb = ComputePoseErrors(FittedPoses(b), scene.gt[0]).mpjpe_mm;
-  const double ec = ComputePoseErrors(FittedPoses(c), scene.gt[0]).mpjpe_mm;
   const double en = ComputePoseErrors(a.naive, scene.gt[0]).mpjpe_mm;
-  std::printf("close to a camera: default %.1f mm, distance factor off %.1f, exponent 2 %.1f, naive %.1f\n", ea, eb,
-              ec, en);
+  std::printf("close to a camera: default %.1f mm, distance factor off %.1f, naive %.1f\n", ea, eb, en);
   EXPECT_LT(ea, 1.15 * eb + 2.0);
   EXPECT_LT(ea, 0.8 * en);
 }
@@ -791,7 +788,8 @@ TEST(FitPerson, SmootherToleranceStopsEarlierAtTheSameAccuracy) {
 }
 
 // FitOptions' image-scale factor on the damping: (pixels per radian / reference)^2 x
-// (reference distance / distance)^exponent, averaged over the cameras.
+// (reference distance / distance)^e (e: the near exponent within the reference
+// distance, the far one beyond), averaged over the cameras.
 TEST(FitOptions, DampingFollowsTheImageScale) {
   const Rig rig = MakeStereo360Rig(Stereo360RigOptions{});  // 1920 x 960: the reference resolution
   const std::vector<CameraProjector> cams = MakeProjectors(rig);
@@ -805,7 +803,7 @@ TEST(FitOptions, DampingFollowsTheImageScale) {
   // Nearer than the reference: the near exponent (2 by default).
   const Eigen::Vector3d half = cams[0].position + 0.5 * o.damping_reference_distance_m * dir;
   EXPECT_NEAR(DampingImageScale(cams, {0}, half, o), std::pow(2.0, o.damping_distance_exponent_near), 1e-12);
-  EXPECT_NEAR(o.damping_distance_exponent_near, 2.0, 0.0);
+  EXPECT_EQ(o.damping_distance_exponent_near, 2.0);
   o.damping_distance_exponent_near = 4;
   EXPECT_NEAR(DampingImageScale(cams, {0}, half, o), 16.0, 1e-12);
   o.damping_distance_exponent_near = 2;
