@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "engine/camera/rig.h"
+#include "engine/core/angles.h"
 #include "engine/fit/eq7_terms.h"
 #include "engine/session/settings.h"
 #include "engine/skeleton/bone_lengths.h"
@@ -125,7 +126,7 @@ struct FitOptions {
   // nearer than the reference (2: the pixel-residual argument) and
   // damping_distance_exponent beyond it (4: the ablation), the mean over the cameras
   // in the solve. A reference <= 0 switches its factor off.
-  double damping_reference_px_per_rad = 1920.0 / 6.283185307179586;
+  double damping_reference_px_per_rad = 1920.0 / kTwoPi;
   double damping_reference_distance_m = 5.0;
   double damping_distance_exponent = 4.0;
   double damping_distance_exponent_near = 2.0;
