@@ -84,6 +84,14 @@ TrackEvalReport EvaluateTracking(const TrackEvalInput& in) {
       }
     std::vector<std::vector<State>> states(nc + 1, std::vector<State>(nf, State::kSkip));
     std::vector<int> positive(nc + 1, 0);
+    pm.negative_ranges.assign(nc + 1, {});
+    auto mark_negative = [&](int c, int n) {
+      auto& ranges = pm.negative_ranges[c];
+      if (!ranges.empty() && ranges.back().second == n - 1)
+        ranges.back().second = n;
+      else
+        ranges.emplace_back(n, n);
+    };
     for (int n = 0; n < nf; ++n) {
       bool all_pos = true, any_visible = false, any_wrong = false;
       for (int c = 0; c < nc; ++c) {
@@ -92,6 +100,7 @@ TrackEvalReport EvaluateTracking(const TrackEvalInput& in) {
         const int on = SegmentOfTrack(f, pm.track);
         const bool pos = mine >= 0 ? on == mine : on < 0;
         positive[c] += pos;
+        if (!pos) mark_negative(c, n);
         all_pos = all_pos && pos;
         State st = State::kSkip;
         if (mine >= 0) {
@@ -103,6 +112,7 @@ TrackEvalReport EvaluateTracking(const TrackEvalInput& in) {
         any_wrong = any_wrong || st == State::kWrong;
       }
       positive[nc] += all_pos;
+      if (!all_pos) mark_negative(nc, n);
       states[nc][n] = !any_visible ? State::kSkip : (any_wrong ? State::kWrong : State::kRight);
     }
     for (int c = 0; c <= nc; ++c) {
@@ -209,6 +219,12 @@ Json TrackEvalReportToJson(const TrackEvalReport& r) {
     q["track"] = p.track;
     q["accuracy"] = p.accuracy;
     q["jumps"] = p.jumps;
+    q["negative_frames"] = Json::array();
+    for (const auto& ranges : p.negative_ranges) {
+      Json rj = Json::array();
+      for (const auto& [a, b] : ranges) rj.push_back(Json::array({a, b}));
+      q["negative_frames"].push_back(rj);
+    }
     j["people"].push_back(q);
   }
   return j;

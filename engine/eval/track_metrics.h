@@ -42,6 +42,9 @@ struct PersonTrackMetrics {
   int track = -1;  // the track on the person at its first detected frame ("seed"), -1: none
   std::vector<double> accuracy;  // per camera, then combined
   std::vector<int> jumps;        // per camera, then combined
+  // Frames that are not positive (the accuracy's complement), per camera then combined,
+  // as inclusive [first, last] ranges: where a user should look.
+  std::vector<std::vector<std::pair<int, int>>> negative_ranges;
 };
 
 struct TrackEvalReport {

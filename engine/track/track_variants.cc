@@ -14,7 +14,7 @@ std::vector<std::string> TrackerVariantNames() {
           "no-world-prediction", "no-recovery",         "literal-col-loc",   "literal-scale",
           "literal-height-prediction", "literal-azimuth-prediction", "literal-reject",
           "occlusion-aware-height", "no-reid", "single-camera-births", "no-consolidation",
-          "no-partial-floor"};
+          "no-partial-floor", "no-merged-segments"};
 }
 
 void ApplyTrackerVariant(const std::string& v, TrackerOptions* o) {
@@ -58,6 +58,7 @@ void ApplyTrackerVariant(const std::string& v, TrackerOptions* o) {
   else if (v == "single-camera-births") o->single_camera_births = true;
   else if (v == "no-consolidation") o->consolidate = false;
   else if (v == "no-partial-floor") o->partial_floor = 0.0;
+  else if (v == "no-merged-segments") o->merged_segments = false;
   else {
     std::string known;
     for (const auto& n : TrackerVariantNames()) known += (known.empty() ? "" : ", ") + n;

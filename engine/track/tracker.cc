@@ -18,6 +18,12 @@ constexpr double kPersonHeightM = 1.7;
 constexpr double kForced = -1e6;  // cost of a user-forced (hard) assignment
 // Consolidation's size guard: iota x distance within this fraction of the winner's.
 constexpr double kConsolidateSizeTolerance = 0.25;
+// Merged segments (step 6b): how recently a candidate must have been seen in the
+// camera (frames), the relative height miss that still fits a segment, and the least
+// miss in pixels (at 1920 columns) that counts as not fitting.
+constexpr int kMergedMaxGap = 15;
+constexpr double kMergedHeightTolerance = 0.15;
+constexpr double kMergedMinMissPx = 20.0;
 
 struct Forced {
   int cam, seg, person;
@@ -650,6 +656,78 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
     else drop = F[0](t, i) > F[1](t, j) ? 0 : 1;
     owner[drop][asg[drop][t]] = -1;
     asg[drop][t] = -1;
+  }
+
+  // 6b. Merged segments (ours, docs/tracking.md "Merged segments"): when two people
+  // stand at nearly the same azimuth of camera c their masks merge into one segment
+  // (or the nearer hides the farther), and the segment shows the nearer person whole:
+  // it has that person's height. Eq. 6's position terms cannot tell which track
+  // the segment belongs to (the centroid lies between the people), the height can.
+  // Candidates: the segment's owner and the tracks unseen in c this frame, each seen
+  // in c within kMergedMaxGap frames and predicted inside the segment's width. If
+  // the owner's predicted height misses the segment's by more than
+  // kMergedHeightTolerance (relative) and a candidate's is within it, the candidate
+  // of the closest height takes the segment and the owner is unseen in c. A segment
+  // nobody took goes to such a candidate when it is the only one of the segment's
+  // height among two or more (the others missing by kMergedMinMissPx too). The change must keep the winner's two-camera pair
+  // valid as step 6 judges it.
+  if (options_.merged_segments && !options_.nearest_centroid_baseline) {
+    for (int c = 0; c < 2; ++c) {
+      for (int s = 0; s < static_cast<int>(segs[c]->size()); ++s) {
+        const SegmentFeatures& sf = (*segs[c])[s];
+        if (!sf.stats.valid) continue;
+        const int cur = owner[c][s];
+        if (cur >= 0 && locked[c][cur]) continue;
+        auto candidate = [&](int t) {
+          const TrackState& tr = tracks[t];
+          if (tr.floor_frame < 0 || tr.cam[c].frame1 < 0 || n - tr.cam[c].frame1 > kMergedMaxGap) return false;
+          if (occluded(t, c) || locked[c][t]) return false;
+          return CircularDistRad(sf.stats.theta, preds[c][t].theta) * width / kTwoPi <= 0.5 * sf.stats.width_px;
+        };
+        auto height_miss = [&](int t) { return std::fabs(preds[c][t].iota / sf.stats.iota - 1.0); };
+        // The owner's height misses beyond mask noise only where the miss is also
+        // kMergedMinMissPx (at 1920 columns; scaled with the width): far people are a
+        // few dozen pixels tall.
+        const double min_px = kMergedMinMissPx * width / 1920.0;
+        if (cur >= 0 && (!candidate(cur) || height_miss(cur) <= kMergedHeightTolerance ||
+                         std::fabs(preds[c][cur].iota - sf.stats.iota) < min_px))
+          continue;
+        int win = -1, others = 0, fitting = 0;
+        bool others_clear = true;  // every other candidate misses by min_px too
+        for (int t = 0; t < nt; ++t) {
+          if (asg[c][t] >= 0 || !candidate(t)) continue;
+          ++others;
+          if (height_miss(t) > kMergedHeightTolerance) {
+            others_clear = others_clear && std::fabs(preds[c][t].iota - sf.stats.iota) >= min_px;
+            continue;
+          }
+          ++fitting;
+          if (win < 0 || height_miss(t) < height_miss(win)) win = t;
+        }
+        if (win < 0) continue;
+        if (cur < 0 && (others < 2 || fitting != 1 || !others_clear)) continue;
+        // The winner's pair with its other-camera segment must stay valid (step 6).
+        const PairCost* pair = nullptr;
+        const int j = asg[1 - c][win];
+        if (j >= 0) {
+          const PairCost& pc = c == 0 ? M.pair(s, j) : M.pair(j, s);
+          bool valid = std::isfinite(pc.total) || !options_.triangulation_check;
+          if (valid && options_.triangulation_check && pc.tri.status == TriangulationStatus::kOk)
+            valid = (pc.tri.point - predicted_floor(tracks[win])).norm() <= floor_slack(tracks[win]);
+          if (!valid) continue;
+          pair = &pc;
+        }
+        if (cur >= 0) {
+          asg[c][cur] = -1;
+          adopted[c][cur] = 0;
+          tri[cur] = nullptr;
+        }
+        asg[c][win] = s;
+        owner[c][s] = win;
+        adopted[c][win] = 0;
+        tri[win] = pair;
+      }
+    }
   }
 
   // 7a. Re-identification (ours): an inter-camera pair no track took goes to a lost

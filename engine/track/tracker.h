@@ -38,6 +38,11 @@ struct TrackerOptions {
   // predicted nearer the pair's floor point (and of the right size) takes the pair,
   // the other is unseen. Runs only while re-identification's calibration is on.
   bool consolidate = true;
+  // Merged segments (ours, docs/tracking.md): a segment that several tracks could be
+  // on (two people at one azimuth of a camera, their masks merged) has the nearer
+  // person's height; when its owner's predicted height misses it and another
+  // candidate's fits, that candidate takes it and the owner is occluded in that camera.
+  bool merged_segments = true;
   // Partial segments in the recovery pass (ours, docs/tracking.md): D and A of eq. 6
   // are fractions of the predicted height, so for a sliver of a person emerging from
   // behind an occluder (a few pixels tall, and so is the prediction of a track that

@@ -29,6 +29,12 @@ TEST(TrackMetrics, HandComputedSingleCamera) {
   // IDF1: best mapping 0->5 (3 frames), 1->6 (2): IDTP 5; 2*5 / (8 + 7).
   EXPECT_NEAR(r.per_camera[0].idf1, 10.0 / 15.0, 1e-12);
   EXPECT_EQ(r.combined.jumps, 0);
+  // Where to look: each person's one negative frame (2), per camera and combined.
+  using Ranges = std::vector<std::pair<int, int>>;
+  ASSERT_EQ(r.people.size(), 2u);
+  EXPECT_EQ(r.people[0].negative_ranges[0], (Ranges{{2, 2}}));
+  EXPECT_EQ(r.people[1].negative_ranges[1], (Ranges{{2, 2}}));
+  EXPECT_EQ(TrackEvalReportToJson(r)["people"][0]["negative_frames"][1][0][1], 2);
 }
 
 TEST(TrackMetrics, JumpsAreLongRunsOnAnotherPersonOcclusionsExcluded) {
@@ -47,6 +53,8 @@ TEST(TrackMetrics, JumpsAreLongRunsOnAnotherPersonOcclusionsExcluded) {
   f.push_back(F({0, 1}, {5, 6}, {0, 1}));
   in.frames = {f};
   EXPECT_EQ(EvaluateTracking(in).people[0].jumps[0], 0);
+  // Frames 2-6 are negative (on person 1, or on a segment while person 0 has none): one range.
+  EXPECT_EQ(EvaluateTracking(in).people[0].negative_ranges[0], (std::vector<std::pair<int, int>>{{2, 6}}));
   in.jump_min_frames = 2;
   EXPECT_EQ(EvaluateTracking(in).people[0].jumps[0], 1);
 }
@@ -59,6 +67,9 @@ TEST(TrackMetrics, CombinedNeedsEveryCamera) {
   EXPECT_NEAR(r.per_camera[0].accuracy, 1.0, 1e-12);
   EXPECT_NEAR(r.per_camera[1].accuracy, 0.5, 1e-12);
   EXPECT_NEAR(r.combined.accuracy, 0.5, 1e-12);
+  // Ranges merge consecutive frames; camera b and combined have frame 1 only.
+  EXPECT_TRUE(r.people[0].negative_ranges[0].empty());
+  EXPECT_EQ(r.people[0].negative_ranges[2], (std::vector<std::pair<int, int>>{{1, 1}}));
   EXPECT_NE(FormatTrackEvalTable(r).find("combined"), std::string::npos);
   EXPECT_TRUE(TrackEvalReportToJson(r).contains("combined"));
 }
