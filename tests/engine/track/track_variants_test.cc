@@ -32,7 +32,8 @@ TEST(TrackVariants, EveryListedNameAppliesAndChangesSomething) {
         o.track_interp.literal_reject != defaults.track_interp.literal_reject ||
         o.track_interp.occlusion_aware_height != defaults.track_interp.occlusion_aware_height ||
         o.reid != defaults.reid || o.single_camera_births != defaults.single_camera_births ||
-        o.consolidate != defaults.consolidate || o.partial_floor != defaults.partial_floor;
+        o.consolidate != defaults.consolidate || o.partial_floor != defaults.partial_floor ||
+        o.merged_segments != defaults.merged_segments;
     EXPECT_TRUE(changed) << name;
   }
 }
