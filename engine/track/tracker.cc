@@ -681,7 +681,7 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
         auto candidate = [&](int t) {
           const TrackState& tr = tracks[t];
           if (tr.floor_frame < 0 || tr.cam[c].frame1 < 0 || n - tr.cam[c].frame1 > kMergedMaxGap) return false;
-          if (occluded(t, c) || locked[c][t]) return false;
+          if (occluded(t, c) || locked[c][t] || !(preds[c][t].iota > 0)) return false;  // no prediction
           return CircularDistRad(sf.stats.theta, preds[c][t].theta) * width / kTwoPi <= 0.5 * sf.stats.width_px;
         };
         auto height_miss = [&](int t) { return std::fabs(preds[c][t].iota / sf.stats.iota - 1.0); };
