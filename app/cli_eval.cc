@@ -44,6 +44,7 @@ void RegisterEval(CLI::App& app, Registry& reg) {
     const fs::path out = a->out.empty() ? tracks.parent_path() / "track_eval.json" : fs::path(a->out);
     WriteFileAtomic(out, TrackEvalReportToJson(report).dump(2) + "\n");
     std::cout << FormatTrackEvalTable(report);
+    std::cout << FormatNegativeFrames(report);
     std::cout << "wrote " << out.string() << "\n";
     return 0;
   });

@@ -275,4 +275,24 @@ std::vector<int> LabelSegmentsByIoU(const std::vector<Segment>& segments,
   return out;
 }
 
+std::string FormatNegativeFrames(const TrackEvalReport& r, int max_ranges) {
+  std::ostringstream os;
+  for (const auto& p : r.people) {
+    if (p.negative_ranges.empty() || p.negative_ranges.back().empty()) continue;
+    const auto& ranges = p.negative_ranges.back();
+    int frames = 0;
+    for (const auto& [a, b] : ranges) frames += b - a + 1;
+    const int nr = static_cast<int>(ranges.size());
+    os << "person " << p.person << " (track " << p.track << "): " << frames << " negative frame"
+       << (frames == 1 ? "" : "s") << " in " << nr << " range" << (nr == 1 ? "" : "s");
+    for (int k = 0; k < nr && k < max_ranges; ++k) {
+      os << (k ? ", " : ": ") << ranges[k].first;
+      if (ranges[k].second > ranges[k].first) os << "-" << ranges[k].second;
+    }
+    if (nr > max_ranges && max_ranges > 0) os << ", ...";
+    os << "\n";
+  }
+  return os.str();
+}
+
 }  // namespace panopose

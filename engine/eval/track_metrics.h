@@ -59,6 +59,9 @@ TrackEvalReport EvaluateTracking(const TrackEvalInput& input);
 
 Json TrackEvalReportToJson(const TrackEvalReport& report);
 // A fixed-width table: one row per camera and "combined".
+// Per person with negative frames: their count and the first `max_ranges` combined
+// ranges ("where to look"); empty when every person is positive everywhere.
+std::string FormatNegativeFrames(const TrackEvalReport& report, int max_ranges = 6);
 std::string FormatTrackEvalTable(const TrackEvalReport& report);
 
 // Intersection over union of two masks of the same image (wrap-aware).

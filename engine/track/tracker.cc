@@ -669,8 +669,8 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
   // kMergedHeightTolerance (relative) and a candidate's is within it, the candidate
   // of the closest height takes the segment and the owner is unseen in c. A segment
   // nobody took goes to such a candidate when it is the only one of the segment's
-  // height among two or more (the others missing by kMergedMinMissPx too). The change must keep the winner's two-camera pair
-  // valid as step 6 judges it.
+  // height among two or more (the others missing by kMergedMinMissPx too). The change
+  // must keep the winner's two-camera pair valid as step 6 judges it.
   if (options_.merged_segments && !options_.nearest_centroid_baseline) {
     for (int c = 0; c < 2; ++c) {
       for (int s = 0; s < static_cast<int>(segs[c]->size()); ++s) {

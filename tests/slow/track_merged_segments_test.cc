@@ -10,13 +10,12 @@
 namespace panopose {
 namespace {
 
-TEST(TrackMergedSegments, RandomWalkGivesMergedMasksToTheNearerPerson) {
+TEST(TrackMergedSegments, RandomWalkGivesMergedMasksToTheTrackOfTheirHeight) {
   const test::SynthTrackingScene scene("random-walk", 130);
   const TrackEvalReport with = scene.Evaluate(scene.Run("ours"));
   const TrackEvalReport without = scene.Evaluate(scene.Run("no-merged-segments"));
   EXPECT_EQ(with.combined.jumps, 0);
-  EXPECT_EQ(with.combined.id_switches <= without.combined.id_switches, true)
-      << "with " << with.combined.id_switches << ", without " << without.combined.id_switches;
+  EXPECT_LE(with.combined.id_switches, without.combined.id_switches);
   // Person-frames not positive in frames 95-125, over all people (combined).
   auto negatives = [](const TrackEvalReport& r) {
     int k = 0;

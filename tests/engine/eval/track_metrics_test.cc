@@ -35,6 +35,7 @@ TEST(TrackMetrics, HandComputedSingleCamera) {
   EXPECT_EQ(r.people[0].negative_ranges[0], (Ranges{{2, 2}}));
   EXPECT_EQ(r.people[1].negative_ranges[1], (Ranges{{2, 2}}));
   EXPECT_EQ(TrackEvalReportToJson(r)["people"][0]["negative_frames"][1][0][1], 2);
+  EXPECT_EQ(FormatNegativeFrames(r), "person 0 (track 5): 1 negative frame in 1 range: 2\nperson 1 (track 6): 1 negative frame in 1 range: 2\n");
 }
 
 TEST(TrackMetrics, JumpsAreLongRunsOnAnotherPersonOcclusionsExcluded) {
@@ -55,6 +56,8 @@ TEST(TrackMetrics, JumpsAreLongRunsOnAnotherPersonOcclusionsExcluded) {
   EXPECT_EQ(EvaluateTracking(in).people[0].jumps[0], 0);
   // Frames 2-6 are negative (on person 1, or on a segment while person 0 has none): one range.
   EXPECT_EQ(EvaluateTracking(in).people[0].negative_ranges[0], (std::vector<std::pair<int, int>>{{2, 6}}));
+  EXPECT_EQ(FormatNegativeFrames(EvaluateTracking(in)),
+            "person 0 (track 5): 5 negative frames in 1 range: 2-6\nperson 1 (track 6): 5 negative frames in 1 range: 2-6\n");
   in.jump_min_frames = 2;
   EXPECT_EQ(EvaluateTracking(in).people[0].jumps[0], 1);
 }
@@ -72,6 +75,18 @@ TEST(TrackMetrics, CombinedNeedsEveryCamera) {
   EXPECT_EQ(r.people[0].negative_ranges[2], (std::vector<std::pair<int, int>>{{1, 1}}));
   EXPECT_NE(FormatTrackEvalTable(r).find("combined"), std::string::npos);
   EXPECT_TRUE(TrackEvalReportToJson(r).contains("combined"));
+}
+
+TEST(TrackMetrics, NegativeFramesListTheFirstRanges) {
+  // Person 0 untracked at frames 0, 2 and 4 (the seed is track 5, from frame 1).
+  TrackEvalInput in;
+  in.cameras = {"a"};
+  in.frames = {{F({0}, {-1}, {0}), F({0}, {5}, {0}), F({0}, {-1}, {0}), F({0}, {5}, {0}), F({0}, {-1}, {0})}};
+  const TrackEvalReport r = EvaluateTracking(in);
+  EXPECT_EQ(FormatNegativeFrames(r, 2), "person 0 (track 5): 3 negative frames in 3 ranges: 0, 2, ...\n");
+  EXPECT_EQ(FormatNegativeFrames(r), "person 0 (track 5): 3 negative frames in 3 ranges: 0, 2, 4\n");
+  in.frames = {{F({0}, {5}, {0})}};
+  EXPECT_EQ(FormatNegativeFrames(EvaluateTracking(in)), "");
 }
 
 TEST(TrackMetrics, BadInputIsAnError) {
