@@ -632,18 +632,18 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
 
   // 6. Triangulation validity: the pair must meet in front of both cameras, near
   // where the person can have walked to.
+  auto pair_valid = [&](const TrackState& tr, const PairCost& pc) {
+    if (!options_.triangulation_check) return true;
+    if (!std::isfinite(pc.total)) return false;
+    if (tr.floor_frame < 0 || pc.tri.status != TriangulationStatus::kOk) return true;
+    return (pc.tri.point - predicted_floor(tr)).norm() <= floor_slack(tr);
+  };
   std::vector<const PairCost*> tri(nt, nullptr);
   for (int t = 0; t < nt; ++t) {
     const int i = asg[0][t], j = asg[1][t];
     if (i < 0 || j < 0) continue;
     const PairCost& pc = M.pair(i, j);
-    bool valid = std::isfinite(pc.total) || !options_.triangulation_check;
-    const TrackState& tr = tracks[t];
-    if (valid && options_.triangulation_check && tr.floor_frame >= 0 &&
-        pc.tri.status == TriangulationStatus::kOk) {
-      valid = (pc.tri.point - predicted_floor(tr)).norm() <= floor_slack(tr);
-    }
-    if (valid) {
+    if (pair_valid(tracks[t], pc)) {
       tri[t] = &pc;
       continue;
     }
@@ -672,6 +672,9 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
   // height among two or more (the others missing by kMergedMinMissPx too). The change
   // must keep the winner's two-camera pair valid as step 6 judges it.
   if (options_.merged_segments && !options_.nearest_centroid_baseline) {
+    // A height miss counts beyond mask noise only where it is also kMergedMinMissPx
+    // (at 1920 columns; scaled with the width): far people are a few dozen pixels tall.
+    const double min_px = kMergedMinMissPx * width / 1920.0;
     for (int c = 0; c < 2; ++c) {
       for (int s = 0; s < static_cast<int>(segs[c]->size()); ++s) {
         const SegmentFeatures& sf = (*segs[c])[s];
@@ -685,10 +688,6 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
           return CircularDistRad(sf.stats.theta, preds[c][t].theta) * width / kTwoPi <= 0.5 * sf.stats.width_px;
         };
         auto height_miss = [&](int t) { return std::fabs(preds[c][t].iota / sf.stats.iota - 1.0); };
-        // The owner's height misses beyond mask noise only where the miss is also
-        // kMergedMinMissPx (at 1920 columns; scaled with the width): far people are a
-        // few dozen pixels tall.
-        const double min_px = kMergedMinMissPx * width / 1920.0;
         if (cur >= 0 && (!candidate(cur) || height_miss(cur) <= kMergedHeightTolerance ||
                          std::fabs(preds[c][cur].iota - sf.stats.iota) < min_px))
           continue;
@@ -711,10 +710,7 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
         const int j = asg[1 - c][win];
         if (j >= 0) {
           const PairCost& pc = c == 0 ? M.pair(s, j) : M.pair(j, s);
-          bool valid = std::isfinite(pc.total) || !options_.triangulation_check;
-          if (valid && options_.triangulation_check && pc.tri.status == TriangulationStatus::kOk)
-            valid = (pc.tri.point - predicted_floor(tracks[win])).norm() <= floor_slack(tracks[win]);
-          if (!valid) continue;
+          if (!pair_valid(tracks[win], pc)) continue;
           pair = &pc;
         }
         if (cur >= 0) {
