@@ -14,7 +14,7 @@ std::vector<std::string> TrackerVariantNames() {
           "no-world-prediction", "no-recovery",         "literal-col-loc",   "literal-scale",
           "literal-height-prediction", "literal-azimuth-prediction", "literal-reject",
           "occlusion-aware-height", "no-reid", "single-camera-births", "no-consolidation",
-          "no-partial-floor", "no-merged-segments"};
+          "no-partial-floor", "no-merged-segments", "no-floor-filter"};
 }
 
 void ApplyTrackerVariant(const std::string& v, TrackerOptions* o) {
@@ -59,6 +59,7 @@ void ApplyTrackerVariant(const std::string& v, TrackerOptions* o) {
   else if (v == "no-consolidation") o->consolidate = false;
   else if (v == "no-partial-floor") o->partial_floor = 0.0;
   else if (v == "no-merged-segments") o->merged_segments = false;
+  else if (v == "no-floor-filter") o->floor_filter = false;
   else {
     std::string known;
     for (const auto& n : TrackerVariantNames()) known += (known.empty() ? "" : ", ") + n;

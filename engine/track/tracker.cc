@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Dense>
+
 #include "engine/appearance/appearance.h"
 #include "engine/core/angles.h"
 #include "engine/core/error.h"
@@ -18,6 +20,8 @@ constexpr double kPersonHeightM = 1.7;
 constexpr double kForced = -1e6;  // cost of a user-forced (hard) assignment
 // Consolidation's size guard: iota x distance within this fraction of the winner's.
 constexpr double kConsolidateSizeTolerance = 0.25;
+// A floor point is extrapolated by its velocity for at most this many frames.
+constexpr int kFloorPredictFrames = 30;
 // Merged segments (step 6b): how recently a candidate must have been seen in the
 // camera (frames), the relative height miss that still fits a segment, and the least
 // miss in pixels (at 1920 columns) that counts as not fitting.
@@ -262,11 +266,16 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
   const std::vector<SegmentFeatures>* segs[2] = {&features_->cam[0][n], &features_->cam[1][n]};
   auto& tracks = state->tracks;
   // A placed track's floor point predicted for this frame (constant velocity, at
-  // most 30 frames on), and how far a pair's floor point may lie from it: depth is
+  // most kFloorPredictFrames on), and how far a pair's floor point may lie from it: depth is
   // only known since the last two-camera frame, so the slack grows from there.
   auto predicted_floor = [&](const TrackState& tr) -> Eigen::Vector2d {
-    return tr.floor + tr.velocity * std::min(n - tr.floor_frame, 30);
+    return tr.floor + tr.velocity * std::min(n - tr.floor_frame, kFloorPredictFrames);
   };
+  FloorFilterSettings ffs;
+  ffs.accel_sd = options_.floor_accel_sd_mps2 / (options_.fps * options_.fps);
+  ffs.initial_speed_sd = options_.floor_initial_speed_sd_mps / options_.fps;
+  ffs.azimuth_sd = options_.floor_azimuth_sd_rad;
+  ffs.max_speed = ts.max_speed_mps / options_.fps;
   auto floor_slack = [&](const TrackState& tr) {
     const int unsure = n - (tr.tri_frame >= 0 ? tr.tri_frame : tr.floor_frame);
     return ts.triangulation_slack_m + ts.max_speed_mps * unsure / options_.fps;
@@ -341,7 +350,7 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
       const int gap1 = n - cs.frame1;
       const bool world = options_.world_prediction && tr.floor_frame >= 0;
       Eigen::Vector2d floor_pred = tr.floor;
-      if (world) floor_pred += tr.velocity * std::min(n - tr.floor_frame, 30);
+      if (world) floor_pred += tr.velocity * std::min(n - tr.floor_frame, kFloorPredictFrames);
       if (cs.frame1 >= 0 && (gap1 == 1 || !world)) {
         const int gap12 = cs.frame2 >= 0 ? cs.frame1 - cs.frame2 : 0;
         pred.theta = PredictAzimuth(cs.theta1, cs.theta2, gap1, gap12,
@@ -942,10 +951,41 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
     if (!seen) continue;
     tr.last_seen = n;
     ++tr.sightings;
-    // Floor position: triangulated when both cameras see the person, else the
-    // predicted point moved onto the one observed ray.
+    // Floor position: triangulated when both cameras see the person, else on the
+    // one observed ray (the floor filter's ray update; without it, the predicted
+    // point dropped onto the ray).
     bool floor_valid = false;
-    if (t < static_cast<int>(tri.size()) && tri[t] && tri[t]->tri.status == TriangulationStatus::kOk) {
+    if (options_.floor_filter && t < static_cast<int>(tri.size()) && tri[t] &&
+        tri[t]->tri.status == TriangulationStatus::kOk) {
+      const Eigen::Vector2d p = tri[t]->tri.point;
+      if (tr.filter.initialised) tr.filter.Predict(n - tr.floor_frame, ffs);
+      tr.filter.UpdatePoint(p, FloorPointCovariance(cams_[0].position.head<2>(), cams_[1].position.head<2>(), p,
+                                                    ffs.azimuth_sd),
+                            ffs);
+      // The floor point stays the triangulated point itself (the filtered one tracked
+      // worse: synth seminar-room 87.1 vs 85.3 %, docs/tracking.md); the filter gives
+      // the velocity and carries the point through one-camera frames.
+      tr.floor = p;
+      tr.velocity = tr.filter.velocity();
+      tr.floor_frame = n;
+      tr.tri_frame = n;
+      floor_valid = true;
+      tr.confirmed = true;
+    } else if (options_.floor_filter && tr.floor_frame >= 0 && tr.filter.initialised) {
+      const int c = asg[0][t] >= 0 ? 0 : 1;
+      if (asg[c][t] >= 0) {
+        const Eigen::Vector2d origin = cams_[c].position.head<2>();
+        const Eigen::Vector2d dir = cams_[c].AzimuthToWorldDirection((*segs[c])[asg[c][t]].stats.theta).head<2>();
+        if (dir.norm() > 1e-9) {
+          tr.filter.Predict(n - tr.floor_frame, ffs);
+          const double range = std::max(0.3, (tr.filter.position() - origin).norm());
+          tr.filter.UpdateRay(origin, dir, range * ffs.azimuth_sd);
+          tr.floor = tr.filter.position();
+          tr.velocity = tr.filter.velocity();
+          tr.floor_frame = n;
+        }
+      }
+    } else if (t < static_cast<int>(tri.size()) && tri[t] && tri[t]->tri.status == TriangulationStatus::kOk) {
       const Eigen::Vector2d p = tri[t]->tri.point;
       if (tr.floor_frame >= 0 && n > tr.floor_frame) {
         Eigen::Vector2d v = (p - tr.floor) / (n - tr.floor_frame);
@@ -965,7 +1005,7 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
         Eigen::Vector2d dir = cams_[c].AzimuthToWorldDirection((*segs[c])[asg[c][t]].stats.theta).head<2>();
         if (dir.norm() > 1e-9) {
           dir.normalize();
-          const Eigen::Vector2d predicted = tr.floor + tr.velocity * std::min(n - tr.floor_frame, 30);
+          const Eigen::Vector2d predicted = tr.floor + tr.velocity * std::min(n - tr.floor_frame, kFloorPredictFrames);
           const double along = std::max(0.3, (predicted - origin).dot(dir));
           tr.floor = origin + along * dir;
           tr.floor_frame = n;

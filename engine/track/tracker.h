@@ -20,6 +20,7 @@
 #include "engine/match/stereo_match.h"
 #include "engine/session/edit.h"
 #include "engine/session/settings.h"
+#include "engine/track/floor_filter.h"
 #include "engine/track/temporal_cost.h"
 
 namespace panopose {
@@ -64,6 +65,15 @@ struct TrackerOptions {
   // camera sees); it is confirmed after confirm_frames sightings or a two-camera
   // pair, and dropped when it misses more than confirm_frames frames before that.
   bool single_camera_births = false;
+  // Floor filter (ours, docs/tracking.md "Floor filter"): a person's floor velocity
+  // from a constant-velocity Kalman filter over the triangulated points (each with
+  // the covariance its two rays' geometry gives), and in one-camera frames the floor
+  // point from the filter's update with that camera's ray, instead of a halving
+  // average of frame-to-frame differences and the prediction dropped onto the ray.
+  bool floor_filter = true;
+  double floor_accel_sd_mps2 = 1.0;      // process noise (white acceleration)
+  double floor_azimuth_sd_rad = 0.015;   // a segment centroid's azimuth noise
+  double floor_initial_speed_sd_mps = 1.0;
   int confirm_frames = 3;
   MatchInterpretation match_interp;
   TrackInterpretation track_interp;
@@ -143,6 +153,7 @@ struct TrackState {
   Eigen::Vector2d floor = Eigen::Vector2d::Zero(), velocity = Eigen::Vector2d::Zero();
   int floor_frame = -1;
   int tri_frame = -1;  // last frame the floor point came from both cameras
+  FloorFilter filter;  // TrackerOptions::floor_filter
 };
 
 struct TrackerState {
