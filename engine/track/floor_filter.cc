@@ -41,14 +41,6 @@ void FloorFilter::Predict(int steps, const FloorFilterSettings& s) {
   P = F * P * F.transpose() + ProcessNoise(steps, s.accel_sd);
 }
 
-Eigen::Matrix2d FloorFilter::PredictedCovariance(int steps, const FloorFilterSettings& s) const {
-  if (!initialised) return Eigen::Matrix2d::Zero();
-  const int k = std::max(0, steps);
-  const Eigen::Matrix4d F = Transition(k);
-  const Eigen::Matrix4d Pn = F * P * F.transpose() + ProcessNoise(k, s.accel_sd);
-  return Pn.topLeftCorner<2, 2>();
-}
-
 void FloorFilter::UpdatePoint(const Eigen::Vector2d& z, const Eigen::Matrix2d& R, const FloorFilterSettings& s) {
   if (!initialised) {
     x << z, 0.0, 0.0;

@@ -24,8 +24,6 @@ struct FloorFilter {
 
   // The state `steps` frames on (constant velocity; P grows by the white-acceleration noise).
   void Predict(int steps, const FloorFilterSettings& s);
-  // Position `steps` frames on and its 2x2 covariance, without changing the filter.
-  Eigen::Matrix2d PredictedCovariance(int steps, const FloorFilterSettings& s) const;
   // A triangulated point with covariance R (starts the filter when not initialised).
   void UpdatePoint(const Eigen::Vector2d& z, const Eigen::Matrix2d& R, const FloorFilterSettings& s);
   // A ray from `origin` along `dir` (floor plane): the point lies on it, with

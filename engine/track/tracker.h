@@ -65,6 +65,7 @@ struct TrackerOptions {
   // camera sees); it is confirmed after confirm_frames sightings or a two-camera
   // pair, and dropped when it misses more than confirm_frames frames before that.
   bool single_camera_births = false;
+  int confirm_frames = 3;
   // Floor filter (ours, docs/tracking.md "Floor filter"): a person's floor velocity
   // from a constant-velocity Kalman filter over the triangulated points (each with
   // the covariance its two rays' geometry gives), and in one-camera frames the floor
@@ -74,7 +75,6 @@ struct TrackerOptions {
   double floor_accel_sd_mps2 = 1.0;      // process noise (white acceleration)
   double floor_azimuth_sd_rad = 0.015;   // a segment centroid's azimuth noise
   double floor_initial_speed_sd_mps = 1.0;
-  int confirm_frames = 3;
   MatchInterpretation match_interp;
   TrackInterpretation track_interp;
   // Baseline (a): nearest centroid per camera, no appearance, no wraparound

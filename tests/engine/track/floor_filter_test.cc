@@ -58,9 +58,14 @@ TEST(FloorFilter, FirstPointStartsTheFilter) {
   EXPECT_TRUE((f.P.topLeftCorner<2, 2>().isApprox(R)));
   EXPECT_DOUBLE_EQ(f.P(2, 2), s.initial_speed_sd * s.initial_speed_sd);
   // Prediction grows the uncertainty and moves by the velocity only.
-  const Eigen::Matrix2d c5 = f.PredictedCovariance(5, s), c10 = f.PredictedCovariance(10, s);
-  EXPECT_GT(c10.trace(), c5.trace());
-  EXPECT_GT(c5.trace(), R.trace());
+  FloorFilter g = f;
+  g.x.tail<2>() = Eigen::Vector2d(0.02, -0.01);
+  g.Predict(5, s);
+  EXPECT_TRUE(g.position().isApprox(Eigen::Vector2d(1.1, 1.95)));
+  const double t5 = g.P.topLeftCorner<2, 2>().trace();
+  g.Predict(5, s);
+  EXPECT_GT((g.P.topLeftCorner<2, 2>().trace()), t5);
+  EXPECT_GT(t5, R.trace());
 }
 
 // A ray fixes the point across the ray and leaves it (almost) free along it.
