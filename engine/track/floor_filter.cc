@@ -5,6 +5,7 @@
 
 #include <Eigen/Dense>
 
+#include "engine/core/angles.h"
 
 namespace panopose {
 namespace {
@@ -87,7 +88,7 @@ Eigen::Matrix2d FloorPointCovariance(const Eigen::Vector2d& origin_a, const Eige
   if (ra < 1e-6 || rb < 1e-6) return fallback;
   Eigen::Matrix2d N;
   N << -da.y() / ra, da.x() / ra, -db.y() / rb, db.x() / rb;
-  if (std::fabs(N.determinant()) < std::sin(1.0 * 3.14159265358979 / 180.0)) return fallback;
+  if (std::fabs(N.determinant()) < std::sin(DegToRad(1.0))) return fallback;
   const Eigen::Matrix2d Ninv = N.inverse();
   const Eigen::Matrix2d D = Eigen::Vector2d(ra, rb).asDiagonal();
   return azimuth_sd * azimuth_sd * Ninv * D * D * Ninv.transpose();

@@ -955,44 +955,22 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
     // one observed ray (the floor filter's ray update; without it, the predicted
     // point dropped onto the ray).
     bool floor_valid = false;
-    if (options_.floor_filter && t < static_cast<int>(tri.size()) && tri[t] &&
-        tri[t]->tri.status == TriangulationStatus::kOk) {
+    if (t < static_cast<int>(tri.size()) && tri[t] && tri[t]->tri.status == TriangulationStatus::kOk) {
       const Eigen::Vector2d p = tri[t]->tri.point;
-      if (tr.filter.initialised) tr.filter.Predict(n - tr.floor_frame, ffs);
-      tr.filter.UpdatePoint(p, FloorPointCovariance(cams_[0].position.head<2>(), cams_[1].position.head<2>(), p,
-                                                    ffs.azimuth_sd),
-                            ffs);
-      // The floor point stays the triangulated point itself (the filtered one tracked
-      // worse: synth seminar-room 87.1 vs 85.3 %, docs/tracking.md); the filter gives
-      // the velocity and carries the point through one-camera frames.
-      tr.floor = p;
-      tr.velocity = tr.filter.velocity();
-      tr.floor_frame = n;
-      tr.tri_frame = n;
-      floor_valid = true;
-      tr.confirmed = true;
-    } else if (options_.floor_filter && tr.floor_frame >= 0 && tr.filter.initialised) {
-      const int c = asg[0][t] >= 0 ? 0 : 1;
-      if (asg[c][t] >= 0) {
-        const Eigen::Vector2d origin = cams_[c].position.head<2>();
-        const Eigen::Vector2d dir = cams_[c].AzimuthToWorldDirection((*segs[c])[asg[c][t]].stats.theta).head<2>();
-        if (dir.norm() > 1e-9) {
-          tr.filter.Predict(n - tr.floor_frame, ffs);
-          const double range = std::max(0.3, (tr.filter.position() - origin).norm());
-          tr.filter.UpdateRay(origin, dir, range * ffs.azimuth_sd);
-          tr.floor = tr.filter.position();
-          tr.velocity = tr.filter.velocity();
-          tr.floor_frame = n;
-        }
-      }
-    } else if (t < static_cast<int>(tri.size()) && tri[t] && tri[t]->tri.status == TriangulationStatus::kOk) {
-      const Eigen::Vector2d p = tri[t]->tri.point;
-      if (tr.floor_frame >= 0 && n > tr.floor_frame) {
+      if (options_.floor_filter) {
+        if (tr.filter.initialised) tr.filter.Predict(n - tr.floor_frame, ffs);
+        tr.filter.UpdatePoint(p, FloorPointCovariance(cams_[0].position.head<2>(), cams_[1].position.head<2>(), p,
+                                                      ffs.azimuth_sd),
+                              ffs);
+        tr.velocity = tr.filter.velocity();
+      } else if (tr.floor_frame >= 0 && n > tr.floor_frame) {
         Eigen::Vector2d v = (p - tr.floor) / (n - tr.floor_frame);
         const double vmax = ts.max_speed_mps / options_.fps;
         if (v.norm() > vmax) v *= vmax / v.norm();
         tr.velocity = 0.5 * tr.velocity + 0.5 * v;
       }
+      // With the filter too, the floor point stays the triangulated point itself (the
+      // filtered one tracked worse: synth seminar-room 85.3 vs 87.1 %, docs/tracking.md).
       tr.floor = p;
       tr.floor_frame = n;
       tr.tri_frame = n;
@@ -1005,9 +983,17 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
         Eigen::Vector2d dir = cams_[c].AzimuthToWorldDirection((*segs[c])[asg[c][t]].stats.theta).head<2>();
         if (dir.norm() > 1e-9) {
           dir.normalize();
-          const Eigen::Vector2d predicted = tr.floor + tr.velocity * std::min(n - tr.floor_frame, kFloorPredictFrames);
-          const double along = std::max(0.3, (predicted - origin).dot(dir));
-          tr.floor = origin + along * dir;
+          if (options_.floor_filter && tr.filter.initialised) {
+            tr.filter.Predict(n - tr.floor_frame, ffs);
+            const double range = std::max(0.3, (tr.filter.position() - origin).norm());
+            tr.filter.UpdateRay(origin, dir, range * ffs.azimuth_sd);
+            tr.floor = tr.filter.position();
+            tr.velocity = tr.filter.velocity();
+          } else {
+            const Eigen::Vector2d predicted = tr.floor + tr.velocity * std::min(n - tr.floor_frame, kFloorPredictFrames);
+            const double along = std::max(0.3, (predicted - origin).dot(dir));
+            tr.floor = origin + along * dir;
+          }
           tr.floor_frame = n;
         }
       }
