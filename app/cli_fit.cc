@@ -83,6 +83,7 @@ void ApplyOverride(const std::string& kv, FitOptions* o) {
   else if (k == "mirror_cost_ratio") o->mirror_cost_ratio = num();
   else if (k == "turn_check") o->turn_check = num() != 0;
   else if (k == "turn_min_deg") o->turn_min_deg = num();
+  else if (k == "bidirectional") o->bidirectional = num() != 0;
   else if (k == "constant_velocity_init") o->constant_velocity_init = num() != 0;
   else if (k == "coast_decay") o->coast_decay = num();
   else if (k == "reinit_after_frames") o->reinit_after_frames = static_cast<int>(num());

@@ -75,6 +75,7 @@ Json FitResultsToJson(const FitResults& r) {
       if (ff.mirrored_groups) fj["mirrored_groups"] = ff.mirrored_groups;
       if (ff.restarted) fj["restarted"] = true;
       if (ff.turned) fj["turned"] = true;
+      if (ff.backward) fj["backward"] = true;
       if (f < p.naive.size()) fj["naive"] = PoseToJson(p.naive[f]);
       frames.push_back(fj);
     }
@@ -147,6 +148,7 @@ FitResults FitResultsFromJson(const JsonCursor& root) {
       ff.mirrored_groups = fj.GetInt("mirrored_groups", 0);
       ff.restarted = fj.GetBool("restarted", false);
       ff.turned = fj.GetBool("turned", false);
+      ff.backward = fj.GetBool("backward", false);
       if (fj.Has("eq7")) {
         const JsonCursor e = fj["eq7"];
         ff.terms = {e.GetDouble("cv", 0), e.GetDouble("mv", 0), e.GetDouble("ac", 0)};

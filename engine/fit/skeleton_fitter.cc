@@ -171,6 +171,7 @@ class PersonFitter {
     const int nf = static_cast<int>(person_.frames.size());
     if (from <= 0) return Fail(why, "the edit starts at frame 0");
     if (opt_.refine_bone_lengths) return Fail(why, "refine_bone_lengths is on");
+    if (opt_.bidirectional) return Fail(why, "bidirectional is on (the backward pass sees every later frame)");
     if (Smoothing() && (!previous.smoother_memo || previous.smoother_memo->frames.size() != previous.frames.size()))
       return Fail(why, "the previous fit kept no smoother input");
     if (!previous.loop_states || previous.loop_states->size() != previous.frames.size())
@@ -304,7 +305,8 @@ class PersonFitter {
       if (tick_ && !tick_()) throw FitCancelled{};
     }
     out->loop_states = states;
-    if (Smoothing()) {
+    if (opt_.bidirectional && from == 0 && !backward_) MergeBackwardPass(frames);
+    if (Smoothing() && !backward_) {
       // What the smoother starts from, needed only by a resume (frames < from are
       // the previous fit's) and by the memo a later resume reads.
       std::vector<FitFrame> pass_frames;
@@ -331,6 +333,47 @@ class PersonFitter {
   }
 
   bool Smoothing() const { return opt_.smoother_window > 1 && opt_.s == 2.0; }
+
+  // Bidirectional fit (FitOptions::bidirectional): the per-frame pass again over the
+  // time-reversed sequence, with the same bone lengths (psi, the mean joint motion,
+  // reverses with it), and in every frame that both passes solved with two or more
+  // cameras, the backward solve replaces the forward one when its lambda_cv (the
+  // shaped, confidence-weighted reprojection sum of eq. 7 against that pass's own
+  // left/right decisions) is lower. A pass that lags a fast turn explains the
+  // detections worse than the other, which meets the turn from its far side.
+  // One- and no-camera frames keep the forward pass (its lambda_cv cannot judge
+  // depth there). The smoother then joins the frames.
+  void MergeBackwardPass(std::vector<FitFrame>* frames) {
+    const int nf = static_cast<int>(person_.frames.size());
+    PersonObservations rev;
+    rev.person_id = person_.person_id;
+    rev.frames.assign(person_.frames.rbegin(), person_.frames.rend());
+    PersonFitter back(rig_, rev, opt_);
+    back.backward_ = true;
+    back.opt_.keep_loop_states = false;
+    back.tick_ = tick_;
+    PersonFit bo;
+    back.Prepare(&bo);
+    back.lengths_ = lengths_;  // the same sequence-wide lengths, bit for bit
+    back.RunPass(bo.naive, &bo.frames, 0, &bo);
+    for (int f = 0; f < nf; ++f) {
+      const int b = nf - 1 - f;
+      FitFrame& ff = (*frames)[f];
+      const FitFrame& fb = bo.frames[b];
+      if (ff.status != FitStatus::kFitted || fb.status != FitStatus::kFitted) continue;
+      if (!pass_states_[f] || !back.pass_states_[b]) continue;
+      const double forward_cost = ScoreCost(pass_cv_[f], StatePose(*pass_states_[f], lengths_));
+      const double backward_cost = ScoreCost(back.pass_cv_[b], StatePose(*back.pass_states_[b], lengths_));
+      if (!(backward_cost < forward_cost)) continue;
+      pass_states_[f] = back.pass_states_[b];
+      pass_cv_[f] = back.pass_cv_[b];
+      pass_root_target_[f] = back.pass_root_target_[b];
+      const int iterations = ff.iterations + fb.iterations;
+      ff = fb;
+      ff.iterations = iterations;
+      ff.backward = true;
+    }
+  }
 
   // The windowed smoother (FitOptions::smoother_window, ours). Blocks that end
   // before `from` (a resume's first changed frame) are the same as in the previous
@@ -1113,7 +1156,7 @@ class PersonFitter {
       for (size_t i = 0; i < entries.size(); ++i)
         if (kind[i] == 0) solved_cv_[frame_index].push_back(entries[i]);
     }
-    if (Smoothing()) {
+    if (Smoothing() || opt_.bidirectional) {
       pass_states_[frame_index] = solved;
       for (size_t i = 0; i < entries.size(); ++i)
         if (kind[i] == 0) pass_cv_[frame_index].push_back(entries[i]);
@@ -1159,6 +1202,7 @@ class PersonFitter {
   std::vector<std::vector<ProjectionEntry>> solved_cv_;       // their lambda_cv entries
   std::function<bool()> tick_;
   const SmootherMemo* resume_memo_ = nullptr;  // Resume: the previous fit's pass
+  bool backward_ = false;  // the backward pass of a bidirectional fit (no merge, no smoother)
   // Per frame of this pass, for the smoother: the solved state, its lambda_cv
   // entries and the single-view root target.
   std::vector<std::optional<SkeletonState>> pass_states_;
@@ -1272,7 +1316,7 @@ std::string ResumeKey(const Rig& rig, const FitOptions& o) {
     << ' ' << o.constant_velocity_init << ' ' << o.swap_check << ' ' << o.restart_residual_px << ' '
     << o.restart_distance_m << ' ' << o.single_view_root_weight << ' ' << o.single_view_velocity_decay << ' '
     << o.anchor_window << ' ' << o.swap_ratio << ' ' << o.mirror_skeleton << ' ' << o.mirror_min_views << ' '
-    << o.mirror_cost_ratio << ' ' << o.turn_check << ' ' << o.turn_min_deg << ' ' << o.branch_check << ' '
+    << o.mirror_cost_ratio << ' ' << o.turn_check << ' ' << o.turn_min_deg << ' ' << o.bidirectional << ' ' << o.branch_check << ' '
     << o.smoother_window << ' '
     << o.smoother_temporal_scale << ' ' << o.smoother_iterations << ' ' << o.smoother_banded << ' '
     << o.smoother_initial_radius << ' ' << o.smoother_function_tolerance;
@@ -1307,7 +1351,7 @@ namespace {
 // smoother after it.
 long UnitsPerFrame(const FitOptions& options) {
   const bool smoothing = options.smoother_window > 1 && options.s == 2.0;
-  return smoothing ? 2 : 1;
+  return (smoothing ? 2 : 1) + (options.bidirectional ? 1 : 0);
 }
 
 long FullFrames(const PersonObservations& person, const FitOptions& options) {
@@ -1318,7 +1362,7 @@ long FullFrames(const PersonObservations& person, const FitOptions& options) {
 long ResumeFrames(const PersonObservations& person, const FitOptions& options, const PersonFit* previous,
                   int from_frame) {
   const long nf = static_cast<long>(person.frames.size());
-  return previous && from_frame > 0 ? std::max(0L, nf - from_frame) * UnitsPerFrame(options)
+  return previous && from_frame > 0 && !options.bidirectional ? std::max(0L, nf - from_frame) * UnitsPerFrame(options)
                                     : FullFrames(person, options);
 }
 

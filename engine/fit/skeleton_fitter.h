@@ -57,6 +57,7 @@ struct FitFrame {
   int mirrored_groups = 0;  // skeleton groups mirrored (the mirrored-skeleton solve won)
   int branch_flips = 0;    // limbs moved to their mirrored branch by the branch check
   bool turned = false;     // the turn hypothesis's solve won
+  bool backward = false;   // the bidirectional fit's backward pass won this frame
 };
 
 // Which lambda_mv / lambda_ac entries a (camera, joint) gets when that camera has no
@@ -166,6 +167,11 @@ struct FitOptions {
   // also solve from the start turned to them; the lower eq. 7 cost wins.
   bool turn_check = true;
   double turn_min_deg = 45.0;
+  // Bidirectional fit (ours, docs/fitting.md "Bidirectional pass"): the per-frame
+  // pass also runs backwards in time, and in each two-view frame the pass with the
+  // lower lambda_cv is kept before the smoother joins them. Costs one more per-frame
+  // pass; a refit after an edit is then a full fit (RefitInfo::why_full says so).
+  bool bidirectional = true;
   // Branch check (ours, docs/fitting.md "Limbs seen by one camera"): after each
   // solve, every arm/leg bone whose child joint is observed by exactly one input
   // camera is also tried mirrored about that camera's ray through the child (the

@@ -38,6 +38,7 @@ TEST(FitTurnHypothesis, Outdoor4FarPersonFacesTheRightWay) {
   auto mpjpe = [&](bool turn, int* turned) {
     FitOptions opt = FitOptions::FromSettings(project.settings);
     opt.turn_check = turn;
+    opt.bidirectional = false;  // the hypothesis alone (the backward pass meets turns too)
     const PersonFit fit = FitPerson(project.rig, person, opt);
     *turned = 0;
     for (const FitFrame& f : fit.frames) *turned += f.turned;

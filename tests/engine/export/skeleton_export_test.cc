@@ -103,6 +103,7 @@ TEST(FitResultsIo, RoundTrip) {
   r.people.push_back(SmallFit(3));
   r.people[0].person_id = 7;
   r.people[0].frames[1].turned = true;
+  r.people[0].frames[2].backward = true;
   r.people[0].frames[1].mirrored_groups = 2;
   r.people[0].frames[2].swapped_groups = 1;
   SaveFitResults(r, dir / "res" / "skeletons.json");
@@ -115,6 +116,7 @@ TEST(FitResultsIo, RoundTrip) {
   for (size_t f = 0; f < a.frames.size(); ++f) {
     EXPECT_EQ(b.frames[f].status, a.frames[f].status);
     EXPECT_EQ(b.frames[f].turned, a.frames[f].turned);
+    EXPECT_EQ(b.frames[f].backward, a.frames[f].backward);
     EXPECT_EQ(b.frames[f].mirrored_groups, a.frames[f].mirrored_groups);
     EXPECT_EQ(b.frames[f].swapped_groups, a.frames[f].swapped_groups);
     for (int j = 0; j < kNumJoints; ++j) {

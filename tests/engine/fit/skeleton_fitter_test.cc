@@ -229,9 +229,15 @@ TEST(FitPerson, BranchCheckKeepsTheTrueBranchOnCleanData) {
         worst = std::max(worst, (fit.frames[f].pose.joints[j] - scene.gt[0][f].joints[j]).norm());
     return worst;
   };
-  FitOptions with;
+  // The forward pass only: the bidirectional pass picks each frame by lambda_cv,
+  // which cannot tell a one-camera limb's branches apart (docs/fitting.md,
+  // "Bidirectional pass": with the branch check on, its clean-data worst joint is
+  // 0.34 m; the branch check stays off by default).
+  FitOptions forward;
+  forward.bidirectional = false;
+  FitOptions with = forward;
   with.branch_check = true;
-  const double plain = worst_arm(FitOptions{}), checked = worst_arm(with);
+  const double plain = worst_arm(forward), checked = worst_arm(with);
   EXPECT_LT(checked, 0.05) << checked;  // measured 0.009 m, as without the check
   EXPECT_LT(checked, plain + 0.02) << checked << " vs " << plain;
   std::printf("one-camera arm: worst joint %.3f m plain, %.3f m with the branch check\n", plain, checked);
@@ -267,6 +273,7 @@ TEST(FitPerson, MirroredSkeletonHypothesisFollowsATurn) {
   auto after_turn = [&](bool mirror) {
     FitOptions o;
     o.mirror_skeleton = mirror;
+    o.bidirectional = false;  // the hypothesis alone (the backward pass also meets the turn)
     const PersonFit fit = FitPerson(rig, scene.observed[0], o);
     int mirrored = 0;
     for (const FitFrame& f : fit.frames) mirrored += f.mirrored_groups;
@@ -306,9 +313,12 @@ TEST(FitPeople, DeterministicAcrossThreadCounts) {
 
 // ---- Resume and per-frame progress / cancel ----
 
+// Resumable: the bidirectional pass (on by default) makes every refit a full fit
+// (FitPersonBidirectional.RefitIsAFullFit), so the resume tests switch it off.
 FitOptions ResumableOptions() {
   FitOptions o;
   o.keep_loop_states = true;
+  o.bidirectional = false;
   return o;
 }
 
@@ -495,16 +505,28 @@ TEST(FitPersonWithProgress, CancelStopsWithinAFrame) {
   });
   EXPECT_FALSE(fit);
   EXPECT_EQ(calls, 7);
-  EXPECT_EQ(total_seen, 2 * 40);  // per-frame pass + smoother
-  // A cancel during the smoother (ticks 41..80) also stops it, within one block.
-  calls = 0;
-  EXPECT_FALSE(FitPersonWithProgress(rig, scene.observed[0], FitOptions{}, [&](long done, long) {
-    ++calls;
-    return done < 45;
+  EXPECT_EQ(total_seen, 3 * 40);  // per-frame pass, backward pass, smoother
+  // A cancel during the backward pass (ticks 41..80) or the smoother (81..120) also
+  // stops the fit, within a frame or a smoother block.
+  for (long stop : {45L, 85L}) {
+    calls = 0;
+    EXPECT_FALSE(FitPersonWithProgress(rig, scene.observed[0], FitOptions{}, [&](long done, long) {
+      ++calls;
+      return done < stop;
+    }));
+    EXPECT_EQ(calls, stop);
+  }
+  FitOptions forward_only;
+  forward_only.bidirectional = false;
+  long total_forward = 0;
+  ASSERT_TRUE(FitPersonWithProgress(rig, scene.observed[0], forward_only, [&](long, long total) {
+    total_forward = total;
+    return true;
   }));
-  EXPECT_EQ(calls, 45);
+  EXPECT_EQ(total_forward, 2 * 40);
   FitOptions per_frame_only;
   per_frame_only.smoother_window = 0;
+  per_frame_only.bidirectional = false;
   long total_off = 0;
   ASSERT_TRUE(FitPersonWithProgress(rig, scene.observed[0], per_frame_only, [&](long, long total) {
     total_off = total;
@@ -591,6 +613,65 @@ TEST(ResumeRequests, PairsPeopleByIdFromTheirFirstChangedFrame) {
   EXPECT_THROW(ResumeRequests({scene.observed[0]}, before, now), Error);
 }
 
+// The bidirectional pass (FitOptions::bidirectional): the forward pass alone lags
+// the walker's about-turn (the mirrored-skeleton hypothesis, which also follows it,
+// is off here); the backward pass meets the turn from the other side and wins the
+// frames after it on lambda_cv.
+TEST(FitPersonBidirectional, BackwardPassMeetsATurnTheForwardPassLags) {
+  const Rig rig = StereoRig();
+  SyntheticSceneSpec spec = OneWalker(120, Noise2DSpec::OpenPoseLike(), 5);
+  spec.people[0].radius_m = 0;
+  spec.people[0].from = Eigen::Vector2d(-1.5, 2.5);
+  spec.people[0].to = Eigen::Vector2d(1.5, 2.5);
+  const SyntheticScene scene = MakeSyntheticScene(rig, spec);
+  auto after_turn = [&](bool bidirectional, int* backward) {
+    FitOptions o;
+    o.mirror_skeleton = false;
+    o.bidirectional = bidirectional;
+    const PersonFit fit = FitPerson(rig, scene.observed[0], o);
+    ExpectFinite(fit);
+    *backward = 0;
+    for (const FitFrame& f : fit.frames) *backward += f.backward;
+    const std::vector<Pose3D> p = FittedPoses(fit);
+    return ComputePoseErrors(std::vector<Pose3D>(p.begin() + 60, p.end()),
+                             std::vector<Pose3D>(scene.gt[0].begin() + 60, scene.gt[0].end()))
+        .mpjpe_mm;
+  };
+  int backward_off = 0, backward_on = 0;
+  const double off = after_turn(false, &backward_off), on = after_turn(true, &backward_on);
+  // Measured: forward only 106.7 mm, bidirectional 51.8 mm (50 frames backward).
+  EXPECT_EQ(backward_off, 0);
+  EXPECT_GE(backward_on, 10);
+  EXPECT_LT(on, 0.6 * off) << on << " vs " << off;
+  std::printf("turn: forward only %.1f mm, bidirectional %.1f mm (%d frames from the backward pass)\n", off, on,
+              backward_on);
+}
+
+// With the bidirectional pass on, a refit after an edit is a full fit (the backward
+// pass of every frame sees the later, edited ones), says so, and equals FitPerson.
+TEST(FitPersonBidirectional, RefitIsAFullFit) {
+  const Rig rig = StereoRig();
+  const SyntheticScene scene = MakeSyntheticScene(rig, OneWalker(50, Noise2DSpec::OpenPoseLike()));
+  FitOptions opt;
+  opt.keep_loop_states = true;
+  ASSERT_TRUE(opt.bidirectional);  // the default
+  const PersonFit first = FitPerson(rig, scene.observed[0], opt);
+  PersonObservations edited = scene.observed[0];
+  for (auto& v : edited.frames[30])
+    if (v) v->joints[kRWrist].confidence *= 0.5;
+  RefitInfo info;
+  long last_total = 0;
+  const auto refit = RefitPersonFrom(rig, edited, opt, first, 30, [&](long, long total) {
+    last_total = total;
+    return true;
+  }, &info);
+  ASSERT_TRUE(refit);
+  EXPECT_FALSE(info.resumed);
+  EXPECT_NE(info.why_full.find("bidirectional"), std::string::npos) << info.why_full;
+  EXPECT_EQ(last_total, 3 * 50);  // the full fit's units: forward, backward, smoother
+  ExpectSameFrames(*refit, FitPerson(rig, edited, opt), 0, 50, 0.0);
+}
+
 TEST(FitPerson, RejectsRigWithOneInputCamera) {
   Rig rig = StereoRig();
   rig.cameras[1].role = CameraRole::kEvaluation;
@@ -660,6 +741,7 @@ TEST(FitPerson, WindowedSmootherBeatsThePerFramePass) {
   const SyntheticScene scene = NoisyWalkerHidden(rig, 120, 50, 56);
   FitOptions off;
   off.smoother_window = 0;
+  off.bidirectional = false;  // the resume checks below need a forward-only fit
   FitOptions on = off;
   on.smoother_window = 10;
   on.keep_loop_states = true;
