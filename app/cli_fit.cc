@@ -178,10 +178,30 @@ int RunEvalPose(const EvalArgs& a) {
   std::printf("eval-pose: %s (%zu people)\n", project.name.c_str(), res.people.size());
   std::printf("| person | MPJPE fit (mm) | MPJPE naive (mm) | fit on naive's joints | PA-MPJPE fit | PA-MPJPE naive | naive coverage | bone err max / mean |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
+  // The scene's row: every scored (frame, joint) of every person pooled (PA-MPJPE per
+  // frame), bone errors the worst / the mean over the people.
+  struct Pool {
+    double sum = 0;
+    long n = 0;
+    void Add(double mean, long count) { sum += mean * count, n += count; }
+    double Mean() const { return n > 0 ? sum / n : 0.0; }
+  } fit_all, naive_all, common_all, pa_fit_all, pa_naive_all;
+  double bone_max_all = 0, bone_mean_all = 0;
+  int scored = 0;
   for (const PersonFit& p : res.people) {
     const int g = a.match_gt ? MatchGroundTruth(p, gt) : p.person_id;
     if (g < 0 || g >= static_cast<int>(gt.joints3d.size())) continue;
     const PersonScore s = Score(p, gt.joints3d[g], gt.BoneLengths(g));
+    fit_all.Add(s.fit.mpjpe_mm, s.fit.joints);
+    naive_all.Add(s.naive.mpjpe_mm, s.naive.joints);
+    common_all.Add(s.fit_common.mpjpe_mm, s.fit_common.joints);
+    pa_fit_all.Add(s.fit.pa_mpjpe_mm, s.fit.pa_frames);
+    pa_naive_all.Add(s.naive.pa_mpjpe_mm, s.naive.pa_frames);
+    if (s.fit.joints > 0) {
+      bone_max_all = std::max(bone_max_all, s.bone_max);
+      bone_mean_all += s.bone_mean;
+      ++scored;
+    }
     if (a.match_gt) std::printf("| %d (track %d) | %.1f | %.1f | %.1f | %.1f | %.1f | %.0f %% | %.1f %% / %.1f %% |\n", g, p.person_id,
                 s.fit.mpjpe_mm, s.naive.mpjpe_mm, s.fit_common.mpjpe_mm, s.fit.pa_mpjpe_mm,
                 s.naive.pa_mpjpe_mm, s.fit.joints > 0 ? 100.0 * s.naive.joints / s.fit.joints : 0.0,
@@ -191,6 +211,10 @@ int RunEvalPose(const EvalArgs& a) {
                 s.naive.pa_mpjpe_mm, s.fit.joints > 0 ? 100.0 * s.naive.joints / s.fit.joints : 0.0,
                 100 * s.bone_max, 100 * s.bone_mean);
   }
+  std::printf("| all (pooled) | %.1f | %.1f | %.1f | %.1f | %.1f | %.0f %% | %.1f %% / %.1f %% |\n", fit_all.Mean(),
+              naive_all.Mean(), common_all.Mean(), pa_fit_all.Mean(), pa_naive_all.Mean(),
+              fit_all.n > 0 ? 100.0 * naive_all.n / fit_all.n : 0.0, 100 * bone_max_all,
+              scored > 0 ? 100 * bone_mean_all / scored : 0.0);
   // Table 3: reprojection onto each evaluation camera.
   for (int c : project.rig.EvaluationCameras()) {
     const RigCamera& cam = project.rig.cameras[c];

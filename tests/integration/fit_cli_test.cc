@@ -105,6 +105,18 @@ TEST(FitCli, FitsExportsAndEvaluates) {
 
   ASSERT_EQ(test::RunPanopose("eval-pose " + project.string(), &out), 0) << out;
   EXPECT_NE(out.find("MPJPE fit"), std::string::npos) << out;
+  {
+    // The pooled row lies between the people's rows (a joint-weighted mean).
+    auto first_number_after = [&](const std::string& row_start) {
+      const size_t at = out.find(row_start);
+      EXPECT_NE(at, std::string::npos) << row_start << "\n" << out;
+      return at == std::string::npos ? -1.0 : std::stod(out.substr(at + row_start.size()));
+    };
+    const double p0 = first_number_after("| 0 | "), p1 = first_number_after("| 1 | ");
+    const double all = first_number_after("| all (pooled) | ");
+    EXPECT_GE(all, std::min(p0, p1) - 0.05) << out;
+    EXPECT_LE(all, std::max(p0, p1) + 0.05) << out;
+  }
   EXPECT_NE(out.find("Table 3 protocol, evaluation camera"), std::string::npos) << out;
 }
 
