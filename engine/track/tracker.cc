@@ -4,6 +4,9 @@
 #include <climits>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <memory>
+#include <set>
 
 #include <Eigen/Dense>
 
@@ -218,7 +221,8 @@ const TrackResult& Tracker::Run(const std::vector<Edit>& edits) {
   ValidateEdits(edits);
   edits_ = edits;
   before_.assign(features_->frame_count(), TrackerState{});
-  result_.frames.assign(features_->frame_count(), TrackFrame{});
+  forward_.frames.assign(features_->frame_count(), TrackFrame{});
+  backward_.reset();  // a full run recomputes the backward run too (Update keeps it)
   RunFrom(0);
   return result_;
 }
@@ -235,6 +239,7 @@ int Tracker::Update(const std::vector<Edit>& edits) {
   edits_ = edits;
   if (diff >= n_frames) {
     frames_processed_last_ = 0;
+    ApplyBackwardFill();  // occluded edits outside the frames still change the fill
     return n_frames;
   }
   const int start = std::max(0, diff);
@@ -248,15 +253,94 @@ void Tracker::RunFrom(int frame) {
   stopped_at_ = -1;
   for (int n = frame; n < n_frames; ++n) {
     before_[n] = state;
-    ProcessFrame(n, &state, &result_.frames[n]);
+    ProcessFrame(n, &state, &forward_.frames[n]);
     if (progress_ && !progress_(n - frame + 1, n_frames - frame)) {
       // before_[n] is current; frames after n are not: the next run starts at n.
       stopped_at_ = n;
       frames_processed_last_ = n - frame + 1;
+      result_ = forward_;
       return;
     }
   }
   frames_processed_last_ = n_frames - frame;
+  ApplyBackwardFill();
+}
+
+void Tracker::ApplyBackwardFill() {
+  result_ = forward_;
+  backward_filled_ = 0;
+  if (!options_.backward_fill || options_.nearest_centroid_baseline) return;
+  const int nf = features_->frame_count();
+  if (!backward_) {
+    SequenceFeatures rev;
+    rev.image_width = features_->image_width;
+    for (int c = 0; c < 2; ++c) rev.cam[c].assign(features_->cam[c].rbegin(), features_->cam[c].rend());
+    TrackerOptions ob = options_;
+    ob.backward_fill = false;
+    Tracker back(cams_[0], cams_[1], &rev, ob);
+    // Progress: a second sweep over the frames; a cancel there leaves the forward
+    // result (complete) and makes the next Run/Update finish the fill.
+    if (progress_) back.SetProgress(progress_);
+    const TrackResult& br = back.Run({});
+    if (back.cancelled()) {
+      stopped_at_ = nf - 1;
+      return;
+    }
+    backward_ = std::make_shared<const TrackResult>(br);
+  }
+  const TrackResult& br = *backward_;
+  // Overlap: segments on which forward track f and backward track b agree.
+  std::map<std::pair<int, int>, int> overlap;
+  for (int n = 0; n < nf; ++n)
+    for (int c = 0; c < 2; ++c) {
+      const auto& fw = forward_.frames[n].segment_person[c];
+      const auto& bw = br.frames[nf - 1 - n].segment_person[c];
+      for (size_t s = 0; s < fw.size() && s < bw.size(); ++s)
+        if (fw[s] >= 0 && bw[s] >= 0) ++overlap[{fw[s], bw[s]}];
+    }
+  std::vector<std::pair<int, std::pair<int, int>>> by_count;
+  for (const auto& [k, v] : overlap) by_count.push_back({v, k});
+  std::sort(by_count.begin(), by_count.end(), [](const auto& a, const auto& b) {
+    return a.first != b.first ? a.first > b.first : a.second < b.second;
+  });
+  std::map<int, int> fwd_of_back;
+  std::set<int> taken;
+  for (const auto& [count, k] : by_count) {
+    if (count < options_.backward_fill_min_overlap) break;
+    if (fwd_of_back.count(k.second) || taken.count(k.first)) continue;
+    fwd_of_back[k.second] = k.first;
+    taken.insert(k.first);
+  }
+  for (int n = 0; n < nf; ++n) {
+    TrackFrame& out = result_.frames[n];
+    const TrackFrame& bf = br.frames[nf - 1 - n];
+    const FrameConstraints fc = ConstraintsAt(n);
+    for (int c = 0; c < 2; ++c) {
+      auto& seg = out.segment_person[c];
+      for (size_t s = 0; s < seg.size() && s < bf.segment_person[c].size(); ++s) {
+        if (seg[s] >= 0) continue;
+        if (s >= features_->cam[c][n].size() || features_->cam[c][n][s].stats.area < options_.backward_fill_min_area)
+          continue;
+        const auto it = fwd_of_back.find(bf.segment_person[c][s]);
+        if (it == fwd_of_back.end()) continue;
+        const int f = it->second;
+        if (std::find(seg.begin(), seg.end(), f) != seg.end()) continue;  // already seen here
+        bool occluded = false;
+        for (const auto& [person, cam] : fc.occluded) occluded = occluded || (person == f && cam == c);
+        if (occluded) continue;
+        seg[s] = f;
+        ++backward_filled_;
+        auto p = std::find_if(out.people.begin(), out.people.end(), [&](const TrackedPerson& q) { return q.id == f; });
+        if (p == out.people.end()) {
+          TrackedPerson tp;
+          tp.id = f;
+          out.people.push_back(tp);
+          p = out.people.end() - 1;
+        }
+        p->segment[c] = static_cast<int>(s);
+      }
+    }
+  }
 }
 
 void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {

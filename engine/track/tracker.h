@@ -77,6 +77,19 @@ struct TrackerOptions {
   double floor_initial_speed_sd_mps = 1.0;
   MatchInterpretation match_interp;
   TrackInterpretation track_interp;
+  // Backward fill (ours, docs/tracking.md "Backward fill"): the same tracker, run
+  // once over the time-reversed sequence (no edits), meets every person from the
+  // end of the clip; its tracks are mapped one-to-one onto this run's by the
+  // segments both give the same track (at least backward_fill_min_overlap), and a
+  // segment this run left untracked takes the mapped id of the backward track on it,
+  // unless that person already has a segment in that camera or an edit marks them
+  // occluded there. Forward assignments are never changed.
+  bool backward_fill = true;
+  int backward_fill_min_overlap = 10;
+  // Segments smaller than this (pixels) are not filled: the evaluation's own count of
+  // a visible person (TrackEvalInput: >= 60 mask pixels) — an id on a sliver nobody
+  // could see would be a false positive.
+  int backward_fill_min_area = 60;
   // Baseline (a): nearest centroid per camera, no appearance, no wraparound
   // (what a perspective tracker does at the seam).
   bool nearest_centroid_baseline = false;
@@ -176,6 +189,8 @@ class Tracker {
   int Update(const std::vector<Edit>& edits);
 
   const TrackResult& result() const { return result_; }
+  // Segments the backward fill labelled in the last run (TrackerOptions::backward_fill).
+  int backward_filled() const { return backward_filled_; }
   const ReidCalibration& reid_calibration() const { return reid_calibration_; }
   int frames_processed_last() const { return frames_processed_last_; }
 
@@ -190,6 +205,7 @@ class Tracker {
  private:
   struct FrameConstraints;
   void RunFrom(int frame);
+  void ApplyBackwardFill();
   void ProcessFrame(int n, TrackerState* state, TrackFrame* out);
   FrameConstraints ConstraintsAt(int n) const;
   void ValidateEdits(const std::vector<Edit>& edits) const;
@@ -200,7 +216,10 @@ class Tracker {
   TrackerOptions options_;
   std::vector<Edit> edits_;
   std::vector<TrackerState> before_;  // state before each frame
-  TrackResult result_;
+  TrackResult forward_;  // what RunFrom computes, frame by frame
+  TrackResult result_;   // forward_, with the backward fill when on
+  std::shared_ptr<const TrackResult> backward_;  // the reversed run (no edits), computed once
+  int backward_filled_ = 0;
   int frames_processed_last_ = 0;
   ProgressFn progress_;
   ReidCalibration reid_calibration_;

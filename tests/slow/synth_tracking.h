@@ -34,9 +34,15 @@ class SynthTrackingScene {
 
   // The tracker with `variant` (track_variants.h) on the scene; `reid_on`: whether
   // re-identification's calibration switched it on.
+  // `variant`: one name, or several joined by '+' (e.g. "no-consolidation+no-backward-fill").
   TrackResult Run(const std::string& variant, bool* reid_on = nullptr) const {
     TrackerOptions options = TrackerOptionsFromProject(project_);
-    ApplyTrackerVariant(variant, &options);
+    for (size_t a = 0;;) {
+      const size_t b = variant.find('+', a);
+      ApplyTrackerVariant(variant.substr(a, b == std::string::npos ? std::string::npos : b - a), &options);
+      if (b == std::string::npos) break;
+      a = b + 1;
+    }
     const Rig& rig = project_.rig;
     Tracker tracker(rig.cameras[rig.Find(segs_.cameras[0])], rig.cameras[rig.Find(segs_.cameras[1])], &features_,
                     options);

@@ -33,7 +33,8 @@ TEST(TrackVariants, EveryListedNameAppliesAndChangesSomething) {
         o.track_interp.occlusion_aware_height != defaults.track_interp.occlusion_aware_height ||
         o.reid != defaults.reid || o.single_camera_births != defaults.single_camera_births ||
         o.consolidate != defaults.consolidate || o.partial_floor != defaults.partial_floor ||
-        o.merged_segments != defaults.merged_segments || o.floor_filter != defaults.floor_filter;
+        o.merged_segments != defaults.merged_segments || o.floor_filter != defaults.floor_filter ||
+        o.backward_fill != defaults.backward_fill;
     EXPECT_TRUE(changed) << name;
   }
 }

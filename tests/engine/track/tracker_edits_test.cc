@@ -110,8 +110,12 @@ TEST(TrackerEdits, ProgressPerFrameAndCancelThenResume) {
     return true;
   });
   t.Run({});
-  ASSERT_EQ(calls.size(), 120u);
+  // Two sweeps: the frames, then the backward fill's reversed run (computed once; the
+  // re-tracks below reuse it).
+  ASSERT_EQ(calls.size(), 240u);
   EXPECT_EQ(calls.front(), std::make_pair(1, 120));
+  EXPECT_EQ(calls[119], std::make_pair(120, 120));
+  EXPECT_EQ(calls[120], std::make_pair(1, 120));
   EXPECT_EQ(calls.back(), std::make_pair(120, 120));
   EXPECT_FALSE(t.cancelled());
   // Stop the re-track after 10 of its 70 frames: incomplete, flagged.

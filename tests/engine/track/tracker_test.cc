@@ -100,6 +100,62 @@ TEST(Tracker, FourPeopleRandomWalk) {
   EXPECT_GE(r.combined.idf1, 0.9);
 }
 
+// The backward fill (TrackerOptions::backward_fill): a person camera b cannot see
+// for the first 40 frames has no inter-camera pair there, so the forward run gives
+// them a track only from frame 40 and leaves their camera-a segments untracked; the
+// backward run meets them from the end and its track, mapped onto the forward one by
+// the frames both agree on, labels those segments. No forward label changes.
+TEST(TrackerBackwardFill, PersonSeenByOneCameraBeforeTheirFirstPairGetsTheirLaterId) {
+  BedSequence seq = RenderBed(Small(MakeBedPreset("occluded-crate"), 120));
+  const int hidden = 40;
+  int person = -1;
+  for (int p : seq.truth[0][0].segment_person)
+    if (p >= 0) person = p;
+  ASSERT_GE(person, 0);
+  for (int n = 0; n < hidden; ++n)  // camera b loses the person's segment
+    for (size_t s = seq.features.cam[1][n].size(); s-- > 0;)
+      if (seq.truth[1][n].segment_person[s] == person) {
+        seq.features.cam[1][n].erase(seq.features.cam[1][n].begin() + s);
+        seq.truth[1][n].segment_person.erase(seq.truth[1][n].segment_person.begin() + s);
+      }
+  auto run = [&](bool fill, int* filled) {
+    TrackerOptions o;
+    o.backward_fill = fill;
+    Tracker t = MakeBedTracker(seq, o);
+    TrackResult r = t.Run({});
+    *filled = t.backward_filled();
+    return r;
+  };
+  int filled_off = 0, filled_on = 0;
+  const TrackResult off = run(false, &filled_off), on = run(true, &filled_on);
+  // The person's id once both cameras see them.
+  auto id_at = [&](const TrackResult& r, int n) {
+    for (size_t s = 0; s < seq.truth[0][n].segment_person.size(); ++s)
+      if (seq.truth[0][n].segment_person[s] == person) return r.frames[n].segment_person[0][s];
+    return -1;
+  };
+  int later = -1;
+  for (int n = hidden + 5; n < static_cast<int>(off.frames.size()) && later < 0; ++n) later = id_at(off, n);
+  ASSERT_GE(later, 0);
+  int before_off = 0, before_on = 0;
+  for (int n = 0; n < hidden; ++n) {
+    before_off += id_at(off, n) == later;
+    before_on += id_at(on, n) == later;
+  }
+  EXPECT_EQ(filled_off, 0);
+  EXPECT_GT(filled_on, 0);
+  EXPECT_LE(before_off, 5) << "the forward run should not see them before frame " << hidden;
+  EXPECT_GE(before_on, hidden - 5) << before_on << " of " << hidden << " frames labelled";
+  // Forward labels are kept: every segment the forward run labelled has that label.
+  for (size_t n = 0; n < off.frames.size(); ++n)
+    for (int c = 0; c < 2; ++c)
+      for (size_t s = 0; s < off.frames[n].segment_person[c].size(); ++s)
+        if (off.frames[n].segment_person[c][s] >= 0)
+          ASSERT_EQ(on.frames[n].segment_person[c][s], off.frames[n].segment_person[c][s]) << n << " " << c << " " << s;
+  std::printf("backward fill: person %d labelled in %d / %d of the first %d frames (forward only: %d); %d segments filled\n",
+              person, before_on, hidden, hidden, before_off, filled_on);
+}
+
 TEST(Tracker, DifferentFrameCountsBetweenCamerasIsAnError) {
   SequenceFeatures f;
   f.cam[0].resize(3);
