@@ -259,17 +259,23 @@ TEST(FitPerson, PersonCrossingTheBaseline) {
   EXPECT_LT(e.mpjpe_mm, 40);
 }
 
+// 120 frames of a walker on a 3 m line that turns round at its end (openpose-like
+// noise, seed 5).
+SyntheticScene TurningLineWalker(const Rig& rig) {
+  SyntheticSceneSpec spec = OneWalker(120, Noise2DSpec::OpenPoseLike(), 5);
+  spec.people[0].radius_m = 0;
+  spec.people[0].from = Eigen::Vector2d(-1.5, 2.5);
+  spec.people[0].to = Eigen::Vector2d(1.5, 2.5);
+  return MakeSyntheticScene(rig, spec);
+}
+
 // A line walker turns round on the spot (its heading flips in one frame). Without
 // the mirrored-skeleton hypothesis the swap check can "un-swap" the detections of a
 // camera to fit the old facing and the skeleton stays mirrored; with it, the turn
 // is followed.
 TEST(FitPerson, MirroredSkeletonHypothesisFollowsATurn) {
   const Rig rig = StereoRig();
-  SyntheticSceneSpec spec = OneWalker(120, Noise2DSpec::OpenPoseLike(), 5);
-  spec.people[0].radius_m = 0;
-  spec.people[0].from = Eigen::Vector2d(-1.5, 2.5);
-  spec.people[0].to = Eigen::Vector2d(1.5, 2.5);
-  const SyntheticScene scene = MakeSyntheticScene(rig, spec);
+  const SyntheticScene scene = TurningLineWalker(rig);
   auto after_turn = [&](bool mirror) {
     FitOptions o;
     o.mirror_skeleton = mirror;
@@ -619,11 +625,7 @@ TEST(ResumeRequests, PairsPeopleByIdFromTheirFirstChangedFrame) {
 // frames after it on lambda_cv.
 TEST(FitPersonBidirectional, BackwardPassMeetsATurnTheForwardPassLags) {
   const Rig rig = StereoRig();
-  SyntheticSceneSpec spec = OneWalker(120, Noise2DSpec::OpenPoseLike(), 5);
-  spec.people[0].radius_m = 0;
-  spec.people[0].from = Eigen::Vector2d(-1.5, 2.5);
-  spec.people[0].to = Eigen::Vector2d(1.5, 2.5);
-  const SyntheticScene scene = MakeSyntheticScene(rig, spec);
+  const SyntheticScene scene = TurningLineWalker(rig);
   auto after_turn = [&](bool bidirectional, int* backward) {
     FitOptions o;
     o.mirror_skeleton = false;
