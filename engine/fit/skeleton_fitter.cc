@@ -280,7 +280,7 @@ class PersonFitter {
   void RunPass(const std::vector<Pose3D>& naive, std::vector<FitFrame>* frames, int from, PersonFit* out) {
     const size_t nf = person_.frames.size();
     std::shared_ptr<std::vector<FitLoopState>> states;
-    if (opt_.keep_loop_states) {
+    if (KeepStates()) {
       states = std::make_shared<std::vector<FitLoopState>>();
       if (from > 0 && out->loop_states) states->assign(out->loop_states->begin(), out->loop_states->begin() + from);
       states->reserve(nf);
@@ -305,12 +305,12 @@ class PersonFitter {
       if (tick_ && !tick_()) throw FitCancelled{};
     }
     out->loop_states = states;
-    if (opt_.bidirectional && from == 0 && !backward_) MergeBackwardPass(frames);
+    if (opt_.bidirectional && from == 0 && !backward_) MergeBackwardPass(naive, frames);
     if (Smoothing() && !backward_) {
       // What the smoother starts from, needed only by a resume (frames < from are
       // the previous fit's) and by the memo a later resume reads.
       std::vector<FitFrame> pass_frames;
-      if (from > 0 || opt_.keep_loop_states) pass_frames = *frames;
+      if (from > 0 || KeepStates()) pass_frames = *frames;
       if (from > 0) {
         if (!resume_memo_) throw Error("skeleton fit: resuming the smoother without the previous pass");
         for (int f = 0; f < static_cast<int>(from); ++f) {
@@ -320,7 +320,7 @@ class PersonFitter {
           pass_frames[f] = resume_memo_->frames[f];
         }
       }
-      if (opt_.keep_loop_states) {
+      if (KeepStates()) {
         auto memo = std::make_shared<SmootherMemo>();
         memo->states = pass_states_;
         memo->cv = pass_cv_;
@@ -333,6 +333,9 @@ class PersonFitter {
   }
 
   bool Smoothing() const { return opt_.smoother_window > 1 && opt_.s == 2.0; }
+  // Loop states and the smoother memo serve only a resume, which the bidirectional
+  // pass rules out (Resume), so they are not kept then.
+  bool KeepStates() const { return opt_.keep_loop_states && !opt_.bidirectional; }
 
   // Bidirectional fit (FitOptions::bidirectional): the per-frame pass again over the
   // time-reversed sequence, with the same bone lengths (psi, the mean joint motion,
@@ -343,7 +346,7 @@ class PersonFitter {
   // detections worse than the other, which meets the turn from its far side.
   // One- and no-camera frames keep the forward pass (its lambda_cv cannot judge
   // depth there). The smoother then joins the frames.
-  void MergeBackwardPass(std::vector<FitFrame>* frames) {
+  void MergeBackwardPass(const std::vector<Pose3D>& naive, std::vector<FitFrame>* frames) {
     const int nf = static_cast<int>(person_.frames.size());
     PersonObservations rev;
     rev.person_id = person_.person_id;
@@ -352,10 +355,19 @@ class PersonFitter {
     back.backward_ = true;
     back.opt_.keep_loop_states = false;
     back.tick_ = tick_;
+    // The sequence-wide quantities, reversed rather than recomputed: the naive
+    // triangulation frame by frame, the same bone lengths bit for bit, and psi (the
+    // mean per-frame image motion, eq. 7) negated, as the reversed sequence's own
+    // mean would be up to rounding.
+    const std::vector<Pose3D> rev_naive(naive.rbegin(), naive.rend());
+    back.tri_.assign(tri_.rbegin(), tri_.rend());
+    back.lengths_ = lengths_;
+    back.psi_ = psi_;
+    for (auto& per_camera : back.psi_)
+      for (auto& m : per_camera) m = -m;
     PersonFit bo;
-    back.Prepare(&bo);
-    back.lengths_ = lengths_;  // the same sequence-wide lengths, bit for bit
-    back.RunPass(bo.naive, &bo.frames, 0, &bo);
+    bo.person_id = person_.person_id;
+    back.RunPass(rev_naive, &bo.frames, 0, &bo);
     for (int f = 0; f < nf; ++f) {
       const int b = nf - 1 - f;
       FitFrame& ff = (*frames)[f];
