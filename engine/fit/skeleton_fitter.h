@@ -204,6 +204,7 @@ struct FitOptions {
   // Resume (RefitPersonFrom). Not part of the fit itself (ResumeKey ignores them).
   // Keep the per-frame loop state in PersonFit::loop_states (~3 kB per frame and
   // person, in memory only) so that a later refit can resume from any frame.
+  // Ignored with `bidirectional` on: no refit can resume then (RefitPersonFrom).
   bool keep_loop_states = false;
   // The sequence-wide quantities (bone lengths, eq. 7's psi) of the edited
   // observations must equal the previous fit's for a resume; with these tolerances
