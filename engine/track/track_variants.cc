@@ -14,7 +14,8 @@ std::vector<std::string> TrackerVariantNames() {
           "no-world-prediction", "no-recovery",         "literal-col-loc",   "literal-scale",
           "literal-height-prediction", "literal-azimuth-prediction", "literal-reject",
           "occlusion-aware-height", "no-reid", "single-camera-births", "no-consolidation",
-          "no-partial-floor", "no-merged-segments", "no-floor-filter", "no-backward-fill"};
+          "no-partial-floor", "no-merged-segments", "no-floor-filter", "no-backward-fill",
+          "no-swap-repair"};
 }
 
 void ApplyTrackerVariant(const std::string& v, TrackerOptions* o) {
@@ -62,6 +63,7 @@ void ApplyTrackerVariant(const std::string& v, TrackerOptions* o) {
   else if (v == "no-floor-filter") o->floor_filter = false;
   else if (v == "backward-fill") o->backward_fill = true;
   else if (v == "no-backward-fill") o->backward_fill = false;
+  else if (v == "no-swap-repair") o->swap_repair = false;
   else {
     std::string known;
     for (const auto& n : TrackerVariantNames()) known += (known.empty() ? "" : ", ") + n;

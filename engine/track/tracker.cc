@@ -25,6 +25,8 @@ constexpr double kForced = -1e6;  // cost of a user-forced (hard) assignment
 constexpr double kConsolidateSizeTolerance = 0.25;
 // A floor point is extrapolated by its velocity for at most this many frames.
 constexpr int kFloorPredictFrames = 30;
+// Swap repair (step 5c) forgets a pair of tracks not voted on for this many frames.
+constexpr int kSwapMemoryFrames = 60;
 // Merged segments (step 6b): how recently a candidate must have been seen in the
 // camera (frames), the relative height miss that still fits a segment, and the least
 // miss in pixels (at 1920 columns) that counts as not fitting.
@@ -721,6 +723,54 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
         adopted[0][win] = adopted[1][win] = 0;
         adopted[0][lose] = adopted[1][lose] = 0;
       }
+  }
+
+  // 5c. Swap repair (ours, TrackerOptions::swap_repair, docs/tracking.md).
+  if (options_.swap_repair && options_.agreement && !options_.nearest_centroid_baseline) {
+    auto& ev = state->swaps;
+    // Forget pairs not voted on for a while, or whose tracks are gone.
+    ev.erase(std::remove_if(ev.begin(), ev.end(), [&](const SwapEvidence& e) {
+               return n - e.last_frame > kSwapMemoryFrames || FindTrack(*state, e.a) < 0 || FindTrack(*state, e.b) < 0;
+             }), ev.end());
+    auto both = [&](int t) { return asg[0][t] >= 0 && asg[1][t] >= 0 && !locked[0][t] && !locked[1][t]; };
+    for (int t = 0; t < nt; ++t) {
+      for (int u = t + 1; u < nt; ++u) {
+        if (!both(t) || !both(u)) continue;
+        const int it = asg[0][t], jt = asg[1][t], iu = asg[0][u], ju = asg[1][u];
+        const double swapped = pair_cost(it, ju) + pair_cost(iu, jt);
+        if (!std::isfinite(swapped)) continue;  // the exchange is no valid pairing
+        const double current = pair_cost(it, jt) + pair_cost(iu, ju);
+        const int a = std::min(tracks[t].id, tracks[u].id), b = std::max(tracks[t].id, tracks[u].id);
+        auto e = std::find_if(ev.begin(), ev.end(), [&](const SwapEvidence& x) { return x.a == a && x.b == b; });
+        if (e == ev.end()) {
+          ev.push_back(SwapEvidence{a, b, 0.0, n, {kPi, kPi}});
+          e = ev.end() - 1;
+        }
+        e->score = options_.swap_repair_decay * e->score + (swapped < current ? 1.0 : -1.0);
+        e->score = std::max(e->score, 0.0);
+        e->last_frame = n;
+        for (int c = 0; c < 2; ++c) {
+          const double sep = std::fabs(WrapRad((*segs[c])[asg[c][t]].stats.theta - (*segs[c])[asg[c][u]].stats.theta));
+          e->min_separation[c] = std::min(e->min_separation[c], sep);
+        }
+        if (e->score < options_.swap_repair_threshold) continue;
+        // Exchange camera c's identities of t and u: segments, history (not the
+        // first appearance, which is the person's), this frame's predictions and costs.
+        const int c = e->min_separation[0] <= e->min_separation[1] ? 0 : 1;
+        ev.erase(e);
+        std::swap(asg[c][t], asg[c][u]);
+        owner[c][asg[c][t]] = t;
+        owner[c][asg[c][u]] = u;
+        std::swap(adopted[c][t], adopted[c][u]);
+        CameraTrackState& x = tracks[t].cam[c];
+        CameraTrackState& y = tracks[u].cam[c];
+        std::swap(x, y);
+        std::swap(x.first, y.first);
+        std::swap(x.first_app, y.first_app);
+        std::swap(preds[c][t], preds[c][u]);
+        for (int s = 0; s < F[c].cols; ++s) std::swap(F[c](t, s), F[c](u, s));
+      }
+    }
   }
 
   // 6. Triangulation validity: the pair must meet in front of both cameras, near

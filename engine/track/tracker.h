@@ -90,6 +90,20 @@ struct TrackerOptions {
   // a visible person (TrackEvalInput: >= 60 mask pixels) — an id on a sliver nobody
   // could see would be a false positive.
   int backward_fill_min_area = 60;
+  // Swap repair (ours, docs/tracking.md "Swap repair"): two people at nearly one
+  // azimuth of a camera (one behind the other, or walking side by side along its
+  // line of sight) can trade labels in that camera only, and eq. 6 then follows the
+  // traded labels (it cannot see the trade: positions coincide, clothes look alike).
+  // Eq. 3 still sees it: each track's pair of segments is two people, and the pair
+  // costs with that camera's segments exchanged are lower. Per pair of tracks seen in
+  // both cameras, a leaky vote (score = swap_repair_decay x score + 1 when the
+  // exchanged pairs cost less, - 1 when not) that reaches swap_repair_threshold
+  // exchanges the two tracks' segments and per-camera history (not their first
+  // appearance) in the camera where the two were angularly closest while the votes
+  // came in. Segments forced by an edit are never exchanged.
+  bool swap_repair = true;
+  double swap_repair_decay = 0.95;
+  double swap_repair_threshold = 10.0;
   // Baseline (a): nearest centroid per camera, no appearance, no wraparound
   // (what a perspective tracker does at the seam).
   bool nearest_centroid_baseline = false;
@@ -169,9 +183,18 @@ struct TrackState {
   FloorFilter filter;  // TrackerOptions::floor_filter
 };
 
+// TrackerOptions::swap_repair's evidence for one pair of tracks (ids a < b).
+struct SwapEvidence {
+  int a = -1, b = -1;
+  double score = 0;
+  int last_frame = -1;
+  std::array<double, 2> min_separation{0, 0};  // radians, per camera, while voting
+};
+
 struct TrackerState {
   int next_id = 0;
   std::vector<TrackState> tracks;
+  std::vector<SwapEvidence> swaps;
 };
 
 class Tracker {

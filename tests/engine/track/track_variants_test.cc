@@ -34,7 +34,7 @@ TEST(TrackVariants, EveryListedNameAppliesAndChangesSomething) {
         o.reid != defaults.reid || o.single_camera_births != defaults.single_camera_births ||
         o.consolidate != defaults.consolidate || o.partial_floor != defaults.partial_floor ||
         o.merged_segments != defaults.merged_segments || o.floor_filter != defaults.floor_filter ||
-        o.backward_fill != defaults.backward_fill;
+        o.backward_fill != defaults.backward_fill || o.swap_repair != defaults.swap_repair;
     EXPECT_TRUE(changed) << name;
   }
 }

@@ -1,0 +1,135 @@
+// Swap repair (ours, TrackerOptions::swap_repair, docs/tracking.md "Swap repair"):
+// two look-alikes whose labels are exchanged in one camera only get them back from
+// eq. 3's pair costs.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include <opencv2/imgproc.hpp>
+
+#include "track_test_util.h"
+
+namespace panopose {
+namespace {
+
+using test::MakeBedTracker;
+
+cv::Vec3b Hsv(int h_deg, int s, int v) {
+  cv::Mat3b px(1, 1, cv::Vec3b(static_cast<uchar>(h_deg / 2), static_cast<uchar>(s), static_cast<uchar>(v)));
+  cv::cvtColor(px, px, cv::COLOR_HSV2BGR);
+  return px(0, 0);
+}
+
+// Two people dressed alike walk straight away from camera a, 6 degrees apart in its
+// view (4 and 7 m away at first), so camera a sees them side by side at a steady
+// azimuth each while camera b sees them move across.
+BedSequence TwoAlongCameraA(int frames) {
+  BedScene s = MakeBedPreset("occluded-crate");
+  s.rig.width = 960;
+  s.rig.height = 480;
+  s.frames = frames;
+  s.boxes.clear();
+  s.people.clear();
+  s.noise.miss_prob = 0;
+  s.noise.false_positive_prob = 0;
+  const Eigen::Vector2d cam_a(-0.5 * s.rig.baseline_m, 0.0);
+  const cv::Vec3b skin = Hsv(25, 110, 200), legs = Hsv(30, 80, 90), shoes = Hsv(20, 60, 40);
+  const cv::Vec3b tops[2] = {Hsv(0, 200, 190), Hsv(220, 170, 160)};
+  const double az[2] = {50.0, 58.0}, start[2] = {3.0, 8.0};
+  for (int p = 0; p < 2; ++p) {
+    const double a = az[p] * M_PI / 180.0;
+    const Eigen::Vector2d dir(std::cos(a), std::sin(a));
+    BedPerson b;
+    b.id = p;
+    b.bands = {skin, tops[p], legs, shoes};
+    b.waypoints = {cam_a + start[p] * dir, cam_a + (start[p] + 8.0) * dir};
+    b.closed = false;
+    b.speed_mps = 0.6;
+    s.people.push_back(b);
+  }
+  return RenderBed(s);
+}
+
+int SegmentOf(const BedSequence& seq, int c, int n, int person) {
+  const auto& gt = seq.truth[c][n].segment_person;
+  for (size_t k = 0; k < gt.size(); ++k)
+    if (gt[k] == person) return static_cast<int>(k);
+  return -1;
+}
+
+TEST(TrackerSwapRepair, LabelsExchangedInOneCameraAreExchangedBack) {
+  const int frames = 120;
+  const BedSequence seq = TwoAlongCameraA(frames);
+  // Seeds at frame 0 that give camera a the wrong labels: track 0 = (a: person 1,
+  // b: person 0), track 1 = (a: person 0, b: person 1).
+  std::vector<Edit> seeds;
+  for (int p = 0; p < 2; ++p) {
+    const int sa = SegmentOf(seq, 0, 0, 1 - p), sb = SegmentOf(seq, 1, 0, p);
+    ASSERT_GE(sa, 0);
+    ASSERT_GE(sb, 0);
+    Edit a;
+    a.kind = EditKind::kSeed;
+    a.camera = seq.detections[0].camera;
+    a.segment = sa;
+    a.person = p;
+    Edit b = a;
+    b.camera = seq.detections[1].camera;
+    b.segment = sb;
+    seeds.push_back(a);
+    seeds.push_back(b);
+  }
+  // Frames in which both cameras give each person the same track, over the last
+  // half (a repair needs votes), and those in which the near person (the steadier
+  // one: the far one's small segments sometimes start a second track) has their
+  // seeded track 0 in both cameras.
+  auto run = [&](bool repair, int* near_kept) {
+    TrackerOptions o;
+    o.swap_repair = repair;
+    Tracker t = MakeBedTracker(seq, o);
+    const TrackResult r = t.Run(seeds);
+    int consistent = 0;
+    *near_kept = 0;
+    for (int n = frames / 2; n < frames; ++n) {
+      bool ok = true;
+      for (int p = 0; p < 2; ++p) {
+        const int sa = SegmentOf(seq, 0, n, p), sb = SegmentOf(seq, 1, n, p);
+        if (sa < 0 || sb < 0) {
+          ok = false;
+          continue;
+        }
+        const int ka = r.frames[n].segment_person[0][sa], kb = r.frames[n].segment_person[1][sb];
+        ok = ok && ka >= 0 && ka == kb;
+        *near_kept += p == 0 && ka == 0 && kb == 0;
+      }
+      consistent += ok;
+    }
+    return consistent;
+  };
+  int near_off = 0, near_on = 0;
+  const int off = run(false, &near_off), on = run(true, &near_on);
+  std::printf("swap repair: frames %d-%d with both cameras agreeing: %d without, %d with; near person on "
+              "track 0 in both: %d / %d\n", frames / 2, frames - 1, off, on, near_off, near_on);
+  EXPECT_LE(off, frames / 10) << "without the repair the exchanged labels should persist";
+  EXPECT_GE(on, frames / 2 * 3 / 4);
+  // The repair exchanged camera a's labels (the camera where the two stand at
+  // nearly one azimuth), not camera b's: the near person keeps seeded track 0.
+  EXPECT_EQ(near_off, 0);
+  EXPECT_GE(near_on, frames / 2 * 4 / 5);
+}
+
+// People who are where their labels say get no repair: the tracker's labels on the
+// same scene without wrong seeds are the same with and without it.
+TEST(TrackerSwapRepair, RightLabelsAreLeftAlone) {
+  const BedSequence seq = TwoAlongCameraA(120);
+  TrackerOptions on, off;
+  off.swap_repair = false;
+  Tracker a = MakeBedTracker(seq, on), b = MakeBedTracker(seq, off);
+  const TrackResult ra = a.Run({}), rb = b.Run({});
+  ASSERT_EQ(ra.frames.size(), rb.frames.size());
+  for (size_t n = 0; n < ra.frames.size(); ++n)
+    for (int c = 0; c < 2; ++c) ASSERT_EQ(ra.frames[n].segment_person[c], rb.frames[n].segment_person[c]) << n;
+}
+
+}  // namespace
+}  // namespace panopose
