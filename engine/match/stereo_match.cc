@@ -28,7 +28,27 @@ PairCost StereoPairCost(const SegmentFeatures& i, const SegmentFeatures& j, cons
   const double rho = (a.position - b.position).head<2>().norm();
   p.scale = ScaleCost(p.T, rho, match.phi_scale, interp.literal_scale);
   p.total = p.col.total() + p.scale;  // eq. 3
+  if (interp.phi_height > 0) {
+    p.height = HeightAgreementCost(i, a, j, b, p.tri.point, interp.phi_height);
+    p.total += p.height;
+  }
   return p;
+}
+
+double ImpliedHeight(const SegmentFeatures& s, const RigCamera& cam, const Eigen::Vector2d& floor_point) {
+  const auto ray = cam.PixelRay(Eigen::Vector2d(s.stats.x, s.stats.top_y));
+  if (!ray) return 0;
+  const double horizontal = ray->direction.head<2>().norm();
+  const double d = (floor_point - cam.position.head<2>()).norm();
+  if (!(horizontal > 1e-6)) return 0;
+  return cam.position.z() + d * ray->direction.z() / horizontal;
+}
+
+double HeightAgreementCost(const SegmentFeatures& i, const RigCamera& a, const SegmentFeatures& j,
+                           const RigCamera& b, const Eigen::Vector2d& floor_point, double phi) {
+  const double ha = ImpliedHeight(i, a, floor_point), hb = ImpliedHeight(j, b, floor_point);
+  if (!(ha > 0.2) || !(hb > 0.2)) return phi;
+  return phi * std::min(1.0, std::fabs(std::log(ha / hb)) / std::log(1.5));
 }
 
 StereoMatching MatchStereo(const std::vector<SegmentFeatures>& seg_a,

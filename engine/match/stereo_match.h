@@ -20,6 +20,10 @@ namespace panopose {
 struct MatchInterpretation {
   bool literal_loc = false;    // col_loc = Phi * share of similar rows (a similarity)
   bool literal_scale = false;  // scale = Phi * min(T/rho, rho/T) (a similarity)
+  // Height agreement (ours, not in eq. 3; 0 = off): the person's standing height
+  // implied by each camera's segment top at the pair's floor point must agree;
+  // adds phi_height x min(1, |ln(H_a / H_b)| / ln 1.5).
+  double phi_height = 0.0;
 };
 
 // eq. 5 as a cost: Phi_scale * (1 - min(T/rho, rho/T)), 0 when T = rho, towards
@@ -29,6 +33,7 @@ double ScaleCost(double T, double rho, double phi_scale, bool literal = false);
 struct PairCost {
   ColourCost col;
   double scale = 0;
+  double height = 0;  // MatchInterpretation::phi_height's term
   double T = 0;  // max(tau_a, tau_b), metres
   AzimuthTriangulation tri;
   double total = kForbidden;  // eq. 3; kForbidden when the rays cannot meet
@@ -40,6 +45,13 @@ struct PairCost {
 PairCost StereoPairCost(const SegmentFeatures& i, const SegmentFeatures& j, const RigCamera& a,
                         const RigCamera& b, const AppearanceSettings& appearance,
                         const MatchSettings& match, const MatchInterpretation& interp = {});
+
+// The standing height (metres above the floor) a segment's top row implies for a
+// person at `floor_point`; 0 when the top row has no ray.
+double ImpliedHeight(const SegmentFeatures& s, const RigCamera& cam, const Eigen::Vector2d& floor_point);
+// MatchInterpretation::phi_height's term for segments i (camera a) and j (camera b).
+double HeightAgreementCost(const SegmentFeatures& i, const RigCamera& a, const SegmentFeatures& j,
+                           const RigCamera& b, const Eigen::Vector2d& floor_point, double phi);
 
 struct StereoMatching {
   CostMatrix cost;             // eq. 3 for every pair (rows: camera a segments)

@@ -23,7 +23,8 @@ void ApplyTrackerVariant(const std::string& v, TrackerOptions* o) {
   // Weight sweeps: phi_d=<x> sets eq. 6's Phi_D, reid_gate=<x> the re-identification gate.
   for (const auto& [key, target] : {std::pair<std::string, double*>{"phi_d=", &o->track.phi_d},
                                     std::pair<std::string, double*>{"reid_gate=", &o->track.reid_gate},
-                                    std::pair<std::string, double*>{"reid_margin=", &o->track.reid_margin}}) {
+                                    std::pair<std::string, double*>{"reid_margin=", &o->track.reid_margin},
+                                    std::pair<std::string, double*>{"phi_height=", &o->match_interp.phi_height}}) {
     if (v.rfind(key, 0) != 0) continue;
     try {
       size_t used = 0;

@@ -5,6 +5,7 @@
 #include "engine/core/angles.h"
 #include "engine/match/assignment.h"
 #include "engine/match/stereo_match.h"
+#include "engine/segment/segment_stats.h"
 
 namespace panopose {
 namespace {
@@ -88,6 +89,46 @@ TEST(StereoMatch, PairsByGeometryAndForbidsImpossibleRays) {
   const StereoMatching m = MatchStereo(sa, sb, a, b, {}, {});
   EXPECT_EQ(m.a_to_b[1], 0);
   EXPECT_EQ(m.a_to_b[0], 1);
+}
+
+// A segment whose top row is at the image of `head` (a point on a person's crown).
+SegmentFeatures TopAt(const RigCamera& cam, const Eigen::Vector3d& head) {
+  const auto px = cam.ProjectWorld(head);
+  EXPECT_TRUE(px.has_value());
+  SegmentFeatures f;
+  f.stats.valid = true;
+  f.stats.x = px->x();
+  f.stats.top_y = px->y();
+  f.stats.theta = ColumnToAzimuth(px->x(), cam.model->width());
+  f.stats.iota = 100;
+  return f;
+}
+
+// MatchInterpretation::phi_height (ours): each camera's segment top implies the
+// person's standing height at the pair's floor point; a pair of two people (one
+// near, one far) implies two different heights.
+TEST(StereoMatch, HeightAgreementTellsANearFromAFarPerson) {
+  const Rig rig = MakeStereo360Rig({});
+  const RigCamera &a = rig.cameras[0], &b = rig.cameras[1];
+  const Eigen::Vector3d near(0.0, 3.6, 1.7), far(3.0, 9.0, 1.8);
+  const SegmentFeatures na = TopAt(a, near), nb = TopAt(b, near), fa = TopAt(a, far), fb = TopAt(b, far);
+  EXPECT_NEAR(ImpliedHeight(na, a, near.head<2>()), 1.7, 1e-6);
+  EXPECT_NEAR(ImpliedHeight(fb, b, far.head<2>()), 1.8, 1e-6);
+  EXPECT_NEAR(HeightAgreementCost(na, a, nb, b, near.head<2>(), 3.0), 0.0, 1e-6);
+  // The near person's top in camera a with the far person's in camera b: the rays
+  // meet somewhere, and the two heights there disagree.
+  MatchInterpretation with;
+  with.phi_height = 3.0;
+  const PairCost right = StereoPairCost(na, nb, a, b, {}, {}, with);
+  const PairCost wrong = StereoPairCost(na, fb, a, b, {}, {}, with);
+  ASSERT_TRUE(std::isfinite(right.total));
+  ASSERT_TRUE(std::isfinite(wrong.total));
+  EXPECT_NEAR(right.height, 0.0, 1e-6);
+  const double ha = ImpliedHeight(na, a, wrong.tri.point), hb = ImpliedHeight(fb, b, wrong.tri.point);
+  EXPECT_NEAR(wrong.height, 3.0 * std::min(1.0, std::fabs(std::log(ha / hb)) / std::log(1.5)), 1e-9);
+  EXPECT_GT(wrong.height, 0.5);
+  // Off by default: eq. 3 as the paper has it.
+  EXPECT_EQ(StereoPairCost(na, fb, a, b, {}, {}).height, 0.0);
 }
 
 }  // namespace
