@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace panopose {
 
@@ -35,20 +36,46 @@ PairCost StereoPairCost(const SegmentFeatures& i, const SegmentFeatures& j, cons
   return p;
 }
 
-double ImpliedHeight(const SegmentFeatures& s, const RigCamera& cam, const Eigen::Vector2d& floor_point) {
-  const auto ray = cam.PixelRay(Eigen::Vector2d(s.stats.x, s.stats.top_y));
-  if (!ray) return 0;
+namespace {
+
+// The height at horizontal distance d along the ray through pixel (x, y); NaN when
+// the pixel has no ray or the ray is vertical.
+double HeightAlong(const RigCamera& cam, double x, double y, double d) {
+  const auto ray = cam.PixelRay(Eigen::Vector2d(x, y));
+  if (!ray) return std::numeric_limits<double>::quiet_NaN();
   const double horizontal = ray->direction.head<2>().norm();
-  const double d = (floor_point - cam.position.head<2>()).norm();
-  if (!(horizontal > 1e-6)) return 0;
+  if (!(horizontal > 1e-6)) return std::numeric_limits<double>::quiet_NaN();
   return cam.position.z() + d * ray->direction.z() / horizontal;
+}
+
+// Implied height and its relative uncertainty from a kTopRowSdPx error in the top row.
+constexpr double kTopRowSdPx = 2.0;
+bool HeightWithError(const SegmentFeatures& s, const RigCamera& cam, const Eigen::Vector2d& floor_point,
+                     double* h, double* relative_sd) {
+  const double d = (floor_point - cam.position.head<2>()).norm();
+  *h = HeightAlong(cam, s.stats.x, s.stats.top_y, d);
+  const double below = HeightAlong(cam, s.stats.x, s.stats.top_y + kTopRowSdPx, d);
+  if (!(*h > 0.2) || !std::isfinite(below)) return false;
+  *relative_sd = std::fabs(*h - below) / *h;
+  return true;
+}
+
+}  // namespace
+
+double ImpliedHeight(const SegmentFeatures& s, const RigCamera& cam, const Eigen::Vector2d& floor_point) {
+  const double d = (floor_point - cam.position.head<2>()).norm();
+  const double h = HeightAlong(cam, s.stats.x, s.stats.top_y, d);
+  return std::isfinite(h) ? h : 0.0;
 }
 
 double HeightAgreementCost(const SegmentFeatures& i, const RigCamera& a, const SegmentFeatures& j,
                            const RigCamera& b, const Eigen::Vector2d& floor_point, double phi) {
-  const double ha = ImpliedHeight(i, a, floor_point), hb = ImpliedHeight(j, b, floor_point);
-  if (!(ha > 0.2) || !(hb > 0.2)) return phi;
-  return phi * std::min(1.0, std::fabs(std::log(ha / hb)) / std::log(1.5));
+  double ha = 0, hb = 0, ra = 0, rb = 0;
+  if (!HeightWithError(i, a, floor_point, &ha, &ra) || !HeightWithError(j, b, floor_point, &hb, &rb)) return phi;
+  // Free up to the two heights' uncertainty from a two-pixel top row (small, far
+  // people in a low-resolution image), then rising to phi over a further ratio 1.5.
+  const double excess = std::max(0.0, std::fabs(std::log(ha / hb)) - (ra + rb));
+  return phi * std::min(1.0, excess / std::log(1.5));
 }
 
 StereoMatching MatchStereo(const std::vector<SegmentFeatures>& seg_a,

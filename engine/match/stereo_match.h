@@ -20,10 +20,13 @@ namespace panopose {
 struct MatchInterpretation {
   bool literal_loc = false;    // col_loc = Phi * share of similar rows (a similarity)
   bool literal_scale = false;  // scale = Phi * min(T/rho, rho/T) (a similarity)
-  // Height agreement (ours, not in eq. 3; 0 = off): the person's standing height
-  // implied by each camera's segment top at the pair's floor point must agree;
-  // adds phi_height x min(1, |ln(H_a / H_b)| / ln 1.5).
-  double phi_height = 0.0;
+  // Height agreement (ours, not in eq. 3; docs/tracking.md "Height agreement"; 0 =
+  // off, variant no-height-agreement): the standing height that each camera's
+  // segment top implies at the pair's floor point must agree; adds
+  // phi_height x min(1, max(0, |ln(H_a / H_b)| - e_a - e_b) / ln 1.5), e_c the
+  // relative height change a 2-pixel error in camera c's top row makes. Eq. 5 only asks the point to be
+  // about a baseline away; this asks the two segments to be one person's.
+  double phi_height = 3.0;
 };
 
 // eq. 5 as a cost: Phi_scale * (1 - min(T/rho, rho/T)), 0 when T = rho, towards

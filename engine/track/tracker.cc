@@ -1040,6 +1040,7 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
         terms.pair = pc.total;
         terms.pair_colour = pc.col.total();
         terms.pair_scale = pc.scale;
+        terms.pair_height = pc.height;
       }
     }
     bool seen = false;

@@ -13,11 +13,14 @@ TEST(TrackConsolidation, SeminarRoomHasNoJumpsWithItAndSomeWithout) {
   // The crossings that need it happen before frame 200.
   const test::SynthTrackingScene scene("seminar-room", 200);
   bool reid_with = false, reid_without = false;
-  // Forward only: the backward fill (on by default) also gives the crossing people
-  // their ids back (with it, this clip has no jumps either way; docs/tracking.md
-  // "Backward fill").
-  const TrackEvalReport with = scene.Evaluate(scene.Run("no-backward-fill", &reid_with));
-  const TrackEvalReport without = scene.Evaluate(scene.Run("no-consolidation+no-backward-fill", &reid_without));
+  // Forward only, and without the height agreement: the backward fill (on by
+  // default) also gives the crossing people their ids back, and with the height
+  // agreement the crossings pair right in the first place (with either, this clip
+  // has no jumps with or without consolidation; docs/tracking.md "Backward fill",
+  // "Height agreement").
+  const TrackEvalReport with = scene.Evaluate(scene.Run("no-backward-fill+no-height-agreement", &reid_with));
+  const TrackEvalReport without =
+      scene.Evaluate(scene.Run("no-consolidation+no-backward-fill+no-height-agreement", &reid_without));
   // Consolidation runs only where colour separates people; it does here.
   ASSERT_TRUE(reid_with);
   ASSERT_TRUE(reid_without);

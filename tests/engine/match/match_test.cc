@@ -125,10 +125,22 @@ TEST(StereoMatch, HeightAgreementTellsANearFromAFarPerson) {
   ASSERT_TRUE(std::isfinite(wrong.total));
   EXPECT_NEAR(right.height, 0.0, 1e-6);
   const double ha = ImpliedHeight(na, a, wrong.tri.point), hb = ImpliedHeight(fb, b, wrong.tri.point);
-  EXPECT_NEAR(wrong.height, 3.0 * std::min(1.0, std::fabs(std::log(ha / hb)) / std::log(1.5)), 1e-9);
-  EXPECT_GT(wrong.height, 0.5);
-  // Off by default: eq. 3 as the paper has it.
-  EXPECT_EQ(StereoPairCost(na, fb, a, b, {}, {}).height, 0.0);
+  EXPECT_GT(std::fabs(std::log(ha / hb)), std::log(1.15));
+  EXPECT_GT(wrong.height, 0.8);
+  EXPECT_LE(wrong.height, 3.0);
+  // The tolerance widens with the top row's angular pixel size: the same pair in a
+  // quarter-resolution rig costs less.
+  Stereo360RigOptions low;
+  low.width = 480;
+  low.height = 240;
+  const Rig small = MakeStereo360Rig(low);
+  const PairCost wrong_small = StereoPairCost(TopAt(small.cameras[0], near), TopAt(small.cameras[1], far),
+                                              small.cameras[0], small.cameras[1], {}, {}, with);
+  EXPECT_LT(wrong_small.height, wrong.height);
+  // Off (variant no-height-agreement): eq. 3 as the paper has it.
+  MatchInterpretation off;
+  off.phi_height = 0;
+  EXPECT_EQ(StereoPairCost(na, fb, a, b, {}, {}, off).height, 0.0);
 }
 
 }  // namespace

@@ -34,7 +34,8 @@ TEST(TrackVariants, EveryListedNameAppliesAndChangesSomething) {
         o.reid != defaults.reid || o.single_camera_births != defaults.single_camera_births ||
         o.consolidate != defaults.consolidate || o.partial_floor != defaults.partial_floor ||
         o.merged_segments != defaults.merged_segments || o.floor_filter != defaults.floor_filter ||
-        o.backward_fill != defaults.backward_fill || o.swap_repair != defaults.swap_repair;
+        o.backward_fill != defaults.backward_fill || o.swap_repair != defaults.swap_repair ||
+        o.match_interp.phi_height != defaults.match_interp.phi_height;
     EXPECT_TRUE(changed) << name;
   }
 }

@@ -21,9 +21,9 @@ FloorErrors Score(const BedScene& scene, const BedSequence& seq, bool filter) {
   TrackerOptions o;
   o.fps = scene.fps;
   o.floor_filter = filter;
-  // The filter on its own. The swap repair (on by default) leaves the run with the
-  // filter unchanged on this bed (94.8 %, 0.96 m) and mends much of what the run
-  // without it loses (89.6 instead of 83.1 %, 1.06 instead of 2.03 m).
+  // The filter on its own. The swap repair (on by default) mends much of what the
+  // run without the filter loses on this bed (session 13, before the height
+  // agreement: 89.6 instead of 83.1 %), which would hide the filter's own effect.
   o.swap_repair = false;
   Tracker tracker = test::MakeBedTracker(seq, o);
   const TrackResult& r = tracker.Run({});
@@ -61,8 +61,8 @@ TEST(TrackerFloorFilter, OneCameraFloorPointsAreNearerTheTruthAndTrackingBetter)
               off.accuracy, on.id_switches, off.id_switches);
   ASSERT_GT(on.one_camera_frames, 50);
   ASSERT_GT(off.one_camera_frames, 50);
-  EXPECT_LT(on.one_camera_m, 0.75 * off.one_camera_m);  // measured 0.96 vs 2.03 m
-  EXPECT_GT(on.accuracy, off.accuracy + 0.05);  // measured 94.8 vs 83.1 %
+  EXPECT_LT(on.one_camera_m, 0.75 * off.one_camera_m);  // measured 0.73 vs 1.99 m
+  EXPECT_GT(on.accuracy, off.accuracy + 0.05);  // measured 98.0 vs 91.2 %
   EXPECT_LT(on.id_switches, off.id_switches);
 }
 

@@ -24,7 +24,7 @@ cv::Vec3b Hsv(int h_deg, int s, int v) {
 // Two people dressed alike walk straight away from camera a, 6 degrees apart in its
 // view (4 and 7 m away at first), so camera a sees them side by side at a steady
 // azimuth each while camera b sees them move across.
-BedSequence TwoAlongCameraA(int frames) {
+BedSequence TwoAlongCameraA(int frames, bool alike = false) {
   BedScene s = MakeBedPreset("occluded-crate");
   s.rig.width = 960;
   s.rig.height = 480;
@@ -42,7 +42,7 @@ BedSequence TwoAlongCameraA(int frames) {
     const Eigen::Vector2d dir(std::cos(a), std::sin(a));
     BedPerson b;
     b.id = p;
-    b.bands = {skin, tops[p], legs, shoes};
+    b.bands = {skin, tops[alike ? 0 : p], legs, shoes};
     b.waypoints = {cam_a + start[p] * dir, cam_a + (start[p] + 8.0) * dir};
     b.closed = false;
     b.speed_mps = 0.6;
@@ -56,6 +56,66 @@ int SegmentOf(const BedSequence& seq, int c, int n, int person) {
   for (size_t k = 0; k < gt.size(); ++k)
     if (gt[k] == person) return static_cast<int>(k);
   return -1;
+}
+
+// Seeds at frame 0 that give camera a the wrong labels: track 0 = (a: person 1,
+// b: person 0), track 1 = (a: person 0, b: person 1).
+std::vector<Edit> ExchangedSeeds(const BedSequence& seq) {
+  std::vector<Edit> seeds;
+  for (int p = 0; p < 2; ++p) {
+    Edit a;
+    a.kind = EditKind::kSeed;
+    a.camera = seq.detections[0].camera;
+    a.segment = SegmentOf(seq, 0, 0, 1 - p);
+    a.person = p;
+    Edit b = a;
+    b.camera = seq.detections[1].camera;
+    b.segment = SegmentOf(seq, 1, 0, p);
+    EXPECT_GE(a.segment, 0);
+    EXPECT_GE(b.segment, 0);
+    seeds.push_back(a);
+    seeds.push_back(b);
+  }
+  return seeds;
+}
+
+// Frames of [from, to) in which both cameras give each of the two people one track.
+int Consistent(const BedSequence& seq, const TrackResult& r, int from, int to) {
+  int consistent = 0;
+  for (int n = from; n < to; ++n) {
+    bool ok = true;
+    for (int p = 0; p < 2; ++p) {
+      const int sa = SegmentOf(seq, 0, n, p), sb = SegmentOf(seq, 1, n, p);
+      ok = ok && sa >= 0 && sb >= 0 && r.frames[n].segment_person[0][sa] >= 0 &&
+           r.frames[n].segment_person[0][sa] == r.frames[n].segment_person[1][sb];
+    }
+    consistent += ok;
+  }
+  return consistent;
+}
+
+// Dressed alike, eq. 3's colour cannot tell the exchanged pairs from the right ones;
+// the height agreement (MatchInterpretation::phi_height) can (3 and 8 m away, the
+// exchanged pairs imply heights 1.5-2x apart), and the swap repair acts on it.
+TEST(TrackerSwapRepair, LookAlikesAreRepairedThroughTheHeightAgreement) {
+  const int frames = 180;
+  const BedSequence seq = TwoAlongCameraA(frames, /*alike=*/true);
+  const std::vector<Edit> seeds = ExchangedSeeds(seq);
+  auto run = [&](double phi_height) {
+    TrackerOptions o;
+    o.match_interp.phi_height = phi_height;
+    Tracker t = MakeBedTracker(seq, o);
+    const TrackResult r = t.Run(seeds);
+    return Consistent(seq, r, frames / 2, frames);
+  };
+  const int with = run(TrackerOptions{}.match_interp.phi_height), without = run(0.0);
+  std::printf("look-alikes: frames %d-%d with both cameras agreeing: %d without the height agreement, %d with\n",
+              frames / 2, frames - 1, without, with);
+  EXPECT_LE(without, frames / 20);
+  // Measured 53 of 90: the repair comes at frame ~60, and afterwards the far
+  // person's small segments are sometimes dropped from a pair or start a second
+  // track (as with distinct clothes, below).
+  EXPECT_GE(with, frames / 4);
 }
 
 TEST(TrackerSwapRepair, LabelsExchangedInOneCameraAreExchangedBack) {
