@@ -2,6 +2,8 @@
 // and score it.
 #pragma once
 
+#include <opencv2/imgproc.hpp>
+
 #include "engine/eval/track_metrics.h"
 #include "engine/track/synthetic_bed.h"
 #include "engine/track/tracker.h"
@@ -21,6 +23,13 @@ inline TrackEvalInput BedEvalInput(const BedSequence& seq, const TrackResult& re
       in.frames[c].push_back(f);
     }
   return in;
+}
+
+// A BGR colour from hue (degrees), saturation and value (0-255), for bed clothes.
+inline cv::Vec3b Hsv(int h_deg, int s, int v) {
+  cv::Mat3b px(1, 1, cv::Vec3b(static_cast<uchar>(h_deg / 2), static_cast<uchar>(s), static_cast<uchar>(v)));
+  cv::cvtColor(px, px, cv::COLOR_HSV2BGR);
+  return px(0, 0);
 }
 
 inline Tracker MakeBedTracker(const BedSequence& seq, const TrackerOptions& options = {}) {

@@ -2,20 +2,13 @@
 // model against each track's first appearance, where eq. 6 only has position.
 #include <gtest/gtest.h>
 
-#include <opencv2/imgproc.hpp>
-
 #include "track_test_util.h"
 
 namespace panopose {
 namespace {
 
+using test::Hsv;
 using test::MakeBedTracker;
-
-cv::Vec3b Hsv(int h_deg, int s, int v) {
-  cv::Mat3b px(1, 1, cv::Vec3b(static_cast<uchar>(h_deg / 2), static_cast<uchar>(s), static_cast<uchar>(v)));
-  cv::cvtColor(px, px, cv::COLOR_HSV2BGR);
-  return px(0, 0);
-}
 
 // A (red top) walks along y = 4 m and vanishes from both cameras at frame 60; a
 // stranger C (green top) steps in at frame 100 and stands where A's track expects A

@@ -1,25 +1,18 @@
 // Swap repair (ours, TrackerOptions::swap_repair, docs/tracking.md "Swap repair"):
-// two look-alikes whose labels are exchanged in one camera only get them back from
-// eq. 3's pair costs.
+// two people whose labels are exchanged in one camera only get them back from eq.
+// 3's pair costs (colour where their clothes differ, the height agreement where not).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
-
-#include <opencv2/imgproc.hpp>
 
 #include "track_test_util.h"
 
 namespace panopose {
 namespace {
 
+using test::Hsv;
 using test::MakeBedTracker;
-
-cv::Vec3b Hsv(int h_deg, int s, int v) {
-  cv::Mat3b px(1, 1, cv::Vec3b(static_cast<uchar>(h_deg / 2), static_cast<uchar>(s), static_cast<uchar>(v)));
-  cv::cvtColor(px, px, cv::COLOR_HSV2BGR);
-  return px(0, 0);
-}
 
 // Two people dressed alike walk straight away from camera a, 6 degrees apart in its
 // view (4 and 7 m away at first), so camera a sees them side by side at a steady
