@@ -24,8 +24,9 @@ struct MatchInterpretation {
   // off, variant no-height-agreement): the standing height that each camera's
   // segment top implies at the pair's floor point must agree; adds
   // phi_height x min(1, max(0, |ln(H_a / H_b)| - e_a - e_b) / ln 1.5), e_c the
-  // relative height change a 2-pixel error in camera c's top row makes. Eq. 5 only asks the point to be
-  // about a baseline away; this asks the two segments to be one person's.
+  // relative height change a 2-pixel error in camera c's top row makes. Eq. 5 only
+  // asks the point to be about a baseline away; this asks the two segments to be
+  // one person's.
   double phi_height = 3.0;
 };
 

@@ -367,7 +367,9 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
     return ts.triangulation_slack_m + ts.max_speed_mps * unsure / options_.fps;
   };
 
-  // 1. Identity edits effective at this frame.
+  // 1. Identity edits effective at this frame. The swap repair's evidence is keyed
+  // by id, so it starts afresh when ids change.
+  if (!fc.renames.empty()) state->swaps.clear();
   for (const Edit* e : fc.renames) {
     const int p = FindTrack(*state, e->person), q = FindTrack(*state, e->other_person);
     if (e->kind == EditKind::kSwap) {
