@@ -88,8 +88,8 @@ int Consistent(const BedSequence& seq, const TrackResult& r, int from, int to) {
 }
 
 // Dressed alike, eq. 3's colour cannot tell the exchanged pairs from the right ones;
-// the height agreement (MatchInterpretation::phi_height) can (3 and 8 m away, the
-// exchanged pairs imply heights 1.5-2x apart), and the swap repair acts on it.
+// the height agreement (MatchInterpretation::phi_height) can (3 and 8 m away, each
+// exchanged pair implies two different heights), and the swap repair acts on it.
 TEST(TrackerSwapRepair, LookAlikesAreRepairedThroughTheHeightAgreement) {
   const int frames = 180;
   const BedSequence seq = TwoAlongCameraA(frames, /*alike=*/true);
@@ -114,50 +114,23 @@ TEST(TrackerSwapRepair, LookAlikesAreRepairedThroughTheHeightAgreement) {
 TEST(TrackerSwapRepair, LabelsExchangedInOneCameraAreExchangedBack) {
   const int frames = 120;
   const BedSequence seq = TwoAlongCameraA(frames);
-  // Seeds at frame 0 that give camera a the wrong labels: track 0 = (a: person 1,
-  // b: person 0), track 1 = (a: person 0, b: person 1).
-  std::vector<Edit> seeds;
-  for (int p = 0; p < 2; ++p) {
-    const int sa = SegmentOf(seq, 0, 0, 1 - p), sb = SegmentOf(seq, 1, 0, p);
-    ASSERT_GE(sa, 0);
-    ASSERT_GE(sb, 0);
-    Edit a;
-    a.kind = EditKind::kSeed;
-    a.camera = seq.detections[0].camera;
-    a.segment = sa;
-    a.person = p;
-    Edit b = a;
-    b.camera = seq.detections[1].camera;
-    b.segment = sb;
-    seeds.push_back(a);
-    seeds.push_back(b);
-  }
-  // Frames in which both cameras give each person the same track, over the last
-  // half (a repair needs votes), and those in which the near person (the steadier
-  // one: the far one's small segments sometimes start a second track) has their
-  // seeded track 0 in both cameras.
+  const std::vector<Edit> seeds = ExchangedSeeds(seq);
+  // Frames of the last half (a repair needs votes) in which both cameras give each
+  // person one track, and those in which the near person (the steadier one: the far
+  // one's small segments sometimes start a second track) has their seeded track 0
+  // in both cameras.
   auto run = [&](bool repair, int* near_kept) {
     TrackerOptions o;
     o.swap_repair = repair;
     Tracker t = MakeBedTracker(seq, o);
     const TrackResult r = t.Run(seeds);
-    int consistent = 0;
     *near_kept = 0;
     for (int n = frames / 2; n < frames; ++n) {
-      bool ok = true;
-      for (int p = 0; p < 2; ++p) {
-        const int sa = SegmentOf(seq, 0, n, p), sb = SegmentOf(seq, 1, n, p);
-        if (sa < 0 || sb < 0) {
-          ok = false;
-          continue;
-        }
-        const int ka = r.frames[n].segment_person[0][sa], kb = r.frames[n].segment_person[1][sb];
-        ok = ok && ka >= 0 && ka == kb;
-        *near_kept += p == 0 && ka == 0 && kb == 0;
-      }
-      consistent += ok;
+      const int sa = SegmentOf(seq, 0, n, 0), sb = SegmentOf(seq, 1, n, 0);
+      *near_kept += sa >= 0 && sb >= 0 && r.frames[n].segment_person[0][sa] == 0 &&
+                    r.frames[n].segment_person[1][sb] == 0;
     }
-    return consistent;
+    return Consistent(seq, r, frames / 2, frames);
   };
   int near_off = 0, near_on = 0;
   const int off = run(false, &near_off), on = run(true, &near_on);
