@@ -59,6 +59,10 @@ struct Tracker::FrameConstraints {
   std::vector<std::pair<int, int>> occluded;  // (person, camera)
   std::vector<int> protected_people;          // inside an occluded range: never retired
   std::vector<const Edit*> renames;           // swap / split / merge at this frame
+  // An occluded edit marks `person` absent in camera c at this frame.
+  bool Occludes(int person, int c) const {
+    return std::find(occluded.begin(), occluded.end(), std::make_pair(person, c)) != occluded.end();
+  }
 };
 
 int EarliestEditDifference(const std::vector<Edit>& a, const std::vector<Edit>& b) {
@@ -327,9 +331,7 @@ void Tracker::ApplyBackwardFill() {
         if (it == fwd_of_back.end()) continue;
         const int f = it->second;
         if (std::find(seg.begin(), seg.end(), f) != seg.end()) continue;  // already seen here
-        bool occluded = false;
-        for (const auto& [person, cam] : fc.occluded) occluded = occluded || (person == f && cam == c);
-        if (occluded) continue;
+        if (fc.Occludes(f, c)) continue;
         seg[s] = f;
         ++backward_filled_;
         auto p = std::find_if(out.people.begin(), out.people.end(), [&](const TrackedPerson& q) { return q.id == f; });
@@ -416,11 +418,7 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
     }
     return true;
   };
-  auto occluded = [&](int t, int c) {
-    for (const auto& [p, cc] : fc.occluded)
-      if (p == tracks[t].id && cc == c) return true;
-    return false;
-  };
+  auto occluded = [&](int t, int c) { return fc.Occludes(tracks[t].id, c); };
   // 3. Inter-frame costs (eq. 6) of camera c for the current tracks.
   CostMatrix F[2];
   std::vector<TemporalPrediction> preds[2];
