@@ -73,15 +73,32 @@ TrackEvalReport EvaluateTracking(const TrackEvalInput& in) {
       for (int p : f.segment_gt)
         if (p >= 0) people_set.insert(p);
     }
-  // Seed mapping: the track on the person at its first detected frame.
+  // Seed mapping: the track on the person at the first frame where the person is
+  // detected with a track, and that track is on no other person in any camera (a
+  // user seeds a person they can single out: where one track holds two people, as
+  // when a segment merged them, there is nothing to click). When there is no such
+  // frame, the first detected frame's track.
+  auto shared_track = [&](int n, int p, int k) {
+    for (int c = 0; c < nc; ++c) {
+      const TrackEvalFrame& f = in.frames[c][n];
+      for (size_t s = 0; s < f.segment_track.size(); ++s)
+        if (f.segment_track[s] == k && f.segment_gt[s] >= 0 && f.segment_gt[s] != p) return true;
+    }
+    return false;
+  };
   for (int p : people_set) {
     PersonTrackMetrics pm;
     pm.person = p;
+    int first = -1;
     for (int n = 0; n < nf && pm.track < 0; ++n)
       for (int c = 0; c < nc && pm.track < 0; ++c) {
         const int s = SegmentOf(in.frames[c][n], p);
-        if (s >= 0 && in.frames[c][n].segment_track[s] >= 0) pm.track = in.frames[c][n].segment_track[s];
+        if (s < 0 || in.frames[c][n].segment_track[s] < 0) continue;
+        const int k = in.frames[c][n].segment_track[s];
+        if (first < 0) first = k;
+        if (!shared_track(n, p, k)) pm.track = k;
       }
+    if (pm.track < 0) pm.track = first;
     std::vector<std::vector<State>> states(nc + 1, std::vector<State>(nf, State::kSkip));
     std::vector<int> positive(nc + 1, 0);
     pm.negative_ranges.assign(nc + 1, {});

@@ -39,7 +39,9 @@ struct TrackMetrics {
 
 struct PersonTrackMetrics {
   int person = -1;
-  int track = -1;  // the track on the person at its first detected frame ("seed"), -1: none
+  // The "seed": the track on the person at its first detected frame where that track
+  // is on no other person (else at its first detected frame); -1: none.
+  int track = -1;
   std::vector<double> accuracy;  // per camera, then combined
   std::vector<int> jumps;        // per camera, then combined
   // Frames that are not positive (the accuracy's complement), per camera then combined,

@@ -15,7 +15,7 @@ std::vector<std::string> TrackerVariantNames() {
           "literal-height-prediction", "literal-azimuth-prediction", "literal-reject",
           "occlusion-aware-height", "no-reid", "single-camera-births", "no-consolidation",
           "no-partial-floor", "no-merged-segments", "no-floor-filter", "no-backward-fill",
-          "no-swap-repair", "no-height-agreement"};
+          "no-swap-repair", "no-swap-transfer", "no-height-agreement"};
 }
 
 void ApplyTrackerVariant(const std::string& v, TrackerOptions* o) {
@@ -65,6 +65,7 @@ void ApplyTrackerVariant(const std::string& v, TrackerOptions* o) {
   else if (v == "backward-fill") o->backward_fill = true;
   else if (v == "no-backward-fill") o->backward_fill = false;
   else if (v == "no-swap-repair") o->swap_repair = false;
+  else if (v == "no-swap-transfer") o->swap_repair_transfer = false;
   else if (v == "no-height-agreement") o->match_interp.phi_height = 0;
   else {
     std::string known;

@@ -741,9 +741,10 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
         if (!std::isfinite(swapped)) continue;  // the exchange is no valid pairing
         const double current = pair_cost(it, jt) + pair_cost(iu, ju);
         const int a = std::min(tracks[t].id, tracks[u].id), b = std::max(tracks[t].id, tracks[u].id);
-        auto e = std::find_if(ev.begin(), ev.end(), [&](const SwapEvidence& x) { return x.a == a && x.b == b; });
+        auto e = std::find_if(ev.begin(), ev.end(),
+                              [&](const SwapEvidence& x) { return x.a == a && x.b == b && x.camera < 0; });
         if (e == ev.end()) {
-          ev.push_back(SwapEvidence{a, b, 0.0, n, {kPi, kPi}});
+          ev.push_back(SwapEvidence{a, b, -1, 0.0, n, {kPi, kPi}});
           e = ev.end() - 1;
         }
         e->score = options_.swap_repair_decay * e->score + (swapped < current ? 1.0 : -1.0);
@@ -769,6 +770,60 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
         std::swap(x.first_app, y.first_app);
         std::swap(preds[c][t], preds[c][u]);
         for (int s = 0; s < F[c].cols; ++s) std::swap(F[c](t, s), F[c](u, s));
+      }
+    }
+  }
+
+  // 5c'. Transfer (TrackerOptions::swap_repair_transfer): t seen in both cameras,
+  // u only in camera k; the vote is on u's segment with t's segment of camera x = 1 - k
+  // against t's own pair, and moves t's camera-x segment and history to u.
+  if (options_.swap_repair && options_.swap_repair_transfer && options_.agreement &&
+      !options_.nearest_centroid_baseline) {
+    auto& ev = state->swaps;
+    auto free_track = [&](int t) { return !locked[0][t] && !locked[1][t]; };
+    for (int t = 0; t < nt; ++t) {
+      for (int u = 0; u < nt; ++u) {
+        if (u == t || asg[0][t] < 0 || asg[1][t] < 0 || !free_track(t) || !free_track(u)) continue;
+        int k = -1;
+        if (asg[0][u] >= 0 && asg[1][u] < 0) k = 0;
+        if (asg[1][u] >= 0 && asg[0][u] < 0) k = 1;
+        if (k < 0) continue;
+        const int x = 1 - k;
+        if (occluded(u, x)) continue;
+        const double current = pair_cost(asg[0][t], asg[1][t]);
+        const double moved = k == 0 ? pair_cost(asg[0][u], asg[1][t]) : pair_cost(asg[0][t], asg[1][u]);
+        if (!std::isfinite(moved)) continue;
+        const int a = tracks[t].id, b = tracks[u].id;
+        auto e = std::find_if(ev.begin(), ev.end(),
+                              [&](const SwapEvidence& y) { return y.a == a && y.b == b && y.camera == x; });
+        if (e == ev.end()) {
+          ev.push_back(SwapEvidence{a, b, x, 0.0, n, {kPi, kPi}});
+          e = ev.end() - 1;
+        }
+        e->score = options_.swap_repair_decay * e->score + (moved < current ? 1.0 : -1.0);
+        e->score = std::max(e->score, 0.0);
+        e->last_frame = n;
+        if (e->score < options_.swap_repair_threshold) continue;
+        ev.erase(e);
+        const int seg = asg[x][t];
+        asg[x][u] = seg;
+        asg[x][t] = -1;
+        owner[x][seg] = u;
+        std::swap(adopted[x][t], adopted[x][u]);
+        CameraTrackState& p = tracks[t].cam[x];
+        CameraTrackState& q = tracks[u].cam[x];
+        std::swap(p, q);
+        std::swap(p.first, q.first);
+        std::swap(p.first_app, q.first_app);
+        std::swap(preds[x][t], preds[x][u]);
+        for (int s = 0; s < F[x].cols; ++s) std::swap(F[x](t, s), F[x](u, s));
+        // t's floor point came from the wrong pair (the two people are at one azimuth
+        // of camera x only roughly: the rays met off both); it is unknown until t
+        // is seen in both cameras again.
+        TrackState& g = tracks[t];
+        g.floor_frame = g.tri_frame = -1;
+        g.velocity.setZero();
+        g.filter = FloorFilter();
       }
     }
   }

@@ -101,7 +101,13 @@ struct TrackerOptions {
   // exchanges the two tracks' segments and per-camera history (not their first
   // appearance) in the camera where the two were angularly closest while the votes
   // came in. Segments forced by an edit are never exchanged.
+  // The same vote moves one segment (swap_repair_transfer): track t seen in both
+  // cameras, track u only in camera c, and eq. 3 prefers u's segment with t's
+  // segment of the other camera to t's own pair. The two people are at one azimuth
+  // of that other camera, which sees only one of them, and t followed the visible
+  // one when it was the other person; u takes the segment and its history there.
   bool swap_repair = true;
+  bool swap_repair_transfer = true;
   double swap_repair_decay = 0.95;
   double swap_repair_threshold = 10.0;
   // Baseline (a): nearest centroid per camera, no appearance, no wraparound
@@ -184,9 +190,12 @@ struct TrackState {
   FloorFilter filter;  // TrackerOptions::floor_filter
 };
 
-// TrackerOptions::swap_repair's evidence for one pair of tracks (ids a < b).
+// TrackerOptions::swap_repair's evidence for one pair of tracks: an exchange of
+// both tracks' segments in one camera (camera -1; ids a < b), or a transfer of
+// track a's segment in `camera` to track b, which that camera does not see.
 struct SwapEvidence {
   int a = -1, b = -1;
+  int camera = -1;
   double score = 0;
   int last_frame = -1;
   std::array<double, 2> min_separation{0, 0};  // radians, per camera, while voting

@@ -77,6 +77,33 @@ TEST(TrackMetrics, CombinedNeedsEveryCamera) {
   EXPECT_TRUE(TrackEvalReportToJson(r).contains("combined"));
 }
 
+// Frame 0: camera a's one segment merges both people (labelled person 0) and
+// camera b sees person 1 only; the tracker paired them, so track 5 is on person 0
+// in a and on person 1 in b. From frame 1 each person has their own track. Person
+// 1's seed is track 6, from frame 1: at frame 0 track 5 also holds person 0.
+TEST(TrackMetrics, TheSeedSkipsFramesWhereItsTrackHoldsAnotherPerson) {
+  TrackEvalInput in;
+  in.cameras = {"a", "b"};
+  std::vector<TrackEvalFrame> a = {F({0}, {5}, {0, 1})}, b = {F({1}, {5}, {1})};
+  for (int n = 1; n < 4; ++n) {
+    a.push_back(F({0, 1}, {5, 6}, {0, 1}));
+    b.push_back(F({1, 0}, {6, 5}, {0, 1}));
+  }
+  in.frames = {a, b};
+  const TrackEvalReport r = EvaluateTracking(in);
+  ASSERT_EQ(r.people.size(), 2u);
+  EXPECT_EQ(r.people[0].track, 5);
+  EXPECT_EQ(r.people[1].track, 6);
+  // Frame 0 is negative for both: person 0 has no segment in b but track 5 is on
+  // one; person 1's segment in b has track 5. (Seeded at frame 0, person 1 would be
+  // on track 5 and negative in every frame.)
+  EXPECT_NEAR(r.people[0].accuracy[2], 3.0 / 4.0, 1e-12);
+  EXPECT_NEAR(r.people[1].accuracy[2], 3.0 / 4.0, 1e-12);
+  // A person whose track holds someone else in every frame keeps the first one.
+  in.frames = {{F({0}, {5}, {0, 1}), F({0}, {5}, {0, 1})}, {F({1}, {5}, {1}), F({1}, {5}, {1})}};
+  EXPECT_EQ(EvaluateTracking(in).people[1].track, 5);
+}
+
 TEST(TrackMetrics, NegativeFramesListTheFirstRanges) {
   // Person 0 untracked at frames 0, 2 and 4 (the seed is track 5, from frame 1).
   TrackEvalInput in;

@@ -90,25 +90,34 @@ int Consistent(const BedSequence& seq, const TrackResult& r, int from, int to) {
 // Dressed alike, eq. 3's colour cannot tell the exchanged pairs from the right ones;
 // the height agreement (MatchInterpretation::phi_height) can (3 and 8 m away, each
 // exchanged pair implies two different heights), and the swap repair acts on it.
+// The transfer (TrackerOptions::swap_repair_transfer) repairs it sooner, without the
+// height agreement too: whenever the far person's small segment drops out of a pair
+// in one camera, the two tracks are one-sided and eq. 5's scale alone decides.
 TEST(TrackerSwapRepair, LookAlikesAreRepairedThroughTheHeightAgreement) {
   const int frames = 180;
   const BedSequence seq = TwoAlongCameraA(frames, /*alike=*/true);
   const std::vector<Edit> seeds = ExchangedSeeds(seq);
-  auto run = [&](double phi_height) {
+  auto run = [&](double phi_height, bool transfer) {
     TrackerOptions o;
     o.match_interp.phi_height = phi_height;
+    o.swap_repair_transfer = transfer;
     Tracker t = MakeBedTracker(seq, o);
     const TrackResult r = t.Run(seeds);
     return Consistent(seq, r, frames / 2, frames);
   };
-  const int with = run(TrackerOptions{}.match_interp.phi_height), without = run(0.0);
-  std::printf("look-alikes: frames %d-%d with both cameras agreeing: %d without the height agreement, %d with\n",
-              frames / 2, frames - 1, without, with);
-  EXPECT_LE(without, frames / 20);
-  // Measured 53 of 90: the repair comes at frame ~60, and afterwards the far
-  // person's small segments are sometimes dropped from a pair or start a second
-  // track (as with distinct clothes, below).
-  EXPECT_GE(with, frames / 4);
+  const double phi = TrackerOptions{}.match_interp.phi_height;
+  const int neither = run(0.0, false), height = run(phi, false), transfer = run(0.0, true), both = run(phi, true);
+  std::printf("look-alikes: frames %d-%d with both cameras agreeing: %d with neither the height agreement nor "
+              "the transfer, %d with the height agreement, %d with the transfer, %d with both\n",
+              frames / 2, frames - 1, neither, height, transfer, both);
+  EXPECT_LE(neither, frames / 20);
+  // Measured 53 of 90: the swap comes at frame ~65, and afterwards the far person's
+  // small segments are sometimes dropped from a pair or start a second track (as
+  // with distinct clothes, below).
+  EXPECT_GE(height, frames / 4);
+  // Measured 78 and 78: the transfer comes at frame ~47.
+  EXPECT_GE(transfer, frames / 2 * 3 / 4);
+  EXPECT_GE(both, frames / 2 * 3 / 4);
 }
 
 TEST(TrackerSwapRepair, LabelsExchangedInOneCameraAreExchangedBack) {
