@@ -29,8 +29,8 @@ PairCost StereoPairCost(const SegmentFeatures& i, const SegmentFeatures& j, cons
   const double rho = (a.position - b.position).head<2>().norm();
   p.scale = ScaleCost(p.T, rho, match.phi_scale, interp.literal_scale);
   p.total = p.col.total() + p.scale;  // eq. 3
-  if (interp.phi_height > 0) {
-    p.height = HeightAgreementCost(i, a, j, b, p.tri.point, interp.phi_height);
+  if (match.phi_height > 0) {
+    p.height = HeightAgreementCost(i, a, j, b, p.tri.point, match.phi_height);
     p.total += p.height;
   }
   return p;

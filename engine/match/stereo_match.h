@@ -20,14 +20,6 @@ namespace panopose {
 struct MatchInterpretation {
   bool literal_loc = false;    // col_loc = Phi * share of similar rows (a similarity)
   bool literal_scale = false;  // scale = Phi * min(T/rho, rho/T) (a similarity)
-  // Height agreement (ours, not in eq. 3; docs/tracking.md "Height agreement"; 0 =
-  // off, variant no-height-agreement): the standing height that each camera's
-  // segment top implies at the pair's floor point must agree; adds
-  // phi_height x min(1, max(0, |ln(H_a / H_b)| - e_a - e_b) / ln 1.5), e_c the
-  // relative height change a 2-pixel error in camera c's top row makes. Eq. 5 only
-  // asks the point to be about a baseline away; this asks the two segments to be
-  // one person's.
-  double phi_height = 3.0;
 };
 
 // eq. 5 as a cost: Phi_scale * (1 - min(T/rho, rho/T)), 0 when T = rho, towards
@@ -37,7 +29,7 @@ double ScaleCost(double T, double rho, double phi_scale, bool literal = false);
 struct PairCost {
   ColourCost col;
   double scale = 0;
-  double height = 0;  // MatchInterpretation::phi_height's term
+  double height = 0;  // MatchSettings::phi_height's term
   double T = 0;  // max(tau_a, tau_b), metres
   AzimuthTriangulation tri;
   double total = kForbidden;  // eq. 3; kForbidden when the rays cannot meet
@@ -53,7 +45,7 @@ PairCost StereoPairCost(const SegmentFeatures& i, const SegmentFeatures& j, cons
 // The standing height (metres above the floor) a segment's top row implies for a
 // person at `floor_point`; 0 when the top row has no ray.
 double ImpliedHeight(const SegmentFeatures& s, const RigCamera& cam, const Eigen::Vector2d& floor_point);
-// MatchInterpretation::phi_height's term for segments i (camera a) and j (camera b).
+// MatchSettings::phi_height's term for segments i (camera a) and j (camera b).
 double HeightAgreementCost(const SegmentFeatures& i, const RigCamera& a, const SegmentFeatures& j,
                            const RigCamera& b, const Eigen::Vector2d& floor_point, double phi);
 

@@ -55,7 +55,7 @@ using D = DetectSettings;
 #define APPEARANCE_FIELDS                                                                    \
   {PP_I(A, hist_bins), PP_I(A, bands), PP_I(A, normalised_height), PP_D(A, phi_glo),         \
    PP_D(A, phi_reg), PP_D(A, phi_loc), PP_D(A, lambda_hue_deg), PP_D(A, zeta_sat)}
-#define MATCH_FIELDS {PP_D(M, phi_scale), PP_D(M, reject_cost)}
+#define MATCH_FIELDS {PP_D(M, phi_scale), PP_D(M, reject_cost), PP_D(M, phi_height)}
 #define TRACK_FIELDS                                                                        \
   {PP_D(T, phi_p), PP_D(T, phi_o), PP_D(T, phi_d), PP_D(T, phi_a), PP_D(T, reject_threshold), \
    PP_I(T, jump_min_frames), PP_I(T, max_lost_frames), PP_D(T, lost_gate_growth),                \
@@ -173,7 +173,12 @@ Settings SettingsFromJson(const JsonCursor& c) {
     if (a.Has("normalised_height"))
       Check(a, s.appearance.normalised_height >= 8, "normalised_height", "must be at least 8");
   }
-  if (c.Has("match")) Read<M>(c["match"], &s.match, MATCH_FIELDS);
+  if (c.Has("match")) {
+    const JsonCursor m = c["match"];
+    Read<M>(m, &s.match, MATCH_FIELDS);
+    if (m.Has("phi_height"))
+      Check(m, s.match.phi_height >= 0, "phi_height", "must be non-negative (0 turns the height agreement off)");
+  }
   if (c.Has("track")) {
     const JsonCursor t = c["track"];
     Read<T>(t, &s.track, TRACK_FIELDS);

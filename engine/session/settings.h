@@ -24,6 +24,14 @@ struct AppearanceSettings {  // section 3.1
 struct MatchSettings {  // eq. 3, eq. 5
   double phi_scale = 1.0;
   double reject_cost = 6.0;  // pairs costlier than this are not matched
+  // Height agreement (ours, not in eq. 3; docs/tracking.md "Height agreement"; 0 =
+  // off, variant no-height-agreement): the standing height that each camera's
+  // segment top implies at the pair's floor point must agree; adds
+  // phi_height x min(1, max(0, |ln(H_a / H_b)| - e_a - e_b) / ln 1.5), e_c the
+  // relative height change a 2-pixel error in camera c's top row makes. Eq. 5 only
+  // asks the point to be about a baseline away; this asks the two segments to be
+  // one person's.
+  double phi_height = 3.0;
 };
 
 struct TrackSettings {  // eq. 6

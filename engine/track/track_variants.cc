@@ -24,7 +24,7 @@ void ApplyTrackerVariant(const std::string& v, TrackerOptions* o) {
   for (const auto& [key, target] : {std::pair<std::string, double*>{"phi_d=", &o->track.phi_d},
                                     std::pair<std::string, double*>{"reid_gate=", &o->track.reid_gate},
                                     std::pair<std::string, double*>{"reid_margin=", &o->track.reid_margin},
-                                    std::pair<std::string, double*>{"phi_height=", &o->match_interp.phi_height}}) {
+                                    std::pair<std::string, double*>{"phi_height=", &o->match.phi_height}}) {
     if (v.rfind(key, 0) != 0) continue;
     try {
       size_t used = 0;
@@ -66,7 +66,7 @@ void ApplyTrackerVariant(const std::string& v, TrackerOptions* o) {
   else if (v == "no-backward-fill") o->backward_fill = false;
   else if (v == "no-swap-repair") o->swap_repair = false;
   else if (v == "no-swap-transfer") o->swap_repair_transfer = false;
-  else if (v == "no-height-agreement") o->match_interp.phi_height = 0;
+  else if (v == "no-height-agreement") o->match.phi_height = 0;
   else {
     std::string known;
     for (const auto& n : TrackerVariantNames()) known += (known.empty() ? "" : ", ") + n;

@@ -146,7 +146,7 @@ struct AssociationTerms {
   std::array<double, 2> azimuth{-1, -1};    // A (unweighted)
   double pair = -1;                         // eq. 3 C(i, j) of the person's two segments
   double pair_colour = -1, pair_scale = -1;  // its col and eq. 5 scale parts
-  double pair_height = -1;  // its height-agreement part (MatchInterpretation::phi_height)
+  double pair_height = -1;  // its height-agreement part (MatchSettings::phi_height)
 };
 
 struct TrackedPerson {

@@ -104,7 +104,7 @@ SegmentFeatures TopAt(const RigCamera& cam, const Eigen::Vector3d& head) {
   return f;
 }
 
-// MatchInterpretation::phi_height (ours): each camera's segment top implies the
+// MatchSettings::phi_height (ours): each camera's segment top implies the
 // person's standing height at the pair's floor point; a pair of two people (one
 // near, one far) implies two different heights.
 TEST(StereoMatch, HeightAgreementTellsANearFromAFarPerson) {
@@ -117,10 +117,10 @@ TEST(StereoMatch, HeightAgreementTellsANearFromAFarPerson) {
   EXPECT_NEAR(HeightAgreementCost(na, a, nb, b, near.head<2>(), 3.0), 0.0, 1e-6);
   // The near person's top in camera a with the far person's in camera b: the rays
   // meet somewhere, and the two heights there disagree.
-  MatchInterpretation with;
+  MatchSettings with;
   with.phi_height = 3.0;
-  const PairCost right = StereoPairCost(na, nb, a, b, {}, {}, with);
-  const PairCost wrong = StereoPairCost(na, fb, a, b, {}, {}, with);
+  const PairCost right = StereoPairCost(na, nb, a, b, {}, with);
+  const PairCost wrong = StereoPairCost(na, fb, a, b, {}, with);
   ASSERT_TRUE(std::isfinite(right.total));
   ASSERT_TRUE(std::isfinite(wrong.total));
   EXPECT_NEAR(right.height, 0.0, 1e-6);
@@ -135,12 +135,12 @@ TEST(StereoMatch, HeightAgreementTellsANearFromAFarPerson) {
   low.height = 240;
   const Rig small = MakeStereo360Rig(low);
   const PairCost wrong_small = StereoPairCost(TopAt(small.cameras[0], near), TopAt(small.cameras[1], far),
-                                              small.cameras[0], small.cameras[1], {}, {}, with);
+                                              small.cameras[0], small.cameras[1], {}, with);
   EXPECT_LT(wrong_small.height, wrong.height);
   // Off (variant no-height-agreement): eq. 3 as the paper has it.
-  MatchInterpretation off;
+  MatchSettings off;
   off.phi_height = 0;
-  EXPECT_EQ(StereoPairCost(na, fb, a, b, {}, {}, off).height, 0.0);
+  EXPECT_EQ(StereoPairCost(na, fb, a, b, {}, off).height, 0.0);
 }
 
 }  // namespace

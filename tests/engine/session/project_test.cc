@@ -6,6 +6,7 @@
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
 #include "engine/fit/skeleton_fitter.h"
+#include "engine/track/track_project.h"
 #include "tests/test_util.h"
 
 namespace panopose {
@@ -192,6 +193,19 @@ TEST(Settings, ValidationNamesTheSetting) {
   EXPECT_THROW(SettingsFromJson(JsonCursor(k, "p.json")), Error);
   EXPECT_THAT(SettingsError(R"({"fit": {"smoother_window": -2}})"),
               HasSubstr("p.json: /settings/fit/smoother_window: must be 0 (off) or a frame count"));
+  EXPECT_THAT(SettingsError(R"({"match": {"phi_height": -1}})"),
+              HasSubstr("p.json: /settings/match/phi_height: must be non-negative"));
+}
+
+// The height agreement's weight is a project setting (it was only a tracker variant
+// before): 0 turns it off, and it reaches the tracker's options.
+TEST(Settings, HeightAgreementWeightReachesTheTracker) {
+  EXPECT_EQ(Settings{}.match.phi_height, 3.0);
+  const Json j = Json::parse(R"({"match": {"phi_height": 0}})");
+  Project p;
+  p.settings = SettingsFromJson(JsonCursor(j, "p.json", "/settings"));
+  EXPECT_EQ(p.settings.match.phi_height, 0.0);
+  EXPECT_EQ(TrackerOptionsFromProject(p).match.phi_height, 0.0);
 }
 
 // The smoother's window is a project setting: default on, 0 turns it off, and it

@@ -88,7 +88,7 @@ int Consistent(const BedSequence& seq, const TrackResult& r, int from, int to) {
 }
 
 // Dressed alike, eq. 3's colour cannot tell the exchanged pairs from the right ones;
-// the height agreement (MatchInterpretation::phi_height) can (3 and 8 m away, each
+// the height agreement (MatchSettings::phi_height) can (3 and 8 m away, each
 // exchanged pair implies two different heights), and the swap repair acts on it.
 // The transfer (TrackerOptions::swap_repair_transfer) repairs it sooner, without the
 // height agreement too: whenever the far person's small segment drops out of a pair
@@ -99,13 +99,13 @@ TEST(TrackerSwapRepair, LookAlikesAreRepairedThroughTheHeightAgreement) {
   const std::vector<Edit> seeds = ExchangedSeeds(seq);
   auto run = [&](double phi_height, bool transfer) {
     TrackerOptions o;
-    o.match_interp.phi_height = phi_height;
+    o.match.phi_height = phi_height;
     o.swap_repair_transfer = transfer;
     Tracker t = MakeBedTracker(seq, o);
     const TrackResult r = t.Run(seeds);
     return Consistent(seq, r, frames / 2, frames);
   };
-  const double phi = TrackerOptions{}.match_interp.phi_height;
+  const double phi = TrackerOptions{}.match.phi_height;
   const int neither = run(0.0, false), height = run(phi, false), transfer = run(0.0, true), both = run(phi, true);
   std::printf("look-alikes: frames %d-%d with both cameras agreeing: %d with neither the height agreement nor "
               "the transfer, %d with the height agreement, %d with the transfer, %d with both\n",
