@@ -20,11 +20,14 @@ std::vector<std::string> TrackerVariantNames() {
 
 void ApplyTrackerVariant(const std::string& v, TrackerOptions* o) {
   if (v == "ours") return;
-  // Weight sweeps: phi_d=<x> sets eq. 6's Phi_D, reid_gate=<x> the re-identification gate.
+  // Weight sweeps: phi_d=<x> sets eq. 6's Phi_D, reid_gate=<x> the re-identification gate,
+  // swap_decay=<x> / swap_threshold=<x> the swap repair's vote.
   for (const auto& [key, target] : {std::pair<std::string, double*>{"phi_d=", &o->track.phi_d},
                                     std::pair<std::string, double*>{"reid_gate=", &o->track.reid_gate},
                                     std::pair<std::string, double*>{"reid_margin=", &o->track.reid_margin},
-                                    std::pair<std::string, double*>{"phi_height=", &o->match.phi_height}}) {
+                                    std::pair<std::string, double*>{"phi_height=", &o->match.phi_height},
+                                    std::pair<std::string, double*>{"swap_decay=", &o->swap_repair_decay},
+                                    std::pair<std::string, double*>{"swap_threshold=", &o->swap_repair_threshold}}) {
     if (v.rfind(key, 0) != 0) continue;
     try {
       size_t used = 0;
@@ -70,7 +73,7 @@ void ApplyTrackerVariant(const std::string& v, TrackerOptions* o) {
   else {
     std::string known;
     for (const auto& n : TrackerVariantNames()) known += (known.empty() ? "" : ", ") + n;
-    throw Error("unknown tracker variant '" + v + "' (known: " + known + ", phi_d=<x>, reid_gate=<x>, reid_margin=<x>)");
+    throw Error("unknown tracker variant '" + v + "' (known: " + known + ", phi_d=<x>, reid_gate=<x>, reid_margin=<x>, phi_height=<x>, swap_decay=<x>, swap_threshold=<x>)");
   }
 }
 

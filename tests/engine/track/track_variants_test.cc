@@ -47,6 +47,10 @@ TEST(TrackVariants, PhiDSweepAndBadNames) {
   EXPECT_DOUBLE_EQ(o.track.phi_d, 0.5);
   ApplyTrackerVariant("reid_gate=5.5", &o);
   EXPECT_DOUBLE_EQ(o.track.reid_gate, 5.5);
+  ApplyTrackerVariant("swap_decay=0.97", &o);
+  ApplyTrackerVariant("swap_threshold=8", &o);
+  EXPECT_DOUBLE_EQ(o.swap_repair_decay, 0.97);
+  EXPECT_DOUBLE_EQ(o.swap_repair_threshold, 8.0);
   try {
     ApplyTrackerVariant("reid_gate=-2", &o);
     ADD_FAILURE();
