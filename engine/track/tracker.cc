@@ -725,6 +725,20 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
       }
   }
 
+  // Exchanges camera c's per-camera history of tracks t and u (not their first
+  // appearance, which is the person's), this frame's predictions and eq. 6 rows: the
+  // swap repair and its transfer, once their segments have moved.
+  auto exchange_history = [&](int c, int t, int u) {
+    std::swap(adopted[c][t], adopted[c][u]);
+    CameraTrackState& x = tracks[t].cam[c];
+    CameraTrackState& y = tracks[u].cam[c];
+    std::swap(x, y);
+    std::swap(x.first, y.first);
+    std::swap(x.first_app, y.first_app);
+    std::swap(preds[c][t], preds[c][u]);
+    for (int s = 0; s < F[c].cols; ++s) std::swap(F[c](t, s), F[c](u, s));
+  };
+
   // 5c. Swap repair (ours, TrackerOptions::swap_repair, docs/tracking.md).
   if (options_.swap_repair && options_.agreement && !options_.nearest_centroid_baseline) {
     auto& ev = state->swaps;
@@ -762,14 +776,7 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
         std::swap(asg[c][t], asg[c][u]);
         owner[c][asg[c][t]] = t;
         owner[c][asg[c][u]] = u;
-        std::swap(adopted[c][t], adopted[c][u]);
-        CameraTrackState& x = tracks[t].cam[c];
-        CameraTrackState& y = tracks[u].cam[c];
-        std::swap(x, y);
-        std::swap(x.first, y.first);
-        std::swap(x.first_app, y.first_app);
-        std::swap(preds[c][t], preds[c][u]);
-        for (int s = 0; s < F[c].cols; ++s) std::swap(F[c](t, s), F[c](u, s));
+        exchange_history(c, t, u);
       }
     }
   }
@@ -809,14 +816,7 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
         asg[x][u] = seg;
         asg[x][t] = -1;
         owner[x][seg] = u;
-        std::swap(adopted[x][t], adopted[x][u]);
-        CameraTrackState& p = tracks[t].cam[x];
-        CameraTrackState& q = tracks[u].cam[x];
-        std::swap(p, q);
-        std::swap(p.first, q.first);
-        std::swap(p.first_app, q.first_app);
-        std::swap(preds[x][t], preds[x][u]);
-        for (int s = 0; s < F[x].cols; ++s) std::swap(F[x](t, s), F[x](u, s));
+        exchange_history(x, t, u);
         // t's floor point came from the wrong pair (the two people are at one azimuth
         // of camera x only roughly: the rays met off both); it is unknown until t
         // is seen in both cameras again.
