@@ -175,6 +175,21 @@ void RegisterTrack(CLI::App& app, Registry& reg) {
         std::printf("re-identification by colour: %s (separation %.2f over %d same / %d different pairs; on at >= 0.8)\n",
                     rc.informative ? "on" : "off, colour does not separate these people", rc.separation,
                     rc.same_pairs, rc.different_pairs);
+      // The identity changes the tracker made on its own: where a user should check.
+      std::string repairs;
+      int n_repairs = 0;
+      for (size_t n = 0; n < result.frames.size(); ++n)
+        for (const TrackRepair& r : result.frames[n].repairs) {
+          if (++n_repairs > 8) continue;
+          char line[160];
+          std::snprintf(line, sizeof line, "%s frame %zu %s %s: %d %s %d", n_repairs > 1 ? "," : "", n,
+                        segs.cameras[r.camera].c_str(), r.kind == TrackRepair::Kind::kSwap ? "swap" : "transfer",
+                        r.a, r.kind == TrackRepair::Kind::kSwap ? "<->" : "->", r.b);
+          repairs += line;
+        }
+      if (n_repairs > 0)
+        std::printf("automatic identity repairs: %d (%s%s)\n", n_repairs, repairs.c_str() + 1,
+                    n_repairs > 8 ? ", ..." : "");
       std::printf("wrote %s and %s/<camera>.mot.txt\n", out.string().c_str(), mot.string().c_str());
     }
     return 0;

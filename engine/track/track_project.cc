@@ -74,6 +74,14 @@ Json TracksToJson(const std::array<std::string, 2>& cameras, const TrackResult& 
       people.push_back(pj);
     }
     fj["people"] = people;
+    if (!f.repairs.empty()) {
+      Json repairs = Json::array();
+      for (const TrackRepair& r : f.repairs)
+        repairs.push_back({{"kind", r.kind == TrackRepair::Kind::kSwap ? "swap" : "transfer"},
+                           {"camera", cameras[r.camera]},
+                           {"ids", {r.a, r.b}}});
+      fj["repairs"] = repairs;
+    }
     frames.push_back(fj);
   }
   j["frames"] = frames;
@@ -108,6 +116,26 @@ TracksFile TracksFromJson(const JsonCursor& root) {
         p.floor_valid = true;
       }
       f.people.push_back(p);
+    }
+    if (fj.Has("repairs")) {
+      const JsonCursor rs = fj["repairs"];
+      for (size_t k = 0; k < rs.Size(); ++k) {
+        const JsonCursor rj = rs.At(k);
+        TrackRepair r;
+        const std::string kind = rj["kind"].AsString();
+        if (kind == "swap") r.kind = TrackRepair::Kind::kSwap;
+        else if (kind == "transfer") r.kind = TrackRepair::Kind::kTransfer;
+        else rj["kind"].Fail("expected \"swap\" or \"transfer\"");
+        const std::string cam = rj["camera"].AsString();
+        if (cam == t.cameras[0]) r.camera = 0;
+        else if (cam == t.cameras[1]) r.camera = 1;
+        else rj["camera"].Fail("not one of the file's cameras");
+        const JsonCursor ids = rj["ids"];
+        if (ids.Size() != 2) ids.Fail("expected two ids");
+        r.a = ids.At(0).AsInt();
+        r.b = ids.At(1).AsInt();
+        f.repairs.push_back(r);
+      }
     }
     t.result.frames.push_back(std::move(f));
   }

@@ -739,6 +739,7 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
     for (int s = 0; s < F[c].cols; ++s) std::swap(F[c](t, s), F[c](u, s));
   };
 
+  std::vector<TrackRepair> repairs;
   // 5c. Swap repair (ours, TrackerOptions::swap_repair, docs/tracking.md).
   if (options_.swap_repair && options_.agreement && !options_.nearest_centroid_baseline) {
     auto& ev = state->swaps;
@@ -772,6 +773,7 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
         // Exchange camera c's identities of t and u: segments, history (not the
         // first appearance, which is the person's), this frame's predictions and costs.
         const int c = e->min_separation[0] <= e->min_separation[1] ? 0 : 1;
+        repairs.push_back({TrackRepair::Kind::kSwap, c, a, b});
         ev.erase(e);
         std::swap(asg[c][t], asg[c][u]);
         owner[c][asg[c][t]] = t;
@@ -811,6 +813,7 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
         e->score = std::max(e->score, 0.0);
         e->last_frame = n;
         if (e->score < options_.swap_repair_threshold) continue;
+        repairs.push_back({TrackRepair::Kind::kTransfer, x, a, b});
         ev.erase(e);
         const int seg = asg[x][t];
         asg[x][u] = seg;
@@ -1066,6 +1069,7 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
   out->segment_person[0].assign(segs[0]->size(), -1);
   out->segment_person[1].assign(segs[1]->size(), -1);
   out->people.clear();
+  out->repairs = std::move(repairs);
   for (int t = 0; t < static_cast<int>(tracks.size()); ++t) {
     TrackState& tr = tracks[t];
     const bool reset_first_any = std::any_of(fc.forced.begin(), fc.forced.end(), [&](const Forced& f) {

@@ -157,9 +157,21 @@ struct TrackedPerson {
   AssociationTerms terms;
 };
 
+// An identity change the tracker made on its own in one camera (the swap repair and
+// its transfer): what a user checking the tracks should look at.
+struct TrackRepair {
+  enum class Kind { kSwap, kTransfer };
+  Kind kind = Kind::kSwap;
+  int camera = 0;
+  // kSwap: ids a and b exchanged their segments in `camera`; kTransfer: id a's
+  // segment in `camera` went to id b.
+  int a = -1, b = -1;
+};
+
 struct TrackFrame {
   std::array<std::vector<int>, 2> segment_person;  // per camera, per segment: id or -1
   std::vector<TrackedPerson> people;
+  std::vector<TrackRepair> repairs;  // made at this frame
 };
 
 struct TrackResult {

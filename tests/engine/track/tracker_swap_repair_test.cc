@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "engine/core/error.h"
+#include "engine/track/track_project.h"
 #include "track_test_util.h"
 
 namespace panopose {
@@ -72,6 +74,15 @@ std::vector<Edit> ExchangedSeeds(const BedSequence& seq) {
   return seeds;
 }
 
+// The repairs of kind k the run reports.
+std::vector<TrackRepair> RepairsOf(const TrackResult& r, TrackRepair::Kind k) {
+  std::vector<TrackRepair> out;
+  for (const TrackFrame& f : r.frames)
+    for (const TrackRepair& x : f.repairs)
+      if (x.kind == k) out.push_back(x);
+  return out;
+}
+
 // Frames of [from, to) in which both cameras give each of the two people one track.
 int Consistent(const BedSequence& seq, const TrackResult& r, int from, int to) {
   int consistent = 0;
@@ -97,12 +108,15 @@ TEST(TrackerSwapRepair, LookAlikesAreRepairedThroughTheHeightAgreement) {
   const int frames = 180;
   const BedSequence seq = TwoAlongCameraA(frames, /*alike=*/true);
   const std::vector<Edit> seeds = ExchangedSeeds(seq);
+  int transfers = 0;
   auto run = [&](double phi_height, bool transfer) {
     TrackerOptions o;
     o.match.phi_height = phi_height;
     o.swap_repair_transfer = transfer;
     Tracker t = MakeBedTracker(seq, o);
     const TrackResult r = t.Run(seeds);
+    if (transfer) transfers += static_cast<int>(RepairsOf(r, TrackRepair::Kind::kTransfer).size());
+    else EXPECT_TRUE(RepairsOf(r, TrackRepair::Kind::kTransfer).empty());
     return Consistent(seq, r, frames / 2, frames);
   };
   const double phi = TrackerOptions{}.match.phi_height;
@@ -118,6 +132,7 @@ TEST(TrackerSwapRepair, LookAlikesAreRepairedThroughTheHeightAgreement) {
   // Measured 78 and 78: the transfer comes at frame ~47.
   EXPECT_GE(transfer, frames / 2 * 3 / 4);
   EXPECT_GE(both, frames / 2 * 3 / 4);
+  EXPECT_GE(transfers, 2) << "each run with the transfer should report it";
 }
 
 TEST(TrackerSwapRepair, LabelsExchangedInOneCameraAreExchangedBack) {
@@ -128,11 +143,14 @@ TEST(TrackerSwapRepair, LabelsExchangedInOneCameraAreExchangedBack) {
   // person one track, and those in which the near person (the steadier one: the far
   // one's small segments sometimes start a second track) has their seeded track 0
   // in both cameras.
+  std::vector<TrackRepair> swaps;
   auto run = [&](bool repair, int* near_kept) {
     TrackerOptions o;
     o.swap_repair = repair;
     Tracker t = MakeBedTracker(seq, o);
     const TrackResult r = t.Run(seeds);
+    if (repair) swaps = RepairsOf(r, TrackRepair::Kind::kSwap);
+    else EXPECT_TRUE(RepairsOf(r, TrackRepair::Kind::kSwap).empty());
     *near_kept = 0;
     for (int n = frames / 2; n < frames; ++n) {
       const int sa = SegmentOf(seq, 0, n, 0), sb = SegmentOf(seq, 1, n, 0);
@@ -151,6 +169,42 @@ TEST(TrackerSwapRepair, LabelsExchangedInOneCameraAreExchangedBack) {
   // nearly one azimuth), not camera b's: the near person keeps seeded track 0.
   EXPECT_EQ(near_off, 0);
   EXPECT_GE(near_on, frames / 2 * 4 / 5);
+  // The run reports the swap: camera a, tracks 0 and 1.
+  ASSERT_FALSE(swaps.empty());
+  EXPECT_EQ(swaps[0].camera, 0);
+  EXPECT_EQ(swaps[0].a, 0);
+  EXPECT_EQ(swaps[0].b, 1);
+}
+
+// The tracks file keeps the repairs (kind, camera by name, ids), and a bad one is an
+// error naming the entry.
+TEST(TrackerSwapRepair, RepairsAreWrittenToTheTracksFile) {
+  TrackResult r;
+  r.frames.resize(3);
+  r.frames[1].repairs.push_back({TrackRepair::Kind::kSwap, 0, 2, 5});
+  r.frames[2].repairs.push_back({TrackRepair::Kind::kTransfer, 1, 4, 1});
+  const Json j = TracksToJson({"left", "right"}, r);
+  EXPECT_FALSE(j["frames"][0].contains("repairs"));
+  EXPECT_EQ(j["frames"][1]["repairs"][0]["kind"], "swap");
+  EXPECT_EQ(j["frames"][2]["repairs"][0]["camera"], "right");
+  const TracksFile back = TracksFromJson(JsonCursor(j, "t.json"));
+  ASSERT_EQ(back.result.frames.size(), 3u);
+  ASSERT_EQ(back.result.frames[2].repairs.size(), 1u);
+  const TrackRepair& t = back.result.frames[2].repairs[0];
+  EXPECT_EQ(t.kind, TrackRepair::Kind::kTransfer);
+  EXPECT_EQ(t.camera, 1);
+  EXPECT_EQ(t.a, 4);
+  EXPECT_EQ(t.b, 1);
+  Json bad = j;
+  bad["frames"][1]["repairs"][0]["camera"] = "middle";
+  try {
+    TracksFromJson(JsonCursor(bad, "t.json"));
+    ADD_FAILURE();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("t.json: /frames/1/repairs/0/camera: not one of the file's cameras"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 // People who are where their labels say get no repair: the tracker's labels on the

@@ -150,8 +150,9 @@ TEST(TrackerBackwardFill, PersonSeenByOneCameraBeforeTheirFirstPairGetsTheirLate
   for (size_t n = 0; n < off.frames.size(); ++n)
     for (int c = 0; c < 2; ++c)
       for (size_t s = 0; s < off.frames[n].segment_person[c].size(); ++s)
-        if (off.frames[n].segment_person[c][s] >= 0)
+        if (off.frames[n].segment_person[c][s] >= 0) {
           ASSERT_EQ(on.frames[n].segment_person[c][s], off.frames[n].segment_person[c][s]) << n << " " << c << " " << s;
+        }
   std::printf("backward fill: person %d labelled in %d / %d of the first %d frames (forward only: %d); %d segments filled\n",
               person, before_on, hidden, hidden, before_off, filled_on);
 }
