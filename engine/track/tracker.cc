@@ -803,13 +803,17 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
         const double moved = k == 0 ? pair_cost(asg[0][u], asg[1][t]) : pair_cost(asg[0][t], asg[1][u]);
         if (!std::isfinite(moved)) continue;
         const int a = tracks[t].id, b = tracks[u].id;
+        const bool pro = moved < current;
         auto e = std::find_if(ev.begin(), ev.end(),
                               [&](const SwapEvidence& y) { return y.a == a && y.b == b && y.camera == x; });
         if (e == ev.end()) {
+          // A vote against, with no evidence yet, would leave score 0: the same as no
+          // entry (and the snapshot of every frame copies the entries).
+          if (!pro) continue;
           ev.push_back(SwapEvidence{a, b, x, 0.0, n, {kPi, kPi}});
           e = ev.end() - 1;
         }
-        e->score = options_.swap_repair_decay * e->score + (moved < current ? 1.0 : -1.0);
+        e->score = options_.swap_repair_decay * e->score + (pro ? 1.0 : -1.0);
         e->score = std::max(e->score, 0.0);
         e->last_frame = n;
         if (e->score < options_.swap_repair_threshold) continue;
