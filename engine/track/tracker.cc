@@ -791,8 +791,9 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
     auto& ev = state->swaps;
     auto free_track = [&](int t) { return !locked[0][t] && !locked[1][t]; };
     for (int t = 0; t < nt; ++t) {
+      if (asg[0][t] < 0 || asg[1][t] < 0 || !free_track(t)) continue;
       for (int u = 0; u < nt; ++u) {
-        if (u == t || asg[0][t] < 0 || asg[1][t] < 0 || !free_track(t) || !free_track(u)) continue;
+        if (u == t || !free_track(u)) continue;
         int k = -1;
         if (asg[0][u] >= 0 && asg[1][u] < 0) k = 0;
         if (asg[1][u] >= 0 && asg[0][u] < 0) k = 1;
@@ -831,6 +832,7 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
         g.floor_frame = g.tri_frame = -1;
         g.velocity.setZero();
         g.filter = FloorFilter();
+        break;  // t is seen in one camera now
       }
     }
   }
