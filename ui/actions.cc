@@ -58,6 +58,10 @@ const std::vector<Shortcut>& Shortcuts() {
       {Action::kNextFrame, GLFW_KEY_RIGHT, false, false, "Right", "Next frame", "Navigate"},
       {Action::kFirstFrame, GLFW_KEY_HOME, false, false, "Home", "First frame", "Navigate"},
       {Action::kLastFrame, GLFW_KEY_END, false, false, "End", "Last frame", "Navigate"},
+      {Action::kPrevRepair, GLFW_KEY_LEFT, true, false, "Ctrl+Left",
+       "Previous automatic identity repair (the tracker's swap or transfer; check it)", "Navigate"},
+      {Action::kNextRepair, GLFW_KEY_RIGHT, true, false, "Ctrl+Right", "Next automatic identity repair",
+       "Navigate"},
       {Action::kHelp, GLFW_KEY_F1, false, false, "F1", "Show or hide this help", "Help"},
   };
   return k;
@@ -121,6 +125,10 @@ bool Enabled(Action action, const AppState& s) {
       return s.HasProject();
     case Action::kFitSkeletons:
       return s.HasProject() && s.tracking.result != nullptr;
+    case Action::kPrevRepair:
+    case Action::kNextRepair:
+      return s.tracking.result &&
+             (NextRepairFrame(*s.tracking.result, -1, 1) >= 0);
     case Action::kDeleteJoint:
     case Action::kAttachSkeleton:
       return s.HasProject() && s.tracking.segments != nullptr;
@@ -248,6 +256,18 @@ void Trigger(Action action, PanelContext& ctx) {
       break;
     case Action::kLastFrame:
       ctx.commands.Emplace<SetFrameCommand>(s.FrameCount() - 1);
+      break;
+    case Action::kPrevRepair:
+    case Action::kNextRepair:
+      if (s.tracking.result) {
+        const int f = NextRepairFrame(*s.tracking.result, s.frame, action == Action::kPrevRepair ? -1 : 1);
+        if (f >= 0) ctx.commands.Emplace<SetFrameCommand>(f);
+        else
+          ctx.commands.Emplace<SetStatusCommand>(std::string("No automatic identity repair ") +
+                                                     (action == Action::kPrevRepair ? "before" : "after") + " frame " +
+                                                     std::to_string(s.frame),
+                                                 false);
+      }
       break;
   }
 }

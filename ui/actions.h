@@ -42,6 +42,8 @@ enum class Action {
   kNextFrame,
   kFirstFrame,
   kLastFrame,
+  kPrevRepair,  // the previous / next frame with an automatic identity repair
+  kNextRepair,
 };
 
 struct Shortcut {

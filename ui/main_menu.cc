@@ -81,6 +81,9 @@ void ToolsMenu(PanelContext& ctx) {
   ImGui::MenuItem("Re-fit after edits", nullptr, &ctx.view.auto_refit);
   ImGui::Separator();
   ImGui::MenuItem("Move joints (Player)", ShortcutKeys(Action::kToggleMoveJoints), &ctx.view.player.move_joints);
+  ImGui::Separator();
+  Item("Previous automatic repair", Action::kPrevRepair, ctx);
+  Item("Next automatic repair", Action::kNextRepair, ctx);
   ImGui::EndMenu();
 }
 

@@ -56,6 +56,9 @@ class PlayerPanel : public Panel {
     return it == lane_rects_.end() ? ScreenRect{} : it->second;
   }
   ScreenRect range_menu_item() const { return range_menu_item_; }
+  // The transport's previous / next automatic repair buttons in the last frame (w = 0
+  // when the tracking has no repair), for tests.
+  ScreenRect repair_button(int next) const { return repair_buttons_[next ? 1 : 0]; }
 
  private:
   void SyncVideos(const PanelContext& ctx);
@@ -87,6 +90,7 @@ class PlayerPanel : public Panel {
   bool range_menu_open_ = false;
   ScreenRect range_menu_item_{};
   std::map<int, ScreenRect> lane_rects_;
+  std::array<ScreenRect, 2> repair_buttons_{};
 
   std::vector<std::string> cameras_;  // one per view (at most 2)
   long video_generation_ = -1;

@@ -3,11 +3,15 @@
 // (both cameras / one camera), where the user marked them occluded, and where edits
 // name them. Clicking a lane jumps to that frame and selects the identity; dragging
 // across a lane (or Shift + click) picks a frame range of that identity and offers
-// "Mark occluded" for it (one undoable occluded edit).
+// "Mark occluded" for it (one undoable occluded edit). The tracker's automatic
+// identity repairs (TrackFrame::repairs) are orange marks under both identities'
+// lanes, described when hovered; the transport's repair buttons (Ctrl+Left / Right)
+// step from one to the next.
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
+#include <string>
 
 #include <imgui.h>
 
@@ -33,6 +37,11 @@ std::map<int, std::vector<char>> Lanes(const TrackResult& r) {
   return lanes;
 }
 
+ScreenRect ItemRect() {
+  const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+  return {a.x, a.y, b.x - a.x, b.y - a.y};
+}
+
 }  // namespace
 
 void PlayerPanel::DrawTimeline(PanelContext& ctx, float height) {
@@ -50,6 +59,27 @@ void PlayerPanel::DrawTimeline(PanelContext& ctx, float height) {
   ImGui::SameLine();
   if (ImGui::Button(">|")) ctx.commands.Emplace<SetFrameCommand>(n - 1);
   ImGui::SameLine();
+  // Automatic identity repairs: how many, and a step to the previous / next one.
+  int repair_count = 0;
+  if (s.tracking.result)
+    for (const TrackFrame& tf : s.tracking.result->frames) repair_count += static_cast<int>(tf.repairs.size());
+  if (repair_count > 0) {
+    ImGui::PushID("repairs");
+    if (ImGui::Button("<R")) Trigger(Action::kPrevRepair, ctx);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("Previous automatic identity repair (%s)", ShortcutKeys(Action::kPrevRepair));
+    repair_buttons_[0] = ItemRect();
+    ImGui::SameLine(0, 2);
+    if (ImGui::Button("R>")) Trigger(Action::kNextRepair, ctx);
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("Next automatic identity repair (%s). The tracker exchanged or moved identities in %d "
+                        "place(s) on its own: check them.",
+                        ShortcutKeys(Action::kNextRepair), repair_count);
+    repair_buttons_[1] = ItemRect();
+    ImGui::PopID();
+    ImGui::SameLine();
+  } else {
+    repair_buttons_ = {};
+  }
   int frame = s.frame;
   ImGui::SetNextItemWidth(-1);
   if (ImGui::SliderInt("##frame", &frame, 0, std::max(0, n - 1), "frame %d") && frame != s.frame)
@@ -130,6 +160,20 @@ void PlayerPanel::DrawTimeline(PanelContext& ctx, float height) {
         dl->AddTriangleFilled(ImVec2(ex - 4.f, y), ImVec2(ex + 4.f, y), ImVec2(ex, y + 6.f), IM_COL32(255, 255, 255, 255));
       }
     }
+    // Automatic repairs naming this identity: an orange mark under the lane.
+    std::vector<int> repair_frames;
+    if (s.tracking.result)
+      for (int f = 0; f < n && f < static_cast<int>(s.tracking.result->frames.size()); ++f)
+        for (const TrackRepair& r : s.tracking.result->frames[f].repairs)
+          if (r.a == id || r.b == id) {
+            const float rx = fx(f + 0.5);
+            // Orange with a dark rim, so it shows on any identity's colour.
+            const ImVec2 t0(rx - 4.5f, y + lane_h), t1(rx + 4.5f, y + lane_h), t2(rx, y + lane_h - 8.f);
+            dl->AddTriangleFilled(t0, t1, t2, IM_COL32(255, 140, 30, 255));
+            dl->AddTriangle(t0, t1, t2, IM_COL32(15, 15, 20, 255), 1.5f);
+            repair_frames.push_back(f);
+            break;
+          }
     // The picked range of this identity.
     if (p.range.valid() && p.range.person == id) {
       const float a = fx(p.range.first), b = std::max(fx(p.range.last + 1), a + 2.f);
@@ -163,9 +207,24 @@ void PlayerPanel::DrawTimeline(PanelContext& ctx, float height) {
       if (p.range.person == id && io.MouseDragMaxDistanceSqr[0] >= 16.f) open_range_menu = true;
       range_anchor_ = range_lane_ = -1;
     }
-    if (ImGui::IsItemHovered() && !ImGui::IsItemActive())
-      ImGui::SetTooltip("P%d: click to jump there and select; drag (or Shift + click) to pick frames to mark occluded",
-                        id);
+    if (ImGui::IsItemHovered() && !ImGui::IsItemActive()) {
+      // A repair within 3 px of the mouse is described; else the lane's help.
+      int near = -1;
+      for (int f : repair_frames)
+        if (std::abs(fx(f + 0.5) - io.MousePos.x) <= 3.f + 0.5f * w / std::max(1, n)) near = f;
+      if (near >= 0) {
+        std::string text = "Frame " + std::to_string(near) + ": automatic identity repair";
+        for (const TrackRepair& r : s.tracking.result->frames[near].repairs)
+          if (r.a == id || r.b == id)
+            text += "\n" + DescribeRepair(r, s.tracking.segments ? s.tracking.segments->cameras
+                                                                 : std::array<std::string, 2>{});
+        text += "\nClick to go there and check it; swap or reassign if it is wrong.";
+        ImGui::SetTooltip("%s", text.c_str());
+      } else {
+        ImGui::SetTooltip(
+            "P%d: click to jump there and select; drag (or Shift + click) to pick frames to mark occluded", id);
+      }
+    }
     ImGui::PopID();
     y += lane_h;
   }

@@ -125,6 +125,23 @@ std::string DescribeEdit(const Edit& e) {
   return "Edit";
 }
 
+std::string DescribeRepair(const TrackRepair& r, const std::array<std::string, 2>& cameras) {
+  const std::string cam = r.camera >= 0 && r.camera < 2 && !cameras[r.camera].empty()
+                              ? cameras[r.camera]
+                              : "camera " + std::to_string(r.camera);
+  const std::string a = "P" + std::to_string(r.a), b = "P" + std::to_string(r.b);
+  if (r.kind == TrackRepair::Kind::kSwap) return cam + ": " + a + " and " + b + " exchanged their segments (swap)";
+  return cam + ": " + a + "'s segment went to " + b + " (transfer)";
+}
+
+int NextRepairFrame(const TrackResult& r, int frame, int dir) {
+  const int n = static_cast<int>(r.frames.size());
+  const int step = dir < 0 ? -1 : 1;
+  for (int f = frame + step; f >= 0 && f < n; f += step)
+    if (!r.frames[f].repairs.empty()) return f;
+  return -1;
+}
+
 std::optional<Edit> EditFromSelection(EditKind kind, const AppState& s, const PlayerSettings& p) {
   const PlayerSelection& sel = p.selection;
   if (!s.project) return std::nullopt;

@@ -5,6 +5,7 @@
 // Edits themselves are undoable commands on Project::edits (AddEditCommand).
 #pragma once
 
+#include <array>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -110,6 +111,15 @@ std::optional<Edit> EditFromSelection(EditKind kind, const AppState& state, cons
 
 // A human description of an edit, e.g. "Seed cam_a segment 2 at frame 41 as P3".
 std::string DescribeEdit(const Edit& e);
+
+// A human description of an automatic identity repair (TrackFrame::repairs), e.g.
+// "cam_b: P4's segment went to P1 (transfer)"; `cameras` names the tracked cameras
+// (ProjectSegments::cameras; "camera k" when empty).
+std::string DescribeRepair(const TrackRepair& r, const std::array<std::string, 2>& cameras);
+
+// The nearest frame after (dir > 0) or before (dir < 0) `frame` at which the tracker
+// made an automatic identity repair; -1 when there is none that way.
+int NextRepairFrame(const TrackResult& r, int frame, int dir);
 
 // Starts the background jobs that keep AppState::tracking current: the first load
 // when a project opens, a re-track whenever the edit list changed. Call once per
