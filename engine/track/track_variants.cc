@@ -15,7 +15,7 @@ std::vector<std::string> TrackerVariantNames() {
           "literal-height-prediction", "literal-azimuth-prediction", "literal-reject",
           "occlusion-aware-height", "no-reid", "single-camera-births", "no-consolidation",
           "no-partial-floor", "no-merged-segments", "no-floor-filter", "no-backward-fill",
-          "no-swap-repair", "no-swap-transfer", "no-height-agreement"};
+          "no-swap-repair", "no-swap-transfer", "no-height-agreement", "no-seed-partner"};
 }
 
 void ApplyTrackerVariant(const std::string& v, TrackerOptions* o) {
@@ -70,6 +70,7 @@ void ApplyTrackerVariant(const std::string& v, TrackerOptions* o) {
   else if (v == "no-swap-repair") o->swap_repair = false;
   else if (v == "no-swap-transfer") o->swap_repair_transfer = false;
   else if (v == "no-height-agreement") o->match.phi_height = 0;
+  else if (v == "no-seed-partner") o->seed_partner = false;
   else {
     std::string known;
     for (const auto& n : TrackerVariantNames()) known += (known.empty() ? "" : ", ") + n;

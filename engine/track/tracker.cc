@@ -348,7 +348,7 @@ void Tracker::ApplyBackwardFill() {
 }
 
 void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
-  const FrameConstraints fc = ConstraintsAt(n);
+  FrameConstraints fc = ConstraintsAt(n);
   const TrackSettings& ts = options_.track;
   const int width = features_->image_width > 0 ? features_->image_width : 1;
   const std::vector<SegmentFeatures>* segs[2] = {&features_->cam[0][n], &features_->cam[1][n]};
@@ -487,6 +487,29 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
       }
     }
   };
+  // 4 (early). Inter-camera matching set (eq. 3, eq. 5): it depends on this frame's
+  // segments only.
+  const StereoMatching M = MatchStereo(*segs[0], *segs[1], cams_[0], cams_[1], options_.appearance,
+                                       options_.match, options_.match_interp);
+  // 2a. A seed names one camera's segment; the person's segment in the other camera
+  // is its partner in the inter-camera set, as at a birth (ours,
+  // TrackerOptions::seed_partner). Not where the edits name the person or the
+  // partner there already, or mark the person occluded there; not for a reassign,
+  // which corrects the one camera it names.
+  if (options_.seed_partner) {
+    const size_t given = fc.forced.size();
+    for (size_t k = 0; k < given; ++k) {
+      const Forced f = fc.forced[k];
+      if (!f.reset_first) continue;  // a reassign corrects the one camera it names
+      const int o = 1 - f.cam;
+      const int j = f.cam == 0 ? M.a_to_b[f.seg] : M.b_to_a[f.seg];
+      if (j < 0 || fc.Occludes(f.person, o)) continue;
+      const bool named = std::any_of(fc.forced.begin(), fc.forced.end(), [&](const Forced& g) {
+        return g.cam == o && (g.person == f.person || g.seg == j);
+      });
+      if (!named) fc.forced.push_back({o, j, f.person, f.reset_first});
+    }
+  }
   // 2. Seed / reassign name the track that would take the segment (or start a new
   // one): the track through that segment is P from this frame on.
   for (const Forced& f : fc.forced) {
@@ -583,9 +606,7 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
     }
   }
 
-  // 4. Inter-camera matching set (eq. 3, eq. 5).
-  const StereoMatching M = MatchStereo(*segs[0], *segs[1], cams_[0], cams_[1], options_.appearance,
-                                       options_.match, options_.match_interp);
+  // 4. Inter-camera matching set (eq. 3, eq. 5): M, above.
   auto pair_cost = [&](int i, int j) { return M.cost(i, j); };
   std::vector<char> adopted[2] = {std::vector<char>(nt, 0), std::vector<char>(nt, 0)};
 

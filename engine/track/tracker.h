@@ -110,6 +110,11 @@ struct TrackerOptions {
   bool swap_repair_transfer = true;
   double swap_repair_decay = 0.95;
   double swap_repair_threshold = 10.0;
+  // A seed edit in one camera also names the person's segment in the other camera:
+  // its partner in that frame's inter-camera matching set (as at a birth). Without
+  // it the named track keeps whatever the other camera's matching gave it, often
+  // another person's. A reassign corrects only the camera it names.
+  bool seed_partner = true;
   // Baseline (a): nearest centroid per camera, no appearance, no wraparound
   // (what a perspective tracker does at the seam).
   bool nearest_centroid_baseline = false;

@@ -1,4 +1,6 @@
 // User constraints as hard constraints, and re-propagation from the edited frame.
+#include <array>
+
 #include <gtest/gtest.h>
 
 #include "engine/track/tracker.h"
@@ -237,6 +239,40 @@ TEST(TrackerEdits, BadEditsAreClearErrors) {
   EXPECT_THROW(t.Run({e}), std::exception);
   EXPECT_THROW(t.Run({Make(EditKind::kSwap, 500, 0, 1)}), std::exception);
   EXPECT_THROW(t.Run({Make(EditKind::kSwap, 5, 1, 1)}), std::exception);
+}
+
+
+// A seed in one camera names the person in the other camera too (its partner in the
+// frame's inter-camera set). Person 1's track is marked occluded in camera a for a
+// few frames, so the seed on person 1's camera-a segment starts a new track, with no
+// history in camera b: with seed_partner it takes person 1's camera-b segment at
+// once; without, person 1's old track keeps it.
+TEST(TrackerEdits, ASeedInOneCameraNamesThePersonInTheOther) {
+  const BedSequence& seq = Seq();
+  int m = 60;
+  while (SegmentOf(seq, 0, m, 1) < 0 || SegmentOf(seq, 1, m, 1) < 0) ++m;
+  ASSERT_LT(m, 120);
+  std::array<int, 2> on_b{};
+  for (const bool partner : {true, false}) {
+    TrackerOptions o;
+    o.seed_partner = partner;
+    Tracker t = MakeBedTracker(seq, o);
+    const TrackResult before = t.Run({});
+    const int id1 = IdOn(seq, before, 0, m, 1);
+    ASSERT_GE(id1, 0);
+    ASSERT_EQ(IdOn(seq, before, 1, m, 1), id1);
+    Edit hidden = Make(EditKind::kOccluded, m - 3, id1);
+    hidden.frame_end = m;
+    hidden.camera = seq.detections[0].camera;
+    Edit seed = Make(EditKind::kSeed, m, 42);
+    seed.camera = seq.detections[0].camera;
+    seed.segment = SegmentOf(seq, 0, m, 1);
+    const TrackResult& r = t.Run({hidden, seed});
+    ASSERT_EQ(IdOn(seq, r, 0, m, 1), 42);
+    on_b[partner] = IdOn(seq, r, 1, m, 1);
+  }
+  EXPECT_EQ(on_b[1], 42) << "the seed's partner in camera b";
+  EXPECT_NE(on_b[0], 42) << "without seed_partner the scene does not need it: the test shows nothing";
 }
 
 }  // namespace
