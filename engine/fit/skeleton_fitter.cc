@@ -133,6 +133,7 @@ class PersonFitter {
     bl.trim_fraction = opt_.trim_fraction;
     bl.symmetric = opt_.symmetric_bones;
     bl.prior_relative_sd = opt_.bone_prior_relative_sd;
+    bl.trim_correction = opt_.bone_trim_correction;
     out.bones = opt_.debias_bone_lengths ? EstimateBoneLengthsDebiased(tri, bl) : EstimateBoneLengths(out.naive, bl);
     lengths_ = out.bones.Lengths();
 
@@ -1319,7 +1320,7 @@ std::string ResumeKey(const Rig& rig, const FitOptions& o) {
     << o.merge_temporal << ' ' << o.normal_cholesky << ' ' << o.analytic_jacobian << ' ' << o.per_frame_banded << ' '
     << o.function_tolerance
     << ' ' << o.trim_fraction << ' ' << o.symmetric_bones << ' ' << o.debias_bone_lengths << ' '
-    << o.bone_prior_relative_sd << ' ' << o.refine_bone_lengths << ' ' << o.refine_frames << ' '
+    << o.bone_prior_relative_sd << ' ' << o.bone_trim_correction << ' ' << o.refine_bone_lengths << ' ' << o.refine_frames << ' '
     << o.refine_min_frames << ' ' << o.damping_translation << ' ' << o.damping_rotation << ' '
     << o.damping_reference_px << ' ' << o.smoother_damping_scale << ' ' << o.damping_reference_px_per_rad << ' '
     << o.damping_reference_distance_m << ' ' << o.damping_distance_exponent << ' '

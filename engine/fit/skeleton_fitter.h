@@ -103,6 +103,8 @@ struct FitOptions {
   // trimmed mean; prior_relative_sd <= 0 switches the anthropometric prior off.
   bool debias_bone_lengths = true;
   double bone_prior_relative_sd = 0.12;
+  // BoneLengthOptions::trim_correction (de-biased estimator).
+  bool bone_trim_correction = false;
   // Refine the trimmed-mean lengths by a joint solve over up to `refine_frames`
   // two-view frames, then fit again (ours). Off: on the test bed it costs ~6x the
   // fit time for ~1 mm MPJPE (docs/fitting.md, ablation).

@@ -1,6 +1,7 @@
 #include "engine/skeleton/bone_lengths.h"
 
 #include <algorithm>
+#include <random>
 #include <cmath>
 
 namespace panopose {
@@ -174,7 +175,7 @@ BoneLengths EstimateBoneLengthsDebiased(const std::vector<NaiveTriangulationResu
     const int a = kBones[b].parent, c = kBones[b].child;
     const double l0 = st.estimated ? st.trimmed_mean_m : generic[b];
     struct Sample {
-      double c, w;
+      double c, w, v;
     };
     std::vector<Sample> samples;
     for (int f = 0; f < nf; ++f) {
@@ -184,7 +185,7 @@ BoneLengths EstimateBoneLengthsDebiased(const std::vector<NaiveTriangulationResu
       const double v = sigma2[f][a] * frames[f].noise_factor[a] + sigma2[f][c] * frames[f].noise_factor[c];
       if (!std::isfinite(l2) || !std::isfinite(v)) continue;
       const double var = 4 * l0 * l0 * v + 2 * v * v + 1e-12;
-      samples.push_back({l2 - v, 1.0 / var});
+      samples.push_back({l2 - v, 1.0 / var, v});
     }
     if (static_cast<int>(samples.size()) < options.min_samples) continue;
     std::sort(samples.begin(), samples.end(), [](const Sample& x, const Sample& y) { return x.c < y.c; });
@@ -193,7 +194,41 @@ BoneLengths EstimateBoneLengthsDebiased(const std::vector<NaiveTriangulationResu
     if (2 * cut >= n) cut = (n - 1) / 2;
     double sw = 0, swc = 0;
     for (size_t i = cut; i < n - cut; ++i) sw += samples[i].w, swc += samples[i].w * samples[i].c;
-    const double mean_l2 = swc / sw;
+    double mean_l2 = swc / sw;
+    // The count trim's own bias (trim_correction): c_i is right-skewed when v_i is
+    // comparable to L^2 (|D + e|^2 with e ~ N(0, v_i / 3 I) is a scaled noncentral
+    // chi-square), so cutting the same share off both ends biases L short (-1 % at a
+    // noise sd of a third of L, -4 % at two thirds, more where e lies along the
+    // depth). Simulate the same trimmed, weighted mean at the current estimate with
+    // every sample's v_i (fixed seed, 16 draws each) and subtract the difference;
+    // three fixed-point steps. Gross outliers are still cut by the trim.
+    if (options.trim_correction) {
+      const double observed = mean_l2;
+      const double floor2 = 0.0625 * l0 * l0;
+      std::mt19937 rng(1234567u + static_cast<unsigned>(b));
+      std::normal_distribution<double> n01(0.0, 1.0);
+      constexpr int kDraws = 16;
+      std::vector<Sample> sim(n * kDraws);
+      std::vector<double> z(n * kDraws * 3);
+      for (double& x : z) x = n01(rng);
+      for (int iter = 0; iter < 3; ++iter) {
+        const double L = std::sqrt(std::max(mean_l2, floor2));
+        for (size_t i = 0; i < n; ++i)
+          for (int k = 0; k < kDraws; ++k) {
+            const size_t q = i * kDraws + k;
+            const double s = std::sqrt(samples[i].v / 3.0);
+            const double x = L + s * z[3 * q], y = s * z[3 * q + 1], w = s * z[3 * q + 2];
+            sim[q] = {x * x + y * y + w * w - samples[i].v, samples[i].w, samples[i].v};
+          }
+        std::sort(sim.begin(), sim.end(), [](const Sample& x, const Sample& y) { return x.c < y.c; });
+        const size_t ns = sim.size();
+        const size_t scut = std::min(static_cast<size_t>(std::floor(ns * options.trim_fraction)), (ns - 1) / 2);
+        double tw = 0, twc = 0;
+        for (size_t i = scut; i < ns - scut; ++i) tw += sim[i].w, twc += sim[i].w * sim[i].c;
+        const double simulated = twc / tw;
+        mean_l2 = observed - (simulated - L * L);
+      }
+    }
     // Standard error of the weighted mean of c (1 / sum w), and of L by the delta method.
     const double se_l2 = std::sqrt(1.0 / sw);
     const double floor_l = 0.25 * l0;

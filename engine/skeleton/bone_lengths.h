@@ -47,6 +47,9 @@ struct BoneLengthOptions {
   int noise_window = 10;           // frames each side pooled for the per-joint noise variance
   double prior_relative_sd = 0.12; // anthropometric prior: generic length x person scale, this relative sd
   double reliable_relative_se = 0.05;  // bones below this relative standard error set the person scale
+  // Remove the trim's own bias under the noise model (ours; the trimmed c_i are
+  // right-skewed under heavy noise and the count trim then biases L short).
+  bool trim_correction = false;
 };
 
 // Bone lengths from per-frame 3D joints (only joints marked valid are used).

@@ -182,6 +182,31 @@ TEST(EstimateBoneLengthsDebiased, RemovesTheTriangulationNoiseBias) {
   }
 }
 
+// Under heavy noise the de-biased c_i = L_i^2 - v_i are right-skewed, and cutting the
+// same share off both ends biases L short; BoneLengthOptions::trim_correction
+// removes that bias.
+TEST(EstimateBoneLengthsDebiased, TheTrimCorrectionRemovesTheTrimsBiasUnderHeavyNoise) {
+  Stereo360RigOptions ro;
+  ro.evaluation_position = Eigen::Vector3d(0, 6, 1.4);
+  const Rig rig = MakeStereo360Rig(ro);
+  const auto truth = DefaultBoneLengths(1.7);
+  const auto tri = NoisyTriangulations(rig, truth, 12.0, 600);
+  BoneLengthOptions count_trim, model;
+  count_trim.prior_relative_sd = model.prior_relative_sd = 0;
+  model.trim_correction = true;
+  const BoneLengths a = EstimateBoneLengthsDebiased(tri, count_trim), b = EstimateBoneLengthsDebiased(tri, model);
+  const std::vector<int> limbs = {BoneOfJoint(kRElbow), BoneOfJoint(kLElbow), BoneOfJoint(kRWrist),
+                                  BoneOfJoint(kLWrist), BoneOfJoint(kRKnee),  BoneOfJoint(kLKnee),
+                                  BoneOfJoint(kRAnkle), BoneOfJoint(kLAnkle)};
+  double ea = 0, eb = 0;
+  for (int k : limbs) {
+    ea += (a.Length(k) / truth[k] - 1) / limbs.size();
+    eb += (b.Length(k) / truth[k] - 1) / limbs.size();
+  }
+  EXPECT_LT(ea, -0.01) << "the count trim's bias this option exists to remove";
+  EXPECT_LT(std::fabs(eb), 0.5 * std::fabs(ea)) << ea << " vs " << eb;
+}
+
 TEST(Kinematics, TemplatedForwardKinematicsMatchesApplyIncrement) {
   std::array<Eigen::Vector3d, kNumBones> dirs;
   for (int b = 0; b < kNumBones; ++b) dirs[b] = RestDirection(b);
