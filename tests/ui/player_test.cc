@@ -24,13 +24,7 @@
 namespace panopose::test {
 namespace {
 
-ui::GuiOptions PlayerOptions(int frame = 0) {
-  ChdirToSourceRoot();
-  ui::GuiOptions o = DeterministicOptions(1280, 720);
-  o.project = SmallSynthProject();
-  o.frame = frame;
-  return o;
-}
+ui::GuiOptions PlayerOptions(int frame = 0) { return SmallPlayerOptions(frame); }
 
 // The engine alone, as `panopose track` runs it.
 TrackResult EngineTrack(const Project& p) {

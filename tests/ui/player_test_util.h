@@ -12,6 +12,7 @@
 #include "engine/synth/presets.h"
 #include "engine/synth/scene_spec.h"
 #include "engine/synth/synth.h"
+#include "tests/ui/ui_test_util.h"
 
 namespace panopose::test {
 
@@ -34,6 +35,15 @@ inline std::filesystem::path SmallSynthProject() {
     return synth::GenerateScene(spec, j, dir, opt).project_file;
   }();
   return project;
+}
+
+// Deterministic GUI options (1280x720) that open the small project at `frame`.
+inline ui::GuiOptions SmallPlayerOptions(int frame = 0) {
+  ChdirToSourceRoot();
+  ui::GuiOptions o = DeterministicOptions(1280, 720);
+  o.project = SmallSynthProject();
+  o.frame = frame;
+  return o;
 }
 
 // A copy of the small project in `dir` (relative paths rebased by SaveProject), for

@@ -14,14 +14,6 @@
 namespace panopose::test {
 namespace {
 
-ui::GuiOptions Options(int frame) {
-  ChdirToSourceRoot();
-  ui::GuiOptions o = DeterministicOptions(1280, 720);
-  o.project = SmallSynthProject();
-  o.frame = frame;
-  return o;
-}
-
 // The screen x of the middle of frame f in a lane.
 float FrameX(const ui::ScreenRect& lane, int f, int n) { return lane.x + (f + 0.5f) / n * lane.w; }
 
@@ -43,7 +35,7 @@ bool TrackedIn(const TrackResult& r, int id, int frame) {
 }
 
 TEST(TimelineRange, DragAcrossALaneThenMarkOccludedIsOneUndoableEdit) {
-  ui::GuiApp app(Options(0));
+  ui::GuiApp app(SmallPlayerOptions(0));
   Driver d(&app);
   d.Frames(3);
   ASSERT_EQ(app.view().tab, ui::CentralTab::kPlayer);
@@ -106,7 +98,7 @@ TEST(TimelineRange, DragAcrossALaneThenMarkOccludedIsOneUndoableEdit) {
 }
 
 TEST(TimelineRange, ShiftClickPicksFromTheCurrentFrameAndOUsesIt) {
-  ui::GuiApp app(Options(20));
+  ui::GuiApp app(SmallPlayerOptions(20));
   Driver d(&app);
   d.Frames(3);
   const int id = BusiestPerson(*app.state().tracking.result);
@@ -138,7 +130,7 @@ TEST(TimelineRange, ShiftClickPicksFromTheCurrentFrameAndOUsesIt) {
 }
 
 TEST(TimelineRange, APlainClickOnlyJumpsAndSelects) {
-  ui::GuiApp app(Options(0));
+  ui::GuiApp app(SmallPlayerOptions(0));
   Driver d(&app);
   d.Frames(3);
   const int id = BusiestPerson(*app.state().tracking.result);

@@ -20,14 +20,6 @@
 namespace panopose::test {
 namespace {
 
-ui::GuiOptions Options(int frame) {
-  ChdirToSourceRoot();
-  ui::GuiOptions o = DeterministicOptions(1280, 720);
-  o.project = SmallSynthProject();
-  o.frame = frame;
-  return o;
-}
-
 // Two identities the tracking has at frame f (-1 when fewer).
 std::pair<int, int> TwoIds(const TrackResult& r, int f) {
   if (r.frames[f].people.size() < 2) return {-1, -1};
@@ -35,7 +27,7 @@ std::pair<int, int> TwoIds(const TrackResult& r, int f) {
 }
 
 TEST(TimelineRepairs, TheTransportStepsBetweenRepairsAndALaneDescribesThem) {
-  ui::GuiApp app(Options(0));
+  ui::GuiApp app(SmallPlayerOptions(0));
   Driver d(&app);
   d.Frames(3);
   ASSERT_TRUE(app.state().tracking.result);

@@ -149,10 +149,14 @@ std::vector<NaiveTriangulationResult> NoisyTriangulations(const Rig& rig, const 
   return out;
 }
 
-TEST(EstimateBoneLengthsDebiased, RemovesTheTriangulationNoiseBias) {
+Rig NoiseTestRig() {
   Stereo360RigOptions ro;
   ro.evaluation_position = Eigen::Vector3d(0, 6, 1.4);
-  const Rig rig = MakeStereo360Rig(ro);
+  return MakeStereo360Rig(ro);
+}
+
+TEST(EstimateBoneLengthsDebiased, RemovesTheTriangulationNoiseBias) {
+  const Rig rig = NoiseTestRig();
   const auto truth = DefaultBoneLengths(1.7);
   const auto tri = NoisyTriangulations(rig, truth, 3.0, 300);
   std::vector<Pose3D> poses;
@@ -186,9 +190,7 @@ TEST(EstimateBoneLengthsDebiased, RemovesTheTriangulationNoiseBias) {
 // same share off both ends biases L short; BoneLengthOptions::trim_correction
 // removes that bias.
 TEST(EstimateBoneLengthsDebiased, TheTrimCorrectionRemovesTheTrimsBiasUnderHeavyNoise) {
-  Stereo360RigOptions ro;
-  ro.evaluation_position = Eigen::Vector3d(0, 6, 1.4);
-  const Rig rig = MakeStereo360Rig(ro);
+  const Rig rig = NoiseTestRig();
   const auto truth = DefaultBoneLengths(1.7);
   const auto tri = NoisyTriangulations(rig, truth, 12.0, 600);
   BoneLengthOptions count_trim, model;
