@@ -1,8 +1,8 @@
 #include "engine/skeleton/bone_lengths.h"
 
 #include <algorithm>
-#include <random>
 #include <cmath>
+#include <random>
 
 namespace panopose {
 namespace {
