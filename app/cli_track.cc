@@ -183,7 +183,7 @@ void RegisterTrack(CLI::App& app, Registry& reg) {
           if (++n_repairs > 8) continue;
           char line[160];
           std::snprintf(line, sizeof line, "%s frame %zu %s %s: %d %s %d", n_repairs > 1 ? "," : "", n,
-                        segs.cameras[r.camera].c_str(), r.kind == TrackRepair::Kind::kSwap ? "swap" : "transfer",
+                        segs.cameras[r.camera].c_str(), RepairKindName(r.kind),
                         r.a, r.kind == TrackRepair::Kind::kSwap ? "<->" : "->", r.b);
           repairs += line;
         }

@@ -12,6 +12,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <vector>
 
 #include <imgui.h>
 
@@ -59,10 +60,19 @@ void PlayerPanel::DrawTimeline(PanelContext& ctx, float height) {
   ImGui::SameLine();
   if (ImGui::Button(">|")) ctx.commands.Emplace<SetFrameCommand>(n - 1);
   ImGui::SameLine();
-  // Automatic identity repairs: how many, and a step to the previous / next one.
+  // Automatic identity repairs: per identity the frames of those naming it, how many
+  // there are, and a step to the previous / next one.
+  std::map<int, std::vector<int>> repair_frames;
   int repair_count = 0;
   if (s.tracking.result)
-    for (const TrackFrame& tf : s.tracking.result->frames) repair_count += static_cast<int>(tf.repairs.size());
+    for (int f = 0; f < n && f < static_cast<int>(s.tracking.result->frames.size()); ++f)
+      for (const TrackRepair& r : s.tracking.result->frames[f].repairs) {
+        ++repair_count;
+        for (int id : {r.a, r.b}) {
+          auto& frames = repair_frames[id];
+          if (frames.empty() || frames.back() != f) frames.push_back(f);
+        }
+      }
   if (repair_count > 0) {
     ImGui::PushID("repairs");
     if (ImGui::Button("<R")) Trigger(Action::kPrevRepair, ctx);
@@ -160,20 +170,17 @@ void PlayerPanel::DrawTimeline(PanelContext& ctx, float height) {
         dl->AddTriangleFilled(ImVec2(ex - 4.f, y), ImVec2(ex + 4.f, y), ImVec2(ex, y + 6.f), IM_COL32(255, 255, 255, 255));
       }
     }
-    // Automatic repairs naming this identity: an orange mark under the lane.
-    std::vector<int> repair_frames;
-    if (s.tracking.result)
-      for (int f = 0; f < n && f < static_cast<int>(s.tracking.result->frames.size()); ++f)
-        for (const TrackRepair& r : s.tracking.result->frames[f].repairs)
-          if (r.a == id || r.b == id) {
-            const float rx = fx(f + 0.5);
-            // Orange with a dark rim, so it shows on any identity's colour.
-            const ImVec2 t0(rx - 4.5f, y + lane_h), t1(rx + 4.5f, y + lane_h), t2(rx, y + lane_h - 8.f);
-            dl->AddTriangleFilled(t0, t1, t2, IM_COL32(255, 140, 30, 255));
-            dl->AddTriangle(t0, t1, t2, IM_COL32(15, 15, 20, 255), 1.5f);
-            repair_frames.push_back(f);
-            break;
-          }
+    // Automatic repairs naming this identity: an orange mark under the lane, with a
+    // dark rim so it shows on any identity's colour.
+    const auto repairs_it = repair_frames.find(id);
+    static const std::vector<int> kNoRepairs;
+    const std::vector<int>& my_repairs = repairs_it == repair_frames.end() ? kNoRepairs : repairs_it->second;
+    for (int f : my_repairs) {
+      const float rx = fx(f + 0.5);
+      const ImVec2 t0(rx - 4.5f, y + lane_h), t1(rx + 4.5f, y + lane_h), t2(rx, y + lane_h - 8.f);
+      dl->AddTriangleFilled(t0, t1, t2, IM_COL32(255, 140, 30, 255));
+      dl->AddTriangle(t0, t1, t2, IM_COL32(15, 15, 20, 255), 1.5f);
+    }
     // The picked range of this identity.
     if (p.range.valid() && p.range.person == id) {
       const float a = fx(p.range.first), b = std::max(fx(p.range.last + 1), a + 2.f);
@@ -210,7 +217,7 @@ void PlayerPanel::DrawTimeline(PanelContext& ctx, float height) {
     if (ImGui::IsItemHovered() && !ImGui::IsItemActive()) {
       // A repair within 3 px of the mouse is described; else the lane's help.
       int near = -1;
-      for (int f : repair_frames)
+      for (int f : my_repairs)
         if (std::abs(fx(f + 0.5) - io.MousePos.x) <= 3.f + 0.5f * w / std::max(1, n)) near = f;
       if (near >= 0) {
         std::string text = "Frame " + std::to_string(near) + ": automatic identity repair";

@@ -130,8 +130,9 @@ std::string DescribeRepair(const TrackRepair& r, const std::array<std::string, 2
                               ? cameras[r.camera]
                               : "camera " + std::to_string(r.camera);
   const std::string a = "P" + std::to_string(r.a), b = "P" + std::to_string(r.b);
-  if (r.kind == TrackRepair::Kind::kSwap) return cam + ": " + a + " and " + b + " exchanged their segments (swap)";
-  return cam + ": " + a + "'s segment went to " + b + " (transfer)";
+  const std::string kind = std::string(" (") + RepairKindName(r.kind) + ")";
+  if (r.kind == TrackRepair::Kind::kSwap) return cam + ": " + a + " and " + b + " exchanged their segments" + kind;
+  return cam + ": " + a + "'s segment went to " + b + kind;
 }
 
 int NextRepairFrame(const TrackResult& r, int frame, int dir) {

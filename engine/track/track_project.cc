@@ -55,6 +55,10 @@ SequenceFeatures ComputeProjectFeatures(const Project& project, const ProjectSeg
   return f;
 }
 
+const char* RepairKindName(TrackRepair::Kind kind) {
+  return kind == TrackRepair::Kind::kSwap ? "swap" : "transfer";
+}
+
 Json TracksToJson(const std::array<std::string, 2>& cameras, const TrackResult& result) {
   Json j;
   j["schema"] = "panopose.tracks";
@@ -77,7 +81,7 @@ Json TracksToJson(const std::array<std::string, 2>& cameras, const TrackResult& 
     if (!f.repairs.empty()) {
       Json repairs = Json::array();
       for (const TrackRepair& r : f.repairs)
-        repairs.push_back({{"kind", r.kind == TrackRepair::Kind::kSwap ? "swap" : "transfer"},
+        repairs.push_back({{"kind", RepairKindName(r.kind)},
                            {"camera", cameras[r.camera]},
                            {"ids", {r.a, r.b}}});
       fj["repairs"] = repairs;
@@ -123,8 +127,8 @@ TracksFile TracksFromJson(const JsonCursor& root) {
         const JsonCursor rj = rs.At(k);
         TrackRepair r;
         const std::string kind = rj["kind"].AsString();
-        if (kind == "swap") r.kind = TrackRepair::Kind::kSwap;
-        else if (kind == "transfer") r.kind = TrackRepair::Kind::kTransfer;
+        if (kind == RepairKindName(TrackRepair::Kind::kSwap)) r.kind = TrackRepair::Kind::kSwap;
+        else if (kind == RepairKindName(TrackRepair::Kind::kTransfer)) r.kind = TrackRepair::Kind::kTransfer;
         else rj["kind"].Fail("expected \"swap\" or \"transfer\"");
         const std::string cam = rj["camera"].AsString();
         if (cam == t.cameras[0]) r.camera = 0;

@@ -29,6 +29,9 @@ struct TracksFile {
   TrackResult result;
 };
 
+// "swap" / "transfer": a repair's kind as the tracks file and the CLI name it.
+const char* RepairKindName(TrackRepair::Kind kind);
+
 Json TracksToJson(const std::array<std::string, 2>& cameras, const TrackResult& result);
 TracksFile TracksFromJson(const JsonCursor& root);
 void WriteTracks(const std::filesystem::path& file, const std::array<std::string, 2>& cameras,

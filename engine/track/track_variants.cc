@@ -15,7 +15,7 @@ std::vector<std::string> TrackerVariantNames() {
           "literal-height-prediction", "literal-azimuth-prediction", "literal-reject",
           "occlusion-aware-height", "no-reid", "single-camera-births", "no-consolidation",
           "no-partial-floor", "no-merged-segments", "no-floor-filter", "no-backward-fill",
-          "no-swap-repair", "no-swap-transfer", "no-height-agreement", "no-seed-partner"};
+          "no-swap-repair", "no-swap-transfer", "no-height-agreement"};
 }
 
 void ApplyTrackerVariant(const std::string& v, TrackerOptions* o) {
@@ -74,7 +74,7 @@ void ApplyTrackerVariant(const std::string& v, TrackerOptions* o) {
   else {
     std::string known;
     for (const auto& n : TrackerVariantNames()) known += (known.empty() ? "" : ", ") + n;
-    throw Error("unknown tracker variant '" + v + "' (known: " + known + ", phi_d=<x>, reid_gate=<x>, reid_margin=<x>, phi_height=<x>, swap_decay=<x>, swap_threshold=<x>)");
+    throw Error("unknown tracker variant '" + v + "' (known: " + known + ", phi_d=<x>, reid_gate=<x>, reid_margin=<x>, phi_height=<x>, swap_decay=<x>, swap_threshold=<x>; with edits only: no-seed-partner)");
   }
 }
 

@@ -10,6 +10,8 @@
 
 namespace panopose {
 
+// The ablation table's variants (`--variants all`). Also accepted, not listed:
+// "backward-fill" and "no-seed-partner", which changes nothing without edits.
 std::vector<std::string> TrackerVariantNames();
 // Applies variant `name` to `options`; throws Error naming the known variants.
 void ApplyTrackerVariant(const std::string& name, TrackerOptions* options);
