@@ -867,6 +867,7 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
     return (pc.tri.point - predicted_floor(tr)).norm() <= floor_slack(tr);
   };
   std::vector<const PairCost*> tri(nt, nullptr);
+  std::vector<char> restart_floor(nt, 0);
   for (int t = 0; t < nt; ++t) {
     const int i = asg[0][t], j = asg[1][t];
     if (i < 0 || j < 0) continue;
@@ -884,6 +885,23 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
     else drop = F[0](t, i) > F[1](t, j) ? 0 : 1;
     owner[drop][asg[drop][t]] = -1;
     asg[drop][t] = -1;
+    // Re-adoption (TrackerOptions::readopt_partner): the kept segment's inter-camera
+    // partner, when free and valid, is the person in the dropped camera.
+    if (!options_.readopt_partner || occluded(t, drop) || locked[drop][t]) continue;
+    const int k = 1 - drop, mine = asg[k][t];
+    const int partner = k == 0 ? M.a_to_b[mine] : M.b_to_a[mine];
+    if (partner < 0 || owner[drop][partner] >= 0 || !reid_ok(t, drop, partner)) continue;
+    const PairCost& pp = k == 0 ? M.pair(mine, partner) : M.pair(partner, mine);
+    // A young track's floor point came from the pairing now in doubt: it restarts.
+    const bool young = n - tracks[t].created <= options_.readopt_young_frames;
+    if (!pair_valid(tracks[t], pp)) {
+      if (!young || !std::isfinite(pp.total) || pp.tri.status != TriangulationStatus::kOk) continue;
+      restart_floor[t] = 1;
+    }
+    asg[drop][t] = partner;
+    owner[drop][partner] = t;
+    adopted[drop][t] = 1;
+    tri[t] = &pp;
   }
 
   // 6b. Merged segments (ours, docs/tracking.md "Merged segments"): when two people
@@ -1135,6 +1153,12 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
       if (s < 0) continue;
       const SegmentFeatures& sf = (*segs[c])[s];
       CameraTrackState& cs = tr.cam[c];
+      // Velocity restart (TrackerOptions::restart_velocity): eq. 6's position part of
+      // this sighting against the prediction, as the first pass judges it.
+      bool jump = false;
+      if (options_.restart_velocity && cs.frame1 >= 0 && terms.height[c] >= 0 && t < static_cast<int>(preds[c].size()))
+        jump = (ts.phi_d * terms.height[c] + ts.phi_a * terms.azimuth[c]) / std::max(1.0, preds[c][t].widen) >
+               ts.position_gate;
       cs.frame2 = cs.frame1;
       cs.theta2 = cs.theta1;
       cs.iota2 = cs.iota1;
@@ -1159,6 +1183,11 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
       cs.theta1 = sf.stats.theta;
       cs.iota1 = sf.stats.iota;
       cs.dist1 = 0;
+      if (jump) {
+        cs.frame2 = -1;  // no velocity from a step that is not a continuation
+        cs.top2 = cs.top1;
+        cs.full2 = cs.full1;
+      }
       if (!sf.app.empty()) {
         cs.last = BandModel::From(sf.app);
         if (cs.first.empty() || reset_first_any) {
@@ -1176,6 +1205,10 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
     // one observed ray (the floor filter's ray update; without it, the predicted
     // point dropped onto the ray).
     bool floor_valid = false;
+    if (t < static_cast<int>(restart_floor.size()) && restart_floor[t]) {
+      tr.filter = FloorFilter{};
+      tr.velocity = Eigen::Vector2d::Zero();
+    }
     if (t < static_cast<int>(tri.size()) && tri[t] && tri[t]->tri.status == TriangulationStatus::kOk) {
       const Eigen::Vector2d p = tri[t]->tri.point;
       if (options_.floor_filter) {

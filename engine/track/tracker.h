@@ -115,6 +115,21 @@ struct TrackerOptions {
   // it the named track keeps whatever the other camera's matching gave it, often
   // another person's. A reassign corrects only the camera it names.
   bool seed_partner = true;
+  // Velocity restart (ours, docs/tracking.md "Velocity restart and re-adoption"): a
+  // camera's sighting whose position eq. 6's first pass would not accept as the
+  // track's continuation (Phi_D D + Phi_A A over track.position_gate, e.g. a segment
+  // that came from the inter-camera pairing or the recovery pass after a partial
+  // sighting) does not feed the constant-velocity prediction of azimuth and height:
+  // the next frame predicts no motion from it.
+  bool restart_velocity = true;
+  // Re-adoption (ours, same section): when the triangulation check drops one camera's
+  // segment of a track, the kept segment's inter-camera partner takes its place if no
+  // track holds it and the pair is valid. A track younger than readopt_young_frames
+  // may take a pair far from its predicted floor point: that point came from the
+  // pairing now in doubt (a first frame with two people merged in one camera), and
+  // its floor filter restarts there.
+  bool readopt_partner = true;
+  int readopt_young_frames = 30;
   // Baseline (a): nearest centroid per camera, no appearance, no wraparound
   // (what a perspective tracker does at the seam).
   bool nearest_centroid_baseline = false;

@@ -19,10 +19,12 @@ namespace panopose::test {
 
 class SynthTrackingScene {
  public:
-  SynthTrackingScene(const std::string& preset, int frames) {
+  // `seed`: the preset's own when -1 (as `panopose synth --seed`).
+  SynthTrackingScene(const std::string& preset, int frames, int seed = -1) {
     Json j = synth::PresetJson(preset);
     synth::SpecOverrides o;
     o.frames = frames;
+    o.seed = seed;
     synth::ApplyOverrides(o, &j);
     const synth::SceneSpec spec = synth::SceneSpecFromJson(JsonCursor(j, "preset " + preset), {});
     const synth::SynthSummary s = synth::GenerateScene(spec, j, dir_.path());

@@ -36,7 +36,8 @@ TEST(TrackVariants, EveryListedNameAppliesAndChangesSomething) {
         o.merged_segments != defaults.merged_segments || o.floor_filter != defaults.floor_filter ||
         o.backward_fill != defaults.backward_fill || o.swap_repair != defaults.swap_repair ||
         o.swap_repair_transfer != defaults.swap_repair_transfer ||
-        o.match.phi_height != defaults.match.phi_height || o.seed_partner != defaults.seed_partner;
+        o.match.phi_height != defaults.match.phi_height || o.seed_partner != defaults.seed_partner ||
+        o.restart_velocity != defaults.restart_velocity || o.readopt_partner != defaults.readopt_partner;
     EXPECT_TRUE(changed) << name;
   }
 }

@@ -1,0 +1,62 @@
+// Velocity restart and re-adoption (TrackerOptions::restart_velocity and
+// readopt_partner, docs/tracking.md "Velocity restart and re-adoption"), end to end
+// on the two synth scenes where they were found.
+#include <gtest/gtest.h>
+
+#include "tests/slow/synth_tracking.h"
+
+namespace panopose {
+namespace {
+
+// Person-frames of `person` that are not positive in [from, to] (combined cameras).
+int Negatives(const TrackEvalReport& r, int person, int from, int to) {
+  for (const auto& p : r.people) {
+    if (p.person != person) continue;
+    int k = 0;
+    for (const auto& [a, b] : p.negative_ranges.back())
+      for (int f = a; f <= b; ++f) k += f >= from && f <= to;
+    return k;
+  }
+  ADD_FAILURE() << "no person " << person << " in the report";
+  return 0;
+}
+
+// Outdoor-6, frame 0: cam_a sees persons 1 and 3 merged in one segment (person 1's
+// height), cam_b misses person 1. The track born there pairs the merged segment with
+// person 3's cam_b segment. At frame 1 the pair fails the triangulation check and its
+// cam_b segment is dropped; re-adoption gives it person 1's cam_b segment (the
+// partner of its cam_a segment), so person 3 keeps the new track in both cameras.
+// Without it the first track goes back to person 3 in cam_b on every frame the merge
+// hides person 3 in cam_a.
+TEST(TrackReadopt, AFirstFrameMergeDoesNotLeaveTheTrackOnTheWrongPersonInTheOtherCamera) {
+  const test::SynthTrackingScene scene("outdoor-6", 20);
+  const TrackEvalReport with = scene.Evaluate(scene.Run("ours"));
+  const TrackEvalReport without = scene.Evaluate(scene.Run("no-readopt"));
+  const int w = Negatives(with, 1, 1, 19) + Negatives(with, 3, 1, 19);
+  const int wo = Negatives(without, 1, 1, 19) + Negatives(without, 3, 1, 19);
+  EXPECT_LE(w, 2) << "persons 1 and 3 after frame 0, with re-adoption";
+  EXPECT_GE(wo, w + 8) << "with " << w << ", without " << wo;
+  EXPECT_GT(with.combined.accuracy, without.combined.accuracy);
+  EXPECT_EQ(with.combined.jumps, 0);
+}
+
+// Outdoor-4 seed 3: person 3's cam_a segment shrinks to a 14-pixel sliver at frame 3
+// (26 px before, 29 after). Without the restart the sliver's height change became
+// the track's height velocity, the next prediction (44 px) fitted the merged
+// segment of persons 1 and 3 at frame 5, and the two tracks traded cam_a for the rest
+// of the cut. The sighting after the sliver is not a continuation by eq. 6's
+// position part, so with the restart it predicts no change.
+TEST(TrackVelocityRestart, ASliverDoesNotSetTheHeightVelocity) {
+  const test::SynthTrackingScene scene("outdoor-4", 60, 3);
+  const TrackEvalReport with = scene.Evaluate(scene.Run("ours"));
+  const TrackEvalReport without = scene.Evaluate(scene.Run("no-velocity-restart"));
+  const int w = Negatives(with, 1, 0, 59) + Negatives(with, 3, 0, 59);
+  const int wo = Negatives(without, 1, 0, 59) + Negatives(without, 3, 0, 59);
+  EXPECT_LE(w, 15) << "persons 1 and 3 with the restart";
+  EXPECT_GE(wo, w + 40) << "with " << w << ", without " << wo;
+  EXPECT_GT(with.combined.accuracy, without.combined.accuracy + 0.2);
+  EXPECT_EQ(with.combined.jumps, 0);
+}
+
+}  // namespace
+}  // namespace panopose
