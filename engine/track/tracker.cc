@@ -1205,9 +1205,10 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
     // one observed ray (the floor filter's ray update; without it, the predicted
     // point dropped onto the ray).
     bool floor_valid = false;
-    if (t < static_cast<int>(restart_floor.size()) && restart_floor[t]) {
+    if (t < static_cast<int>(restart_floor.size()) && restart_floor[t]) {  // re-adoption of a young track
       tr.filter = FloorFilter{};
       tr.velocity = Eigen::Vector2d::Zero();
+      tr.floor_frame = -1;  // no velocity from the old point either (without the filter)
     }
     if (t < static_cast<int>(tri.size()) && tri[t] && tri[t]->tri.status == TriangulationStatus::kOk) {
       const Eigen::Vector2d p = tri[t]->tri.point;
