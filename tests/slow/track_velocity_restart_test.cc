@@ -1,6 +1,9 @@
 // Velocity restart and re-adoption (TrackerOptions::restart_velocity and
 // readopt_partner, docs/tracking.md "Velocity restart and re-adoption"), end to end
 // on the two synth scenes where they were found.
+#include <algorithm>
+#include <initializer_list>
+
 #include <gtest/gtest.h>
 
 #include "tests/slow/synth_tracking.h"
@@ -8,17 +11,19 @@
 namespace panopose {
 namespace {
 
-// Person-frames of `person` that are not positive in [from, to] (combined cameras).
-int Negatives(const TrackEvalReport& r, int person, int from, int to) {
-  for (const auto& p : r.people) {
-    if (p.person != person) continue;
-    int k = 0;
-    for (const auto& [a, b] : p.negative_ranges.back())
+// Person-frames of `persons` that are not positive in [from, to] (combined cameras).
+int Negatives(const TrackEvalReport& r, std::initializer_list<int> persons, int from, int to) {
+  int k = 0;
+  for (const int person : persons) {
+    const auto p = std::find_if(r.people.begin(), r.people.end(), [&](const auto& q) { return q.person == person; });
+    if (p == r.people.end()) {
+      ADD_FAILURE() << "no person " << person << " in the report";
+      continue;
+    }
+    for (const auto& [a, b] : p->negative_ranges.back())
       for (int f = a; f <= b; ++f) k += f >= from && f <= to;
-    return k;
   }
-  ADD_FAILURE() << "no person " << person << " in the report";
-  return 0;
+  return k;
 }
 
 // Outdoor-6, frame 0: cam_a sees persons 1 and 3 merged in one segment (person 1's
@@ -32,8 +37,8 @@ TEST(TrackReadopt, AFirstFrameMergeDoesNotLeaveTheTrackOnTheWrongPersonInTheOthe
   const test::SynthTrackingScene scene("outdoor-6", 20);
   const TrackEvalReport with = scene.Evaluate(scene.Run("ours"));
   const TrackEvalReport without = scene.Evaluate(scene.Run("no-readopt"));
-  const int w = Negatives(with, 1, 1, 19) + Negatives(with, 3, 1, 19);
-  const int wo = Negatives(without, 1, 1, 19) + Negatives(without, 3, 1, 19);
+  const int w = Negatives(with, {1, 3}, 1, 19);
+  const int wo = Negatives(without, {1, 3}, 1, 19);
   EXPECT_LE(w, 2) << "persons 1 and 3 after frame 0, with re-adoption";
   EXPECT_GE(wo, w + 8) << "with " << w << ", without " << wo;
   EXPECT_GT(with.combined.accuracy, without.combined.accuracy);
@@ -50,8 +55,8 @@ TEST(TrackVelocityRestart, ASliverDoesNotSetTheHeightVelocity) {
   const test::SynthTrackingScene scene("outdoor-4", 60, 3);
   const TrackEvalReport with = scene.Evaluate(scene.Run("ours"));
   const TrackEvalReport without = scene.Evaluate(scene.Run("no-velocity-restart"));
-  const int w = Negatives(with, 1, 0, 59) + Negatives(with, 3, 0, 59);
-  const int wo = Negatives(without, 1, 0, 59) + Negatives(without, 3, 0, 59);
+  const int w = Negatives(with, {1, 3}, 0, 59);
+  const int wo = Negatives(without, {1, 3}, 0, 59);
   EXPECT_LE(w, 15) << "persons 1 and 3 with the restart";
   EXPECT_GE(wo, w + 40) << "with " << w << ", without " << wo;
   EXPECT_GT(with.combined.accuracy, without.combined.accuracy + 0.2);
