@@ -55,6 +55,11 @@ struct StereoMatching {
   std::vector<int> a_to_b;     // optimal assignment, -1 = unpaired
   std::vector<int> b_to_a;
   const PairCost& pair(int i, int j) const { return pairs[size_t(i) * cost.cols + j]; }
+  // Camera `cam`'s (0 = a, 1 = b) segment s: its partner in the other camera under
+  // the optimal assignment (-1 = unpaired), and its pair with the other camera's
+  // segment `other`.
+  int partner(int cam, int s) const { return cam == 0 ? a_to_b[s] : b_to_a[s]; }
+  const PairCost& pair_of(int cam, int s, int other) const { return cam == 0 ? pair(s, other) : pair(other, s); }
 };
 
 // All pairs, then the optimal assignment rejecting pairs with cost >= reject_cost.

@@ -502,7 +502,7 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
       const Forced f = fc.forced[k];
       if (!f.reset_first) continue;  // a reassign corrects the one camera it names
       const int o = 1 - f.cam;
-      const int j = f.cam == 0 ? M.a_to_b[f.seg] : M.b_to_a[f.seg];
+      const int j = M.partner(f.cam, f.seg);
       if (j < 0 || fc.Occludes(f.person, o)) continue;
       const bool named = std::any_of(fc.forced.begin(), fc.forced.end(), [&](const Forced& g) {
         return g.cam == o && (g.person == f.person || g.seg == j);
@@ -654,7 +654,7 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
       for (int c = 0; c < 2; ++c) {
         const int mine = asg[c][t];
         if (mine < 0 || asg[1 - c][t] >= 0 || occluded(t, 1 - c)) continue;
-        const int partner = c == 0 ? M.a_to_b[mine] : M.b_to_a[mine];
+        const int partner = M.partner(c, mine);
         if (partner < 0 || owner[1 - c][partner] >= 0) continue;
         if (!reid_ok(t, 1 - c, partner)) continue;
         asg[1 - c][t] = partner;
@@ -675,7 +675,7 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
       for (int t = 0; t < nt; ++t) {
         const int i = asg[c][t];
         if (i < 0 || asg[1 - c][t] >= 0) continue;
-        const int j = c == 0 ? M.a_to_b[i] : M.b_to_a[i];
+        const int j = M.partner(c, i);
         if (j < 0) continue;
         const int u = owner[1 - c][j];
         if (u < 0 || u == t || asg[c][u] >= 0) continue;
@@ -889,9 +889,9 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
     // partner, when free and valid, is the person in the dropped camera.
     if (!options_.readopt_partner || occluded(t, drop) || locked[drop][t]) continue;
     const int k = 1 - drop, mine = asg[k][t];
-    const int partner = k == 0 ? M.a_to_b[mine] : M.b_to_a[mine];
+    const int partner = M.partner(k, mine);
     if (partner < 0 || owner[drop][partner] >= 0 || !reid_ok(t, drop, partner)) continue;
-    const PairCost& pp = k == 0 ? M.pair(mine, partner) : M.pair(partner, mine);
+    const PairCost& pp = M.pair_of(k, mine, partner);
     // A young track's floor point came from the pairing now in doubt: it restarts.
     const bool young = n - tracks[t].created <= options_.readopt_young_frames;
     if (!pair_valid(tracks[t], pp)) {
@@ -955,7 +955,7 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
         const PairCost* pair = nullptr;
         const int j = asg[1 - c][win];
         if (j >= 0) {
-          const PairCost& pc = c == 0 ? M.pair(s, j) : M.pair(j, s);
+          const PairCost& pc = M.pair_of(c, s, j);
           if (!pair_valid(tracks[win], pc)) continue;
           pair = &pc;
         }
@@ -1061,7 +1061,7 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
             if (std::isnan(cost) || cost > ts.reid_gate || !reid_ok(t, c, s)) continue;
             const int other = asg[1 - c][t];
             if (other >= 0) {
-              const PairCost& pc = c == 0 ? M.pair(s, other) : M.pair(other, s);
+              const PairCost& pc = M.pair_of(c, s, other);
               if (!std::isfinite(pc.total)) continue;
               if (tr.floor_frame >= 0 && pc.tri.status == TriangulationStatus::kOk) {
                 if ((pc.tri.point - predicted_floor(tr)).norm() > floor_slack(tr)) continue;
@@ -1090,7 +1090,7 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
           owner[c][s] = t;
           const int other = asg[1 - c][t];
           if (other >= 0) {
-            const PairCost& pc = c == 0 ? M.pair(s, other) : M.pair(other, s);
+            const PairCost& pc = M.pair_of(c, s, other);
             if (std::isfinite(pc.total)) tri[t] = &pc;
           }
         }

@@ -89,6 +89,13 @@ TEST(StereoMatch, PairsByGeometryAndForbidsImpossibleRays) {
   const StereoMatching m = MatchStereo(sa, sb, a, b, {}, {});
   EXPECT_EQ(m.a_to_b[1], 0);
   EXPECT_EQ(m.a_to_b[0], 1);
+  // The camera-indexed views of the same assignment and pairs.
+  EXPECT_EQ(m.partner(0, 1), 0);
+  EXPECT_EQ(m.partner(1, 0), 1);
+  EXPECT_EQ(m.partner(1, 1), 0);
+  EXPECT_EQ(&m.pair_of(0, 1, 0), &m.pair(1, 0));
+  EXPECT_EQ(&m.pair_of(1, 0, 1), &m.pair(1, 0));
+  EXPECT_EQ(&m.pair_of(1, 1, 0), &m.pair(0, 1));
 }
 
 // A segment whose top row is at the image of `head` (a point on a person's crown).
