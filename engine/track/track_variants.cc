@@ -15,7 +15,8 @@ std::vector<std::string> TrackerVariantNames() {
           "literal-height-prediction", "literal-azimuth-prediction", "literal-reject",
           "occlusion-aware-height", "no-reid", "single-camera-births", "no-consolidation",
           "no-partial-floor", "no-merged-segments", "no-floor-filter", "no-backward-fill",
-          "no-swap-repair", "no-swap-transfer", "no-height-agreement", "no-velocity-restart", "no-readopt"};
+          "no-swap-repair", "no-swap-transfer", "no-height-agreement", "no-velocity-restart", "no-readopt",
+          "no-merged-noise-floor"};
 }
 
 void ApplyTrackerVariant(const std::string& v, TrackerOptions* o) {
@@ -73,6 +74,7 @@ void ApplyTrackerVariant(const std::string& v, TrackerOptions* o) {
   else if (v == "no-seed-partner") o->seed_partner = false;
   else if (v == "no-velocity-restart") o->restart_velocity = false;
   else if (v == "no-readopt") o->readopt_partner = false;
+  else if (v == "no-merged-noise-floor") o->merged_noise_floor = false;
   else {
     std::string known;
     for (const auto& n : TrackerVariantNames()) known += (known.empty() ? "" : ", ") + n;

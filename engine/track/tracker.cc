@@ -33,6 +33,13 @@ constexpr int kSwapMemoryFrames = 60;
 constexpr int kMergedMaxGap = 15;
 constexpr double kMergedHeightTolerance = 0.15;
 constexpr double kMergedMinMissPx = 20.0;
+// TrackerOptions::merged_noise_floor: the floor for an owner whose height miss exceeds
+// kMergedNoiseRatio times its own height noise (from kMergedNoiseSamples sightings
+// or more); image pixels, not scaled with the width.
+constexpr double kMergedMaskNoisePx = 12.0;
+constexpr double kMergedNoiseRatio = 8.0;
+constexpr int kMergedNoiseSamples = 10;
+constexpr double kHeightNoiseWeight = 0.2;  // of the newest sighting in CameraTrackState::iota_noise
 
 struct Forced {
   int cam, seg, person;
@@ -912,7 +919,8 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
   // Candidates: the segment's owner and the tracks unseen in c this frame, each seen
   // in c within kMergedMaxGap frames and predicted inside the segment's width. If
   // the owner's predicted height misses the segment's by more than
-  // kMergedHeightTolerance (relative) and a candidate's is within it, the candidate
+  // kMergedHeightTolerance (relative) and by kMergedMinMissPx (or the mask noise, for
+  // a steady owner: merged_noise_floor) and a candidate's is within it, the candidate
   // of the closest height takes the segment and the owner is unseen in c. A segment
   // nobody took goes to such a candidate when it is the only one of the segment's
   // height among two or more (the others missing by kMergedMinMissPx too). The change
@@ -934,9 +942,17 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
           return CircularDistRad(sf.stats.theta, preds[c][t].theta) * width / kTwoPi <= 0.5 * sf.stats.width_px;
         };
         auto height_miss = [&](int t) { return std::fabs(preds[c][t].iota / sf.stats.iota - 1.0); };
-        if (cur >= 0 && (!candidate(cur) || height_miss(cur) <= kMergedHeightTolerance ||
-                         std::fabs(preds[c][cur].iota - sf.stats.iota) < min_px))
-          continue;
+        if (cur >= 0) {
+          // The owner's own height noise in c can lower the floor (merged_noise_floor).
+          const CameraTrackState& oc = tracks[cur].cam[c];
+          const double owner_px = options_.merged_noise_floor && oc.iota_noise_n >= kMergedNoiseSamples &&
+                                          height_miss(cur) > kMergedNoiseRatio * oc.iota_noise
+                                      ? std::min(min_px, kMergedMaskNoisePx)
+                                      : min_px;
+          if (!candidate(cur) || height_miss(cur) <= kMergedHeightTolerance ||
+              std::fabs(preds[c][cur].iota - sf.stats.iota) < owner_px)
+            continue;
+        }
         int win = -1, others = 0, fitting = 0;
         bool others_clear = true;  // every other candidate misses by min_px too
         for (int t = 0; t < nt; ++t) {
@@ -1174,6 +1190,12 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
         const bool cut = sf.stats.bottom_y < bottom_pred - 0.1 * pr.full_iota &&
                          std::fabs(sf.stats.top_y - pr.top) < 0.1 * pr.full_iota;
         if (cut) full = std::max(sf.stats.iota, pr.full_iota);
+      }
+      // The track's height noise in c (merged_noise_floor), from continuations only.
+      if (!jump && pr.iota > 0 && cs.frame1 >= 0 && sf.stats.iota > 0) {
+        const double r = std::fabs(sf.stats.iota / pr.iota - 1.0);
+        cs.iota_noise = cs.iota_noise_n == 0 ? r : (1.0 - kHeightNoiseWeight) * cs.iota_noise + kHeightNoiseWeight * r;
+        ++cs.iota_noise_n;
       }
       cs.top2 = cs.frame1 >= 0 ? cs.top1 : sf.stats.top_y;
       cs.full2 = cs.frame1 >= 0 ? cs.full1 : full;

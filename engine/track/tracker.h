@@ -130,6 +130,14 @@ struct TrackerOptions {
   // its floor filter restarts there.
   bool readopt_partner = true;
   int readopt_young_frames = 30;
+  // Merged segments' noise floor (ours, docs/tracking.md "Merged segments"): step 6b
+  // leaves a segment with its owner while the owner's predicted height misses it by
+  // less than a pixel floor (kMergedMinMissPx at 1920 columns), so a far person's
+  // track keeps a merged segment of a nearer person 17 px taller. With this option
+  // the floor drops to the mask noise (12 image pixels) for an owner whose miss is
+  // over 8 times its own height noise in that camera (CameraTrackState::iota_noise,
+  // at least 10 sightings): a steady track, not one whose segments flicker.
+  bool merged_noise_floor = true;
   // Baseline (a): nearest centroid per camera, no appearance, no wraparound
   // (what a perspective tracker does at the seam).
   bool nearest_centroid_baseline = false;
@@ -205,6 +213,11 @@ struct CameraTrackState {
   // Occlusion-aware height: top rows and the unoccluded body height (pixels); the
   // full height is carried over frames where the bottom was cut short.
   double top1 = 0, top2 = 0, full1 = 0, full2 = 0;
+  // The track's own height noise in this camera (TrackerOptions::merged_noise_floor):
+  // an exponential mean of |observed / predicted height - 1| over the sightings that
+  // continued a prediction, and how many there were.
+  double iota_noise = 0;
+  int iota_noise_n = 0;
   BandModel last, first;
   std::shared_ptr<const Appearance> first_app;  // full colour model of `first` (re-identification)
 };

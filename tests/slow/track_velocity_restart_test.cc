@@ -1,7 +1,9 @@
 // Velocity restart and re-adoption (TrackerOptions::restart_velocity and
-// readopt_partner, docs/tracking.md "Velocity restart and re-adoption"), end to end
-// on the two synth scenes where they were found.
+// readopt_partner, docs/tracking.md "Velocity restart and re-adoption") and the
+// merged-segment step's noise floor (merged_noise_floor, "Merged segments"), end to
+// end on the synth scenes where they were found.
 #include <algorithm>
+#include <cstdio>
 #include <initializer_list>
 
 #include <gtest/gtest.h>
@@ -60,6 +62,25 @@ TEST(TrackVelocityRestart, ASliverDoesNotSetTheHeightVelocity) {
   EXPECT_LE(w, 15) << "persons 1 and 3 with the restart";
   EXPECT_GE(wo, w + 40) << "with " << w << ", without " << wo;
   EXPECT_GT(with.combined.accuracy, without.combined.accuracy + 0.2);
+  EXPECT_EQ(with.combined.jumps, 0);
+}
+
+// Outdoor-6 seed 2, frames 175-186: persons 0 and 1 merge in cam_b, and the merged
+// segment has person 0's height (78 px). Person 1's track takes it: its predicted
+// 61 px miss by 28 %, but by only 17 px, under the 20 px floor, so without the noise
+// floor it keeps the segment and the two tracks trade cam_b until the merge ends.
+// Person 1's track is steady in cam_b (height noise about 2 %), so the 28 % miss
+// counts with the noise floor, and person 0's track takes the segment.
+TEST(TrackMergedSegments, ASteadyOwnerOfTheWrongHeightGivesTheMergedSegmentUp) {
+  const test::SynthTrackingScene scene("outdoor-6", 200, 2);
+  const TrackEvalReport with = scene.Evaluate(scene.Run("ours"));
+  const TrackEvalReport without = scene.Evaluate(scene.Run("no-merged-noise-floor"));
+  const int w = Negatives(with, {0, 1}, 170, 199);
+  const int wo = Negatives(without, {0, 1}, 170, 199);
+  EXPECT_LE(w, 6) << "persons 0 and 1 over the merge, with the noise floor";
+  std::printf("noise floor: %d vs %d negatives, accuracy %.4f vs %.4f\n", w, wo, with.combined.accuracy, without.combined.accuracy);
+  EXPECT_GE(wo, w + 8) << "with " << w << ", without " << wo;
+  EXPECT_GT(with.combined.accuracy, without.combined.accuracy);
   EXPECT_EQ(with.combined.jumps, 0);
 }
 

@@ -37,7 +37,8 @@ TEST(TrackVariants, EveryListedNameAppliesAndChangesSomething) {
         o.backward_fill != defaults.backward_fill || o.swap_repair != defaults.swap_repair ||
         o.swap_repair_transfer != defaults.swap_repair_transfer ||
         o.match.phi_height != defaults.match.phi_height || o.seed_partner != defaults.seed_partner ||
-        o.restart_velocity != defaults.restart_velocity || o.readopt_partner != defaults.readopt_partner;
+        o.restart_velocity != defaults.restart_velocity || o.readopt_partner != defaults.readopt_partner ||
+        o.merged_noise_floor != defaults.merged_noise_floor;
     EXPECT_TRUE(changed) << name;
   }
 }
