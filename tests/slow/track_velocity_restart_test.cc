@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <initializer_list>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -28,6 +29,25 @@ int Negatives(const TrackEvalReport& r, std::initializer_list<int> persons, int 
   return k;
 }
 
+// A fix's run against its variant off: the reports and the negatives of `persons` in
+// [from, to] with and without it.
+struct Comparison {
+  TrackEvalReport with, without;
+  int neg_with = 0, neg_without = 0;
+};
+
+Comparison Compare(const test::SynthTrackingScene& scene, const std::string& off, std::initializer_list<int> persons,
+                   int from, int to) {
+  Comparison r;
+  r.with = scene.Evaluate(scene.Run("ours"));
+  r.without = scene.Evaluate(scene.Run(off));
+  r.neg_with = Negatives(r.with, persons, from, to);
+  r.neg_without = Negatives(r.without, persons, from, to);
+  std::printf("%s: %d negative person-frames with the fix, %d without; accuracy %.4f vs %.4f\n", off.c_str(),
+              r.neg_with, r.neg_without, r.with.combined.accuracy, r.without.combined.accuracy);
+  return r;
+}
+
 // Outdoor-6, frame 0: cam_a sees persons 1 and 3 merged in one segment (person 1's
 // height), cam_b misses person 1. The track born there pairs the merged segment with
 // person 3's cam_b segment. At frame 1 the pair fails the triangulation check and its
@@ -37,14 +57,11 @@ int Negatives(const TrackEvalReport& r, std::initializer_list<int> persons, int 
 // hides person 3 in cam_a.
 TEST(TrackReadopt, AFirstFrameMergeDoesNotLeaveTheTrackOnTheWrongPersonInTheOtherCamera) {
   const test::SynthTrackingScene scene("outdoor-6", 20);
-  const TrackEvalReport with = scene.Evaluate(scene.Run("ours"));
-  const TrackEvalReport without = scene.Evaluate(scene.Run("no-readopt"));
-  const int w = Negatives(with, {1, 3}, 1, 19);
-  const int wo = Negatives(without, {1, 3}, 1, 19);
-  EXPECT_LE(w, 2) << "persons 1 and 3 after frame 0, with re-adoption";
-  EXPECT_GE(wo, w + 8) << "with " << w << ", without " << wo;
-  EXPECT_GT(with.combined.accuracy, without.combined.accuracy);
-  EXPECT_EQ(with.combined.jumps, 0);
+  const Comparison r = Compare(scene, "no-readopt", {1, 3}, 1, 19);
+  EXPECT_LE(r.neg_with, 2) << "persons 1 and 3 after frame 0, with re-adoption";
+  EXPECT_GE(r.neg_without, r.neg_with + 8);
+  EXPECT_GT(r.with.combined.accuracy, r.without.combined.accuracy);
+  EXPECT_EQ(r.with.combined.jumps, 0);
 }
 
 // Outdoor-4 seed 3: person 3's cam_a segment shrinks to a 14-pixel sliver at frame 3
@@ -55,14 +72,11 @@ TEST(TrackReadopt, AFirstFrameMergeDoesNotLeaveTheTrackOnTheWrongPersonInTheOthe
 // position part, so with the restart it predicts no change.
 TEST(TrackVelocityRestart, ASliverDoesNotSetTheHeightVelocity) {
   const test::SynthTrackingScene scene("outdoor-4", 60, 3);
-  const TrackEvalReport with = scene.Evaluate(scene.Run("ours"));
-  const TrackEvalReport without = scene.Evaluate(scene.Run("no-velocity-restart"));
-  const int w = Negatives(with, {1, 3}, 0, 59);
-  const int wo = Negatives(without, {1, 3}, 0, 59);
-  EXPECT_LE(w, 15) << "persons 1 and 3 with the restart";
-  EXPECT_GE(wo, w + 40) << "with " << w << ", without " << wo;
-  EXPECT_GT(with.combined.accuracy, without.combined.accuracy + 0.2);
-  EXPECT_EQ(with.combined.jumps, 0);
+  const Comparison r = Compare(scene, "no-velocity-restart", {1, 3}, 0, 59);
+  EXPECT_LE(r.neg_with, 15) << "persons 1 and 3 with the restart";
+  EXPECT_GE(r.neg_without, r.neg_with + 40);
+  EXPECT_GT(r.with.combined.accuracy, r.without.combined.accuracy + 0.2);
+  EXPECT_EQ(r.with.combined.jumps, 0);
 }
 
 // Outdoor-6 seed 2, frames 175-186: persons 0 and 1 merge in cam_b, and the merged
@@ -73,15 +87,11 @@ TEST(TrackVelocityRestart, ASliverDoesNotSetTheHeightVelocity) {
 // counts with the noise floor, and person 0's track takes the segment.
 TEST(TrackMergedSegments, ASteadyOwnerOfTheWrongHeightGivesTheMergedSegmentUp) {
   const test::SynthTrackingScene scene("outdoor-6", 200, 2);
-  const TrackEvalReport with = scene.Evaluate(scene.Run("ours"));
-  const TrackEvalReport without = scene.Evaluate(scene.Run("no-merged-noise-floor"));
-  const int w = Negatives(with, {0, 1}, 170, 199);
-  const int wo = Negatives(without, {0, 1}, 170, 199);
-  EXPECT_LE(w, 6) << "persons 0 and 1 over the merge, with the noise floor";
-  std::printf("noise floor: %d vs %d negatives, accuracy %.4f vs %.4f\n", w, wo, with.combined.accuracy, without.combined.accuracy);
-  EXPECT_GE(wo, w + 8) << "with " << w << ", without " << wo;
-  EXPECT_GT(with.combined.accuracy, without.combined.accuracy);
-  EXPECT_EQ(with.combined.jumps, 0);
+  const Comparison r = Compare(scene, "no-merged-noise-floor", {0, 1}, 170, 199);
+  EXPECT_LE(r.neg_with, 6) << "persons 0 and 1 over the merge, with the noise floor";
+  EXPECT_GE(r.neg_without, r.neg_with + 8);
+  EXPECT_GT(r.with.combined.accuracy, r.without.combined.accuracy);
+  EXPECT_EQ(r.with.combined.jumps, 0);
 }
 
 }  // namespace
