@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <string>
+#include <system_error>
 
 #include "engine/session/project.h"
 #include "engine/synth/presets.h"
@@ -18,10 +19,21 @@ namespace panopose::test {
 
 constexpr int kSmallFrames = 40;
 
+// The folder is removed when the test process exits (each ctest test is a process of
+// its own, and every one of them used to leave its megabyte behind in /tmp).
+struct SmallSynthFolder {
+  std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("panopose-ui-small-" + std::to_string(::getpid()));
+  ~SmallSynthFolder() {
+    std::error_code ec;
+    std::filesystem::remove_all(dir, ec);
+  }
+};
+
 inline std::filesystem::path SmallSynthProject() {
+  static const SmallSynthFolder folder;
   static const std::filesystem::path project = [] {
-    const std::filesystem::path dir =
-        std::filesystem::temp_directory_path() / ("panopose-ui-small-" + std::to_string(::getpid()));
+    const std::filesystem::path& dir = folder.dir;
     std::filesystem::remove_all(dir);
     Json j = synth::PresetJson("random-walk");
     synth::SpecOverrides o;
