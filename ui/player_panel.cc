@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <set>
+#include <string>
 #include <system_error>
 
 #include <imgui.h>
@@ -343,6 +344,13 @@ void PlayerPanel::DrawOverlays(const PanelContext& ctx, int view, const ViewMapp
 
   const float scale = m.scale();
   const std::vector<int> owners = AttachedOwners(s, tc, frame, *det, W);
+  struct PendingLabel {
+    int person = -1;
+    std::string text;
+    ImVec2 anchor;  // top centre of the segment (screen)
+    ScreenRect box;  // where the label would go on its own
+  };
+  std::vector<PendingLabel> labels;
   for (size_t i = 0; i < det->segments.size(); ++i) {
     const Segment& seg = det->segments[i];
     const WrappedMask& mk = seg.mask;
@@ -418,17 +426,31 @@ void PlayerPanel::DrawOverlays(const PanelContext& ctx, int view, const ViewMapp
         }
       }
       if (o.labels) {
-        char label[32];
-        if (person >= 0) std::snprintf(label, sizeof label, "P%d", person);
-        else std::snprintf(label, sizeof label, "?");
-        const ImVec2 ts = ImGui::CalcTextSize(label);
-        const float cx = m.ScreenX(mk.x0 + 0.5 * mk.crop.cols, k);
-        const float top = m.ScreenY(mk.y0) - ts.y - 6.f;
-        const ImVec2 a(cx - 0.5f * ts.x - 4.f, top), b(cx + 0.5f * ts.x + 4.f, top + ts.y + 2.f);
-        dl->AddRectFilled(a, b, IM_COL32(20, 22, 26, 200), 3.f);
-        dl->AddRect(a, b, PersonColor(person), 3.f);
-        dl->AddText(ImVec2(a.x + 4.f, a.y + 1.f), PersonColor(person), label);
+        PendingLabel l;
+        l.person = person;
+        if (person >= 0) l.text = "P" + std::to_string(person);
+        else l.text = "?";
+        const ImVec2 ts = ImGui::CalcTextSize(l.text.c_str());
+        l.anchor = ImVec2(m.ScreenX(mk.x0 + 0.5 * mk.crop.cols, k), m.ScreenY(mk.y0));
+        l.box = {l.anchor.x - 0.5f * ts.x - 4.f, l.anchor.y - ts.y - 6.f, ts.x + 8.f, ts.y + 2.f};
+        labels.push_back(std::move(l));
       }
+    }
+  }
+  // Labels last, stacked where they would overlap (people side by side at one
+  // azimuth), each moved one with a leader line to its segment.
+  if (!labels.empty()) {
+    std::vector<ScreenRect> boxes;
+    for (const PendingLabel& l : labels) boxes.push_back(l.box);
+    const std::vector<float> tops = StackLabels(boxes);
+    for (size_t i = 0; i < labels.size(); ++i) {
+      const PendingLabel& l = labels[i];
+      const ImU32 col = PersonColor(l.person);
+      const ImVec2 a(l.box.x, tops[i]), b(l.box.x + l.box.w, tops[i] + l.box.h);
+      if (tops[i] < l.box.y - 0.5f) dl->AddLine(ImVec2(l.anchor.x, b.y), ImVec2(l.anchor.x, l.anchor.y - 2.f), col, 1.f);
+      dl->AddRectFilled(a, b, IM_COL32(20, 22, 26, 200), 3.f);
+      dl->AddRect(a, b, col, 3.f);
+      dl->AddText(ImVec2(a.x + 4.f, a.y + 1.f), col, l.text.c_str());
     }
   }
 

@@ -56,6 +56,36 @@ double UnwrapNear(double x, double ref, double width) {
   return ref + std::remainder(x - ref, width);
 }
 
+std::vector<float> StackLabels(const std::vector<ScreenRect>& boxes, float gap) {
+  std::vector<int> order(boxes.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    if (boxes[a].y != boxes[b].y) return boxes[a].y > boxes[b].y;
+    return boxes[a].x < boxes[b].x;
+  });
+  std::vector<float> top(boxes.size());
+  std::vector<int> placed;
+  for (const int i : order) {
+    const ScreenRect& r = boxes[i];
+    float y = r.y;
+    // Each move goes above one placed box, so |placed| moves at most.
+    for (size_t tries = 0; tries <= placed.size(); ++tries) {
+      int hit = -1;
+      for (const int j : placed) {
+        const ScreenRect& q = boxes[j];
+        const bool x_overlap = r.x < q.x + q.w + gap && q.x < r.x + r.w + gap;
+        const bool y_overlap = y < top[j] + q.h + gap && top[j] < y + r.h + gap;
+        if (x_overlap && y_overlap && (hit < 0 || top[j] < top[hit])) hit = j;
+      }
+      if (hit < 0) break;
+      y = top[hit] - r.h - gap;
+    }
+    top[i] = y;
+    placed.push_back(i);
+  }
+  return top;
+}
+
 ScreenRect FitRect(int image_w, int image_h, ScreenRect avail) {
   const float aspect = float(std::max(1, image_w)) / float(std::max(1, image_h));
   float w = avail.w, h = avail.w / aspect;

@@ -53,6 +53,14 @@ class ViewMapping {
 // difference, as eq. 4 does for azimuths).
 double UnwrapNear(double x, double ref, double width);
 
+// Label boxes placed without overlap: each box (screen rect, y = its preferred top)
+// keeps its x and moves up, in order of preferred top from the bottom up (then left
+// to right), until it overlaps no box placed before it, keeping `gap` pixels
+// between boxes. Returns the new top of every box, in input order. People standing
+// side by side at one azimuth (or merged in one segment) get a label each, stacked
+// above their heads instead of drawn over one another.
+std::vector<float> StackLabels(const std::vector<ScreenRect>& boxes, float gap = 2.f);
+
 // Fits a 2:1 (or image_w:image_h) image into `avail`, centred.
 ScreenRect FitRect(int image_w, int image_h, ScreenRect avail);
 

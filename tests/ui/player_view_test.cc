@@ -1,4 +1,7 @@
 // ViewMapping (ui/player_view.h): roll, zoom and the wrap-aware shifts of overlays (no GL).
+#include <cmath>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 #include "ui/app_state.h"
@@ -59,6 +62,36 @@ TEST(UnwrapNear, ShortestCircularDifference) {
   EXPECT_DOUBLE_EQ(UnwrapNear(5, 955, kW), 965);
   EXPECT_DOUBLE_EQ(UnwrapNear(955, 5, kW), -5);
   EXPECT_DOUBLE_EQ(UnwrapNear(300, 320, kW), 300);
+}
+
+TEST(StackLabels, SeparateLabelsStayWhereTheyAre) {
+  const std::vector<float> tops = StackLabels({{10, 100, 30, 16}, {60, 90, 30, 16}});
+  ASSERT_EQ(tops.size(), 2u);
+  EXPECT_FLOAT_EQ(tops[0], 100.f);
+  EXPECT_FLOAT_EQ(tops[1], 90.f);
+}
+
+TEST(StackLabels, OverlappingLabelsStackUpwardsInOrderOfTheirTops) {
+  // Three people side by side: the lowest label keeps its place, the others go
+  // above it one by one, 2 px apart; a fourth far to the right is untouched.
+  const std::vector<ScreenRect> boxes = {{100, 95, 30, 16}, {110, 100, 30, 16}, {105, 98, 30, 16}, {300, 95, 30, 16}};
+  const std::vector<float> tops = StackLabels(boxes, 2.f);
+  ASSERT_EQ(tops.size(), 4u);
+  EXPECT_FLOAT_EQ(tops[1], 100.f);            // lowest: stays
+  EXPECT_FLOAT_EQ(tops[2], 100.f - 18.f);     // next: above it
+  EXPECT_FLOAT_EQ(tops[0], 100.f - 36.f);     // then above both
+  EXPECT_FLOAT_EQ(tops[3], 95.f);
+  for (size_t i = 0; i < 3; ++i)
+    for (size_t j = i + 1; j < 3; ++j) EXPECT_GE(std::fabs(tops[i] - tops[j]), 18.f - 1e-4f) << i << " " << j;
+}
+
+TEST(StackLabels, ALabelGoesAboveEveryBoxItWouldHit) {
+  // The third box moves above the first; the second then has to clear the third's
+  // new place, not only its own.
+  const std::vector<float> tops = StackLabels({{0, 100, 40, 10}, {0, 85, 40, 10}, {0, 95, 40, 10}}, 2.f);
+  EXPECT_FLOAT_EQ(tops[0], 100.f);
+  EXPECT_FLOAT_EQ(tops[2], 88.f);
+  EXPECT_FLOAT_EQ(tops[1], 76.f);
 }
 
 TEST(FitRect, KeepsTheAspectCentred) {
