@@ -1,4 +1,7 @@
 #include <algorithm>
+#include <set>
+#include <string>
+#include <vector>
 
 #include "engine/fit/fit_inputs.h"
 #include "engine/fit/fit_results_io.h"
@@ -8,6 +11,7 @@
 #include "ui/line_renderer.h"
 #include "ui/orbit_camera.h"
 #include "ui/panels.h"
+#include "ui/player_view.h"
 #include "ui/render_target.h"
 
 namespace panopose::ui {
@@ -180,18 +184,43 @@ void View3DPanel::Draw(PanelContext& ctx) {
                   ToImU32(col), c.name.c_str());
     }
   }
+  // Identity labels: above the tracked floor post, else (a person seen by one camera
+  // has no floor point) above the fitted skeleton's head; stacked where they overlap.
+  struct Label {
+    int id;
+    std::string text;
+  };
+  std::vector<Label> labels;
+  std::vector<ScreenRect> boxes;
+  std::set<int> labelled;
+  auto add_label = [&](int id, const Eigen::Vector3d& at) {
+    Eigen::Vector2d px;
+    if (labelled.count(id) || !ProjectToViewport(clip_from_world, at, vp, &px)) return;
+    labelled.insert(id);
+    Label l{id, "P" + std::to_string(id)};
+    const ImVec2 ts = ImGui::CalcTextSize(l.text.c_str());
+    boxes.push_back({p0.x + float(px.x()) - ts.x * 0.5f, p0.y + float(px.y()) - ts.y, ts.x, ts.y});
+    labels.push_back(std::move(l));
+  };
   const auto& result = ctx.state.tracking.result;
-  if (result && ctx.state.frame < static_cast<int>(result->frames.size()))
-    for (const TrackedPerson& p : result->frames[ctx.state.frame].people) {
-      Eigen::Vector2d px;
-      if (!p.floor_valid ||
-          !ProjectToViewport(clip_from_world, Eigen::Vector3d(p.floor.x(), p.floor.y(), 1.85), vp, &px))
-        continue;
-      char label[16];
-      std::snprintf(label, sizeof label, "P%d", p.id);
-      const ImVec2 ts = ImGui::CalcTextSize(label);
-      dl->AddText(ImVec2(p0.x + float(px.x()) - ts.x * 0.5f, p0.y + float(px.y()) - ts.y), PersonColor(p.id), label);
+  const int frame = ctx.state.frame;
+  if (result && frame >= 0 && frame < static_cast<int>(result->frames.size()))
+    for (const TrackedPerson& p : result->frames[frame].people)
+      if (p.floor_valid) add_label(p.id, Eigen::Vector3d(p.floor.x(), p.floor.y(), 1.85));
+  const auto& fits = ctx.state.tracking.fits;
+  if (fits && ctx.view.player.overlays.skeleton)
+    for (const PersonFit& pf : fits->people) {
+      if (frame < 0 || frame >= static_cast<int>(pf.frames.size())) continue;
+      const FitFrame& ff = pf.frames[frame];
+      if (ff.status == FitStatus::kMissing) continue;
+      int top = -1;
+      for (int j = 0; j < kNumJoints; ++j)
+        if (ff.pose.valid[j] && (top < 0 || ff.pose.joints[j].z() > ff.pose.joints[top].z())) top = j;
+      if (top >= 0) add_label(pf.person_id, ff.pose.joints[top] + Eigen::Vector3d(0, 0, 0.25));
     }
+  const std::vector<float> tops = StackLabels(boxes);
+  for (size_t i = 0; i < labels.size(); ++i)
+    dl->AddText(ImVec2(boxes[i].x, tops[i]), PersonColor(labels[i].id), labels[i].text.c_str());
   const ImU32 hint = ImGui::GetColorU32(ImGuiCol_TextDisabled);
   const char* title =
       !ctx.state.project ? "No project: floor grid only"
