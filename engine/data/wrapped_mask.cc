@@ -1,5 +1,6 @@
 #include "engine/data/wrapped_mask.h"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -29,27 +30,8 @@ cv::Mat1b WrappedMask::ToFullImage() const {
   return full;
 }
 
-WrappedMask WrappedMask::FromFullImage(const cv::Mat1b& full, bool wrap_horizontal) {
-  WrappedMask m;
-  m.image_width = full.cols;
-  m.image_height = full.rows;
-  const int w = full.cols, h = full.rows;
-  std::vector<char> col_used(w, 0);
-  int ymin = h, ymax = -1;
-  for (int y = 0; y < h; ++y) {
-    const uchar* row = full.ptr<uchar>(y);
-    bool any = false;
-    for (int x = 0; x < w; ++x)
-      if (row[x]) {
-        col_used[x] = 1;
-        any = true;
-      }
-    if (any) {
-      ymin = std::min(ymin, y);
-      ymax = y;
-    }
-  }
-  if (ymax < 0) return m;
+void WrappedMaskColumns(const std::vector<char>& col_used, bool wrap_horizontal, int* start_out, int* count_out) {
+  const int w = static_cast<int>(col_used.size());
   int start = 0, width = 0;
   if (!wrap_horizontal) {
     int xmin = w, xmax = -1;
@@ -83,6 +65,33 @@ WrappedMask WrappedMask::FromFullImage(const cv::Mat1b& full, bool wrap_horizont
       width = w - best_len;
     }
   }
+  *start_out = start;
+  *count_out = width;
+}
+
+WrappedMask WrappedMask::FromFullImage(const cv::Mat1b& full, bool wrap_horizontal) {
+  WrappedMask m;
+  m.image_width = full.cols;
+  m.image_height = full.rows;
+  const int w = full.cols, h = full.rows;
+  std::vector<char> col_used(w, 0);
+  int ymin = h, ymax = -1;
+  for (int y = 0; y < h; ++y) {
+    const uchar* row = full.ptr<uchar>(y);
+    bool any = false;
+    for (int x = 0; x < w; ++x)
+      if (row[x]) {
+        col_used[x] = 1;
+        any = true;
+      }
+    if (any) {
+      ymin = std::min(ymin, y);
+      ymax = y;
+    }
+  }
+  if (ymax < 0) return m;
+  int start = 0, width = 0;
+  WrappedMaskColumns(col_used, wrap_horizontal, &start, &width);
   m.x0 = start;
   m.y0 = ymin;
   m.crop = cv::Mat1b(ymax - ymin + 1, width, uchar(0));

@@ -3,6 +3,8 @@
 // so a person straddling the seam is one mask, not two.
 #pragma once
 
+#include <vector>
+
 #include <opencv2/core.hpp>
 
 namespace panopose {
@@ -24,5 +26,11 @@ struct WrappedMask {
   // (circularly), so a mask touching both edges becomes one wrapped box.
   static WrappedMask FromFullImage(const cv::Mat1b& full, bool wrap_horizontal);
 };
+
+// The crop's columns for a mask whose non-empty image columns are flagged in
+// `column_used` (one per image column): FromFullImage's rule, shared with the
+// importers that build a crop without a full-size image (engine/io/coco_rle.h).
+// Sets *start in [0, width) and *count >= 1; call only when some column is used.
+void WrappedMaskColumns(const std::vector<char>& column_used, bool wrap_horizontal, int* start, int* count);
 
 }  // namespace panopose

@@ -1,5 +1,7 @@
 #include "engine/io/coco_rle.h"
 
+#include <algorithm>
+
 #include "engine/core/error.h"
 
 namespace panopose {
@@ -155,6 +157,58 @@ CocoRle RleFromJson(const JsonCursor& c) {
     for (double v : counts.AsDoubles()) rle.counts.push_back(static_cast<uint32_t>(v));
   }
   return rle;
+}
+
+WrappedMask RleToWrappedMask(const CocoRle& rle, bool wrap_horizontal) {
+  WrappedMask m;
+  m.image_width = rle.width;
+  m.image_height = rle.height;
+  const int64_t h = rle.height, w = rle.width;
+  if (h <= 0 || w <= 0) return m;
+  // Pass 1: the used columns and rows. Runs are column-major: pixel i is at column
+  // i / h, row i % h; a run that reaches into the next column covers a column end
+  // and a column start, so all rows.
+  std::vector<char> used(static_cast<size_t>(w), 0);
+  int64_t ymin = h, ymax = -1, pos = 0;
+  for (size_t k = 0; k < rle.counts.size(); ++k) {
+    const int64_t len = rle.counts[k];
+    if (k % 2 == 1 && len > 0) {
+      const int64_t a = pos, b = pos + len - 1;  // inclusive
+      const int64_t ca = a / h, cb = std::min(b / h, w - 1);
+      for (int64_t c = ca; c <= cb; ++c) used[static_cast<size_t>(c)] = 1;
+      if (ca == cb) {
+        ymin = std::min(ymin, a % h);
+        ymax = std::max(ymax, b % h);
+      } else {
+        ymin = 0;
+        ymax = h - 1;
+      }
+    }
+    pos += len;
+  }
+  if (ymax < 0) return m;
+  int start = 0, count = 0;
+  WrappedMaskColumns(used, wrap_horizontal, &start, &count);
+  m.x0 = start;
+  m.y0 = static_cast<int>(ymin);
+  m.crop = cv::Mat1b(static_cast<int>(ymax - ymin + 1), count, uchar(0));
+  // Pass 2: fill the crop, column piece by column piece.
+  pos = 0;
+  for (size_t k = 0; k < rle.counts.size(); ++k) {
+    const int64_t len = rle.counts[k];
+    if (k % 2 == 1 && len > 0) {
+      for (int64_t i = pos, end = std::min(pos + len, h * w); i < end;) {
+        const int64_t c = i / h, r0 = i % h;
+        const int64_t r1 = std::min(h, r0 + (end - i));  // exclusive, within column c
+        const int64_t u = ((c - start) % w + w) % w;
+        if (u < count)
+          for (int64_t r = r0; r < r1; ++r) m.crop(static_cast<int>(r - ymin), static_cast<int>(u)) = 255;
+        i += r1 - r0;
+      }
+    }
+    pos += len;
+  }
+  return m;
 }
 
 }  // namespace panopose

@@ -17,6 +17,7 @@
 #include <opencv2/core.hpp>
 
 #include "engine/core/json_file.h"
+#include "engine/data/wrapped_mask.h"
 
 namespace panopose {
 
@@ -36,6 +37,13 @@ CocoRle EncodeRle(const cv::Mat& mask, int value = -1, int row_begin = 0, int ro
                   const std::vector<uint8_t>* columns = nullptr);
 // Decodes into a CV_8U mask of 0/1.
 cv::Mat DecodeRle(const CocoRle& rle);
+// Decodes straight into the mask's tight crop (0/255), exactly
+// WrappedMask::FromFullImage(DecodeRle(rle) > 0, wrap_horizontal), without the
+// full-size image: time and memory follow the runs and the crop, not the image
+// (a 1920 x 960 frame's full-size decode, compare and scan cost ~8 MB of writes per
+// segment). The counts must sum to height x width (the importer checks). An empty
+// mask gives an empty WrappedMask of the image's size.
+WrappedMask RleToWrappedMask(const CocoRle& rle, bool wrap_horizontal);
 
 std::string RleToString(const CocoRle& rle);
 // Throws Error on a malformed string.

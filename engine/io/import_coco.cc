@@ -15,7 +15,7 @@ namespace {
 struct Instance {
   int64_t id = 0;
   std::optional<Pose2D> pose;
-  cv::Mat1b full_mask;  // empty when none
+  WrappedMask mask;  // empty when none
   std::array<double, 4> box{0, 0, 0, 0};
   double score = 1.0;
 };
@@ -36,7 +36,7 @@ Pose2D ReadKeypoints(const JsonCursor& kp, bool is_results, const KeypointFilter
   return p;
 }
 
-cv::Mat1b ReadSegmentation(const JsonCursor& seg, int height, int width) {
+WrappedMask ReadSegmentation(const JsonCursor& seg, int height, int width, bool wrap) {
   if (seg.IsArray()) {
     if (seg.Size() == 0) return {};
     if (height <= 0 || width <= 0)
@@ -48,7 +48,7 @@ cv::Mat1b ReadSegmentation(const JsonCursor& seg, int height, int width) {
       if (v.size() < 6 || v.size() % 2) poly.Fail("a polygon needs an even number (>= 6) of coordinates");
       polys.push_back(std::move(v));
     }
-    return RasterizeCocoPolygons(polys, height, width);
+    return WrappedMask::FromFullImage(RasterizeCocoPolygons(polys, height, width), wrap);
   }
   if (seg.IsObject()) {
     const CocoRle rle = RleFromJson(seg);
@@ -61,9 +61,7 @@ cv::Mat1b ReadSegmentation(const JsonCursor& seg, int height, int width) {
     if (total != static_cast<uint64_t>(rle.height) * rle.width)
       seg["counts"].Fail("RLE counts sum to " + std::to_string(total) + ", expected " +
                          std::to_string(static_cast<uint64_t>(rle.height) * rle.width));
-    cv::Mat m = DecodeRle(rle);
-    cv::Mat1b out = m > 0;
-    return out;
+    return RleToWrappedMask(rle, wrap);
   }
   seg.Fail("segmentation must be a list of polygons or an RLE object, got " + JsonTypeName(seg.raw()));
 }
@@ -79,7 +77,8 @@ Instance ReadInstance(const JsonCursor& a, bool is_results, int width, int heigh
     p.score = inst.score;
     if (p.NumPresent() > 0) inst.pose = p;
   }
-  if (a.Has("segmentation")) inst.full_mask = ReadSegmentation(a["segmentation"], height, width);
+  if (a.Has("segmentation"))
+    inst.mask = ReadSegmentation(a["segmentation"], height, width, options.wrap_horizontal);
   if (a.Has("bbox")) {
     const auto b = a["bbox"].AsFixed<4>();
     inst.box = {b[0], b[1], b[2], b[3]};
@@ -87,13 +86,13 @@ Instance ReadInstance(const JsonCursor& a, bool is_results, int width, int heigh
   return inst;
 }
 
-void AddInstance(Instance inst, bool wrap, CocoImage* img) {
+void AddInstance(Instance inst, CocoImage* img) {
   CocoImage::Instance info;
   info.annotation_id = inst.id;
   info.bbox = inst.box;
-  if (!inst.full_mask.empty() && cv::countNonZero(inst.full_mask) > 0) {
+  if (!inst.mask.empty()) {
     Segment s;
-    s.mask = WrappedMask::FromFullImage(inst.full_mask, wrap);
+    s.mask = std::move(inst.mask);
     s.score = inst.score;
     s.pose = inst.pose;
     info.is_segment = true;
@@ -170,7 +169,7 @@ CocoDataset CocoFromJson(const JsonCursor& root, const CocoImportOptions& option
       }
       img.width = std::max(img.width, w);
       img.height = std::max(img.height, h);
-      AddInstance(ReadInstance(a, true, w, h, options), options.wrap_horizontal, &img);
+      AddInstance(ReadInstance(a, true, w, h, options), &img);
     }
     for (auto& [id, img] : by_id) data.images.push_back(std::move(img));
     return data;
@@ -201,7 +200,7 @@ CocoDataset CocoFromJson(const JsonCursor& root, const CocoImportOptions& option
     auto it = index.find(image_id);
     if (it == index.end()) a["image_id"].Fail("no image with id " + std::to_string(image_id));
     CocoImage& img = data.images[it->second];
-    AddInstance(ReadInstance(a, false, img.width, img.height, options), options.wrap_horizontal, &img);
+    AddInstance(ReadInstance(a, false, img.width, img.height, options), &img);
   }
   return data;
 }
