@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <map>
+#include <unordered_map>
+#include <vector>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -31,20 +33,75 @@ cv::Mat1i InstanceIdImage(const cv::Mat& image) {
 }
 
 InstanceFrame InstancesFromIdImage(const cv::Mat1i& ids, const InstancePngOptions& options) {
-  std::map<int, int> area;
-  for (int y = 0; y < ids.rows; ++y)
-    for (int x = 0; x < ids.cols; ++x)
-      if (ids(y, x) != 0) ++area[ids(y, x)];
+  // Two passes over the image for all instances together (not a full-size mask and
+  // scan per instance): first each id's area, rows and columns, then its crop.
+  struct Acc {
+    int id = 0, area = 0, ymin = 0, ymax = -1;
+    std::vector<char> columns;
+    int kept = -1;  // index into out.detections.segments
+  };
+  const int w = ids.cols;
+  std::unordered_map<int, int> slot_of;
+  std::vector<Acc> acc;
+  auto slot = [&](int id, int* last_id, int* last_slot) {
+    if (id != *last_id) {
+      auto it = slot_of.find(id);
+      if (it == slot_of.end()) {
+        it = slot_of.emplace(id, static_cast<int>(acc.size())).first;
+        Acc a;
+        a.id = id;
+        a.columns.assign(static_cast<size_t>(w), 0);
+        acc.push_back(std::move(a));
+      }
+      *last_id = id;
+      *last_slot = it->second;
+    }
+    return *last_slot;
+  };
+  int last_id = 0, last_slot = -1;
+  for (int y = 0; y < ids.rows; ++y) {
+    const int* row = ids.ptr<int>(y);
+    for (int x = 0; x < w; ++x) {
+      if (row[x] == 0) continue;
+      Acc& a = acc[slot(row[x], &last_id, &last_slot)];
+      if (a.ymax < 0) a.ymin = y;
+      a.ymax = y;
+      ++a.area;
+      a.columns[static_cast<size_t>(x)] = 1;
+    }
+  }
+  std::vector<int> order(acc.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return acc[a].id < acc[b].id; });
   InstanceFrame out;
-  for (const auto& [id, a] : area) {
-    if (a < options.min_area_px) continue;
-    if (std::find(options.ignore_ids.begin(), options.ignore_ids.end(), id) != options.ignore_ids.end())
+  for (const int k : order) {
+    Acc& a = acc[k];
+    if (a.area < options.min_area_px) continue;
+    if (std::find(options.ignore_ids.begin(), options.ignore_ids.end(), a.id) != options.ignore_ids.end())
       continue;
-    const cv::Mat1b full = ids == id;
     Segment s;
-    s.mask = WrappedMask::FromFullImage(full, options.wrap_horizontal);
+    s.mask.image_width = w;
+    s.mask.image_height = ids.rows;
+    int count = 0;
+    WrappedMaskColumns(a.columns, options.wrap_horizontal, &s.mask.x0, &count);
+    s.mask.y0 = a.ymin;
+    s.mask.crop = cv::Mat1b(a.ymax - a.ymin + 1, count, uchar(0));
+    a.kept = static_cast<int>(out.detections.segments.size());
     out.detections.segments.push_back(std::move(s));
-    out.ids.push_back(id);
+    out.ids.push_back(a.id);
+  }
+  last_id = 0;
+  last_slot = -1;
+  for (int y = 0; y < ids.rows; ++y) {
+    const int* row = ids.ptr<int>(y);
+    for (int x = 0; x < w; ++x) {
+      if (row[x] == 0) continue;
+      const Acc& a = acc[slot(row[x], &last_id, &last_slot)];
+      if (a.kept < 0) continue;
+      WrappedMask& m = out.detections.segments[a.kept].mask;
+      const int u = ((x - m.x0) % w + w) % w;
+      if (u < m.crop.cols) m.crop(y - m.y0, u) = 255;
+    }
   }
   return out;
 }

@@ -1,6 +1,10 @@
 #include "engine/io/import_instance_png.h"
 
+#include <map>
+#include <vector>
+
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "engine/core/error.h"
@@ -48,6 +52,54 @@ TEST(ImportInstancePng, ColourIdsIgnoreAndRoundTrip) {
   const InstanceFrame back = ImportInstancePngFile(dir / "r.png", {});
   ASSERT_EQ(back.detections.segments.size(), 1u);
   EXPECT_EQ(back.detections.segments[0].mask.Area(), 4);
+}
+
+// The two-pass import gives exactly what one full-size mask per id and
+// WrappedMask::FromFullImage give (the earlier implementation, kept here as the
+// reference): random ids, instances across the seam, interleaved pixels, small
+// instances under min_area_px, ignored ids; wrapped and not.
+TEST(ImportInstancePng, TwoPassImportEqualsOneFullMaskPerId) {
+  cv::RNG rng(11);
+  for (int trial = 0; trial < 60; ++trial) {
+    cv::Mat1i ids(30, 64, 0);
+    const int n = rng.uniform(0, 6);
+    for (int k = 0; k < n; ++k) {
+      const int id = rng.uniform(1, 1000);
+      cv::rectangle(ids, cv::Rect(rng.uniform(0, 60), rng.uniform(0, 26), rng.uniform(1, 20), rng.uniform(1, 10)),
+                    id, -1);
+      if (k % 2 == 0) cv::rectangle(ids, cv::Rect(0, rng.uniform(0, 26), rng.uniform(1, 4), 4), id, -1);
+    }
+    for (int k = 0; k < 30; ++k) ids(rng.uniform(0, 30), rng.uniform(0, 64)) = rng.uniform(1, 5);  // speckle
+    for (const bool wrap : {false, true}) {
+      InstancePngOptions o;
+      o.wrap_horizontal = wrap;
+      o.min_area_px = 3;
+      o.ignore_ids = {2};
+      const InstanceFrame got = InstancesFromIdImage(ids, o);
+      std::map<int, int> area;
+      for (int y = 0; y < ids.rows; ++y)
+        for (int x = 0; x < ids.cols; ++x)
+          if (ids(y, x) != 0) ++area[ids(y, x)];
+      std::vector<int> want_ids;
+      std::vector<WrappedMask> want;
+      for (const auto& [id, a] : area) {
+        if (a < o.min_area_px || id == 2) continue;
+        want_ids.push_back(id);
+        want.push_back(WrappedMask::FromFullImage(ids == id, wrap));
+      }
+      ASSERT_EQ(got.ids, want_ids) << "trial " << trial;
+      ASSERT_EQ(got.detections.segments.size(), want.size());
+      for (size_t i = 0; i < want.size(); ++i) {
+        const WrappedMask& g = got.detections.segments[i].mask;
+        ASSERT_EQ(g.x0, want[i].x0) << "trial " << trial << " id " << want_ids[i] << " wrap " << wrap;
+        ASSERT_EQ(g.y0, want[i].y0);
+        ASSERT_EQ(g.crop.size(), want[i].crop.size());
+        ASSERT_EQ(cv::countNonZero(g.crop != want[i].crop), 0) << "trial " << trial << " id " << want_ids[i];
+        ASSERT_EQ(g.image_width, 64);
+        ASSERT_EQ(g.image_height, 30);
+      }
+    }
+  }
 }
 
 TEST(ImportInstancePng, ClearErrors) {
