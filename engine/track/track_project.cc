@@ -1,6 +1,10 @@
 #include "engine/track/track_project.h"
 
+#include <array>
 #include <cstdio>
+#include <exception>
+#include <memory>
+#include <thread>
 #include <sstream>
 
 #include "engine/core/atomic_file.h"
@@ -22,15 +26,18 @@ SequenceFeatures ComputeProjectFeatures(const Project& project, const ProjectSeg
                                         std::vector<std::string>* warnings) {
   SequenceFeatures f;
   const int n_frames = segments.frame_count();
-  for (int c = 0; c < 2; ++c) {
+  // One camera's video decoded and its segments' colour models computed; the two
+  // cameras are independent, so camera 1 runs on a second thread (results and
+  // warnings are the same as one after the other, in camera order).
+  std::array<std::vector<std::string>, 2> notes;
+  auto one_camera = [&](int c) {
     const int ci = project.rig.Find(segments.cameras[c]);
-    f.image_width = project.rig.cameras[ci].model->width();
     const VideoSource* vs = project.VideoFor(segments.cameras[c]);
     std::unique_ptr<VideoReader> reader;
     if (vs) {
       reader = std::make_unique<VideoReader>(project.Resolve(vs->path));
     } else {
-      warnings->push_back("camera '" + segments.cameras[c] + "' has no video: tracking uses geometry only");
+      notes[c].push_back("camera '" + segments.cameras[c] + "' has no video: tracking uses geometry only");
     }
     int undecodable = 0;
     f.cam[c].resize(n_frames);
@@ -49,9 +56,27 @@ SequenceFeatures ComputeProjectFeatures(const Project& project, const ProjectSeg
       f.cam[c][n] = ComputeFrameFeatures(image, segments.detections[c].frames[n], project.settings.appearance);
     }
     if (undecodable > 0)
-      warnings->push_back("camera '" + segments.cameras[c] + "': " + std::to_string(undecodable) +
-                          " video frame(s) could not be read at the rig's image size; those frames use geometry only");
+      notes[c].push_back("camera '" + segments.cameras[c] + "': " + std::to_string(undecodable) +
+                         " video frame(s) could not be read at the rig's image size; those frames use geometry only");
+  };
+  std::exception_ptr second_error;
+  std::thread second([&] {
+    try {
+      one_camera(1);
+    } catch (...) {
+      second_error = std::current_exception();
+    }
+  });
+  try {
+    one_camera(0);
+  } catch (...) {
+    second.join();
+    throw;
   }
+  second.join();
+  if (second_error) std::rethrow_exception(second_error);
+  f.image_width = project.rig.cameras[project.rig.Find(segments.cameras[1])].model->width();
+  for (const auto& v : notes) warnings->insert(warnings->end(), v.begin(), v.end());
   return f;
 }
 
