@@ -48,7 +48,7 @@ WrappedMask ReadSegmentation(const JsonCursor& seg, int height, int width, bool 
       if (v.size() < 6 || v.size() % 2) poly.Fail("a polygon needs an even number (>= 6) of coordinates");
       polys.push_back(std::move(v));
     }
-    return WrappedMask::FromFullImage(RasterizeCocoPolygons(polys, height, width), wrap);
+    return RasterizeCocoPolygonsToMask(polys, height, width, wrap);
   }
   if (seg.IsObject()) {
     const CocoRle rle = RleFromJson(seg);
@@ -119,15 +119,25 @@ const CocoImage* CocoDataset::Find(int64_t image_id) const {
   return nullptr;
 }
 
-cv::Mat1b RasterizeCocoPolygons(const std::vector<std::vector<double>>& polygons, int height, int width) {
-  // A pixel is inside when its centre - (x + 0.5, y + 0.5) in COCO's continuous
-  // coordinates - is inside a polygon (even-odd rule per polygon, union over them),
-  // so a square from 10 to 20 covers exactly pixels 10..19.
-  cv::Mat1b mask(height, width, uchar(0));
+namespace {
+
+// The pixel runs [a, b] of row y inside the polygons: a pixel is inside when its
+// centre - (x + 0.5, y + 0.5) in COCO's continuous coordinates - is inside a polygon
+// (even-odd rule per polygon, union over them), so a square from 10 to 20 covers
+// exactly pixels 10..19. Only the rows a polygon's y extent can reach are visited.
+template <typename Span>
+void PolygonSpans(const std::vector<std::vector<double>>& polygons, int height, int width, Span span) {
   std::vector<double> xs;
   for (const auto& v : polygons) {
     const size_t n = v.size() / 2;
-    for (int y = 0; y < height; ++y) {
+    if (n == 0) continue;
+    double lo = v[1], hi = v[1];
+    for (size_t i = 1; i < n; ++i) lo = std::min(lo, v[2 * i + 1]), hi = std::max(hi, v[2 * i + 1]);
+    // A row's centre must lie in [lo, hi) to cross an edge (clamped as doubles: the
+    // file's coordinates may be far outside the image).
+    const int y_begin = static_cast<int>(std::clamp(std::floor(lo - 0.5), 0.0, static_cast<double>(height)));
+    const int y_end = static_cast<int>(std::clamp(std::ceil(hi - 0.5), -1.0, static_cast<double>(height - 1)));
+    for (int y = y_begin; y <= y_end; ++y) {
       const double yc = y + 0.5;
       xs.clear();
       for (size_t i = 0; i < n; ++i) {
@@ -139,13 +149,53 @@ cv::Mat1b RasterizeCocoPolygons(const std::vector<std::vector<double>>& polygons
       std::sort(xs.begin(), xs.end());
       for (size_t k = 0; k + 1 < xs.size(); k += 2) {
         // Pixels whose centre x + 0.5 lies in [xs[k], xs[k + 1]).
-        const int a = std::max(0, static_cast<int>(std::ceil(xs[k] - 0.5)));
-        const int b = std::min(width - 1, static_cast<int>(std::ceil(xs[k + 1] - 0.5)) - 1);
-        for (int x = a; x <= b; ++x) mask(y, x) = 255;
+        const int a = static_cast<int>(std::clamp(std::ceil(xs[k] - 0.5), 0.0, static_cast<double>(width)));
+        const int b =
+            static_cast<int>(std::clamp(std::ceil(xs[k + 1] - 0.5) - 1.0, -1.0, static_cast<double>(width - 1)));
+        if (a <= b) span(y, a, b);
       }
     }
   }
+}
+
+}  // namespace
+
+cv::Mat1b RasterizeCocoPolygons(const std::vector<std::vector<double>>& polygons, int height, int width) {
+  cv::Mat1b mask(height, width, uchar(0));
+  PolygonSpans(polygons, height, width, [&](int y, int a, int b) {
+    for (int x = a; x <= b; ++x) mask(y, x) = 255;
+  });
   return mask;
+}
+
+WrappedMask RasterizeCocoPolygonsToMask(const std::vector<std::vector<double>>& polygons, int height, int width,
+                                        bool wrap_horizontal) {
+  WrappedMask m;
+  m.image_width = width;
+  m.image_height = height;
+  struct Run {
+    int y, a, b;
+  };
+  std::vector<Run> runs;
+  PolygonSpans(polygons, height, width, [&](int y, int a, int b) { runs.push_back({y, a, b}); });
+  if (runs.empty()) return m;
+  std::vector<char> used(static_cast<size_t>(width), 0);
+  int ymin = height, ymax = -1;
+  for (const Run& r : runs) {
+    std::fill(used.begin() + r.a, used.begin() + r.b + 1, 1);
+    ymin = std::min(ymin, r.y);
+    ymax = std::max(ymax, r.y);
+  }
+  int count = 0;
+  WrappedMaskColumns(used, wrap_horizontal, &m.x0, &count);
+  m.y0 = ymin;
+  m.crop = cv::Mat1b(ymax - ymin + 1, count, uchar(0));
+  for (const Run& r : runs)
+    for (int x = r.a; x <= r.b; ++x) {
+      const int u = ((x - m.x0) % width + width) % width;
+      if (u < count) m.crop(r.y - ymin, u) = 255;
+    }
+  return m;
 }
 
 CocoDataset CocoFromJson(const JsonCursor& root, const CocoImportOptions& options) {

@@ -66,5 +66,9 @@ CameraDetections CocoToCameraDetections(const CocoDataset& data, const std::stri
 // h x w mask of 0/255.
 cv::Mat1b RasterizeCocoPolygons(const std::vector<std::vector<double>>& polygons, int height,
                                 int width);
+// The same pixels as a tight (wrapped) crop, WrappedMask::FromFullImage of the
+// above without the full-size image.
+WrappedMask RasterizeCocoPolygonsToMask(const std::vector<std::vector<double>>& polygons, int height, int width,
+                                        bool wrap_horizontal);
 
 }  // namespace panopose

@@ -129,6 +129,63 @@ TEST(ImportCoco, WrappedMaskAcrossTheSeamIsOneSegment) {
   EXPECT_EQ(m.crop.cols, 8);
 }
 
+// Polygons rasterised straight into the crop give exactly the full-size raster's
+// FromFullImage: random polygons (concave, several per instance, partly or far
+// outside the image, on both edges), wrapped and not.
+TEST(ImportCoco, PolygonsIntoTheCropEqualTheFullSizeRaster) {
+  cv::RNG rng(5);
+  const int h = 40, w = 80;
+  int compared = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<std::vector<double>> polys;
+    const int np = rng.uniform(1, 4);
+    for (int k = 0; k < np; ++k) {
+      std::vector<double> v;
+      const double cx = trial % 5 == 0 ? (k % 2 ? 1.0 : w - 1.0) : rng.uniform(-10.0, w + 10.0);
+      const double cy = rng.uniform(-5.0, h + 5.0);
+      const int n = rng.uniform(3, 9);
+      for (int i = 0; i < n; ++i) {
+        const double r = rng.uniform(0.5, 15.0), a = 2 * CV_PI * i / n;
+        v.push_back(cx + r * std::cos(a));
+        v.push_back(cy + r * std::sin(a));
+      }
+      if (trial % 17 == 0) v[0] = 1e12;  // a wild coordinate: clamped, not undefined
+      polys.push_back(v);
+    }
+    // The full-size raster against a brute-force even-odd test of every pixel centre.
+    const cv::Mat1b full = RasterizeCocoPolygons(polys, h, w);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const double xc = x + 0.5, yc = y + 0.5;
+        bool inside = false;
+        for (const auto& v : polys) {
+          const size_t n = v.size() / 2;
+          int left = 0;  // crossings at or left of the centre
+          for (size_t i = 0; i < n; ++i) {
+            const double x0 = v[2 * i], y0 = v[2 * i + 1], x1 = v[2 * ((i + 1) % n)], y1 = v[2 * ((i + 1) % n) + 1];
+            if ((y0 <= yc) == (y1 <= yc)) continue;
+            left += x0 + (yc - y0) * (x1 - x0) / (y1 - y0) <= xc;
+          }
+          inside = inside || left % 2 == 1;
+        }
+        ASSERT_EQ(full(y, x) != 0, inside) << "trial " << trial << " pixel " << x << "," << y;
+      }
+    for (const bool wrap : {false, true}) {
+      const WrappedMask want = WrappedMask::FromFullImage(full, wrap);
+      const WrappedMask got = RasterizeCocoPolygonsToMask(polys, h, w, wrap);
+      ASSERT_EQ(got.empty(), want.empty()) << "trial " << trial;
+      ASSERT_EQ(got.image_width, w);
+      if (want.empty()) continue;
+      ASSERT_EQ(got.x0, want.x0) << "trial " << trial << " wrap " << wrap;
+      ASSERT_EQ(got.y0, want.y0);
+      ASSERT_EQ(got.crop.size(), want.crop.size());
+      ASSERT_EQ(cv::countNonZero(got.crop != want.crop), 0) << "trial " << trial;
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 250);
+}
+
 TEST(ImportCoco, ErrorsNameTheJsonPointer) {
   Json j = Annotations();
   j["annotations"][1]["segmentation"]["counts"] = {5, 5};
