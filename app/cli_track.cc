@@ -1,8 +1,11 @@
 // `panopose track`, `panopose eval` (tracking) and `panopose bench track`.
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <set>
 #include <sstream>
@@ -46,6 +49,85 @@ TrackEvalInput BedEval(const BedSequence& seq, const TrackResult& result, int ju
       in.frames[c].push_back({seq.truth[c][n].segment_person, result.frames[n].segment_person[c],
                               seq.truth[c][n].visible});
   return in;
+}
+
+// `bench track --trace PRESET`: two variants on one bed preset, person by person.
+// Each person's main track per variant is the track that holds the person's
+// segments most often; a person-frame is wrong where the person's segment is not
+// on its main track, or the main track holds a segment while the person has none.
+// Prints every frame and camera where either variant is wrong, then the totals:
+// what a developer reads to see where an option gains or loses on the bed.
+int BenchTrackTrace(const std::string& preset, int frames, int width, const std::vector<std::string>& variants,
+                    uint64_t seed, int from, int to) {
+  if (variants.size() != 2)
+    throw Error("bench track --trace: give exactly two --variants to compare (e.g. ours,no-app-prev)");
+  BedScene scene = MakeBedPreset(preset, seed);
+  scene.frames = frames;
+  scene.rig.width = width;
+  scene.rig.height = width / 2;
+  const BedSequence seq = RenderBed(scene);
+  const auto inputs = seq.rig.InputCameras();
+  std::array<TrackResult, 2> res;
+  for (int k = 0; k < 2; ++k) {
+    TrackerOptions o;
+    o.fps = scene.fps;
+    ApplyTrackerVariant(variants[k], &o);
+    Tracker t(seq.rig.cameras[inputs[0]], seq.rig.cameras[inputs[1]], &seq.features, o);
+    res[k] = t.Run({});
+  }
+  const int np = static_cast<int>(scene.people.size());
+  std::array<std::vector<int>, 2> main_track;
+  for (int k = 0; k < 2; ++k) {
+    for (int p = 0; p < np; ++p) {
+      std::map<int, int> count;
+      for (int n = 0; n < scene.frames; ++n)
+        for (int c = 0; c < 2; ++c) {
+          const auto& gt = seq.truth[c][n].segment_person;
+          const auto& got = res[k].frames[n].segment_person[c];
+          for (size_t s = 0; s < gt.size() && s < got.size(); ++s)
+            if (gt[s] == scene.people[p].id && got[s] >= 0) ++count[got[s]];
+        }
+      int best = -1, most = 0;
+      for (const auto& [id, m] : count)
+        if (m > most) most = m, best = id;
+      main_track[k].push_back(best);
+    }
+  }
+  std::printf("trace of bed preset %s, seed %llu, %d frames at %d columns: A = %s, B = %s\n", preset.c_str(),
+              static_cast<unsigned long long>(seed), scene.frames, width, variants[0].c_str(), variants[1].c_str());
+  for (int k = 0; k < 2; ++k) {
+    std::printf("main tracks %c:", k == 0 ? 'A' : 'B');
+    for (int p = 0; p < np; ++p) std::printf(" person %d = track %d", scene.people[p].id, main_track[k][p]);
+    std::printf("\n");
+  }
+  std::printf("frame camera: person[segment A-track B-track] for every person; ! marks a wrong one\n");
+  std::array<int, 2> wrong{0, 0};
+  for (int n = 0; n < scene.frames; ++n)
+    for (int c = 0; c < 2; ++c) {
+      const auto& gt = seq.truth[c][n].segment_person;
+      std::string line;
+      bool show = false;
+      for (int p = 0; p < np; ++p) {
+        int seg = -1;
+        for (size_t s = 0; s < gt.size(); ++s)
+          if (gt[s] == scene.people[p].id) seg = static_cast<int>(s);
+        std::string cell;
+        for (int k = 0; k < 2; ++k) {
+          const auto& got = res[k].frames[n].segment_person[c];
+          const int on = seg >= 0 && seg < static_cast<int>(got.size()) ? got[seg] : -1;
+          const bool main_elsewhere = std::find(got.begin(), got.end(), main_track[k][p]) != got.end();
+          const bool ok = seg >= 0 ? on == main_track[k][p] : !main_elsewhere;
+          if (!ok) ++wrong[k];
+          if (!ok && n >= from && n <= to) show = true;
+          cell += " " + std::string(ok ? "" : "!") + (seg >= 0 ? std::to_string(on) : "-");
+        }
+        line += " " + std::to_string(scene.people[p].id) + "[" + (seg >= 0 ? std::to_string(seg) : "-") + cell + "]";
+      }
+      if (show) std::printf("%d %s:%s\n", n, seq.detections[c].camera.c_str(), line.c_str());
+    }
+  std::printf("wrong person-frames: A (%s) %d, B (%s) %d of %d\n", variants[0].c_str(), wrong[0],
+              variants[1].c_str(), wrong[1], 2 * np * scene.frames);
+  return 0;
 }
 
 int BenchTrack(const std::string& people_list, int frames, int width, bool presets,
@@ -200,6 +282,8 @@ void RegisterTrack(CLI::App& app, Registry& reg) {
     int frames = 300, width = 1920;
     bool presets = false;
     uint64_t seed = 1;
+    std::string trace;
+    int from = 0, to = 1 << 30;
   };
   auto b = std::make_shared<BenchArgs>();
   CLI::App* bench = BenchCommand(app)->add_subcommand(
@@ -211,7 +295,20 @@ void RegisterTrack(CLI::App& app, Registry& reg) {
   bench->add_flag("--presets", b->presets, "Accuracy of --variants on every bed preset");
   bench->add_option("--variants", b->variants, "Comma-separated tracker variants, or 'all'");
   bench->add_option("--seed", b->seed, "Scene seed");
-  reg.Add(bench, [b]() { return BenchTrack(b->people, b->frames, b->width, b->presets, b->variants, b->seed); });
+  bench->add_option("--trace", b->trace,
+                    "Trace two --variants on this bed preset: every frame where a person is on the wrong track");
+  bench->add_option("--from", b->from, "With --trace: first frame printed");
+  bench->add_option("--to", b->to, "With --trace: last frame printed");
+  reg.Add(bench, [b]() {
+    if (!b->trace.empty()) {
+      std::vector<std::string> variants;
+      std::stringstream ss(b->variants);
+      std::string v;
+      while (std::getline(ss, v, ',')) variants.push_back(v);
+      return BenchTrackTrace(b->trace, b->frames, b->width, variants, b->seed, b->from, b->to);
+    }
+    return BenchTrack(b->people, b->frames, b->width, b->presets, b->variants, b->seed);
+  });
 }
 
 }  // namespace panopose::cli

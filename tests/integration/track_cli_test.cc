@@ -1,5 +1,8 @@
 // `panopose track` and `panopose eval` end to end on a small synthetic-bed project
 // (video, instance-PNG segments, ground-truth masks written to disk).
+#include <cstdio>
+#include <string>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
@@ -15,6 +18,36 @@ namespace panopose {
 namespace {
 
 using ::testing::HasSubstr;
+
+// `bench track --trace`: a variant against itself has no differences and the same
+// count; against the nearest-centroid baseline the baseline is wrong more often, and
+// the rows it prints are frames where a person is marked wrong.
+TEST(TrackCli, BenchTraceComparesTwoVariantsPersonByPerson) {
+  std::string out;
+  ASSERT_EQ(test::RunPanopose("bench track --trace outdoor-4 --frames 80 --variants ours,ours", &out), 0)
+      << out;
+  EXPECT_THAT(out, HasSubstr("trace of bed preset outdoor-4, seed 1, 80 frames at 1920 columns: A = ours, B = ours"));
+  int a = -1, b = -1, total = -1;
+  const size_t at = out.find("wrong person-frames:");
+  ASSERT_NE(at, std::string::npos) << out;
+  ASSERT_EQ(std::sscanf(out.c_str() + at, "wrong person-frames: A (ours) %d, B (ours) %d of %d", &a, &b, &total), 3);
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(total, 2 * 4 * 80);
+  ASSERT_EQ(test::RunPanopose("bench track --trace outdoor-4 --frames 80 "
+                              "--variants ours,baseline-nearest-centroid",
+                              &out),
+            0)
+      << out;
+  const size_t at2 = out.find("wrong person-frames:");
+  ASSERT_NE(at2, std::string::npos) << out;
+  ASSERT_EQ(std::sscanf(out.c_str() + at2, "wrong person-frames: A (ours) %d, B (baseline-nearest-centroid) %d", &a, &b),
+            2);
+  EXPECT_LT(a, b) << out;  // measured 0 vs 238 of 640
+  EXPECT_THAT(out, HasSubstr("!"));
+  EXPECT_NE(test::RunPanopose("bench track --trace outdoor-4 --variants ours", &out), 0);
+  EXPECT_THAT(out, HasSubstr("exactly two --variants"));
+  EXPECT_NE(test::RunPanopose("bench track --trace nope --variants ours,ours", &out), 0);
+}
 
 TEST(TrackCli, TrackThenEvalOnASyntheticProject) {
   test::TempDir tmp;
