@@ -51,6 +51,36 @@ TrackEvalInput BedEval(const BedSequence& seq, const TrackResult& result, int ju
   return in;
 }
 
+// A bed preset at the bench's length and image size.
+BedScene SizedBedPreset(const std::string& name, uint64_t seed, int frames, int width) {
+  BedScene scene = MakeBedPreset(name, seed);
+  scene.frames = frames;
+  scene.rig.width = width;
+  scene.rig.height = width / 2;
+  return scene;
+}
+
+// One tracker variant on a rendered bed sequence (its options returned in *used).
+TrackResult RunBedVariant(const BedScene& scene, const BedSequence& seq, const std::string& variant,
+                          TrackerOptions* used = nullptr) {
+  TrackerOptions o;
+  o.fps = scene.fps;
+  ApplyTrackerVariant(variant, &o);
+  const auto inputs = seq.rig.InputCameras();
+  Tracker t(seq.rig.cameras[inputs[0]], seq.rig.cameras[inputs[1]], &seq.features, o);
+  if (used) *used = o;
+  return t.Run({});
+}
+
+std::vector<std::string> SplitCommas(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
 // `bench track --trace PRESET`: two variants on one bed preset, person by person.
 // Each person's main track per variant is the track that holds the person's
 // segments most often; a person-frame is wrong where the person's segment is not
@@ -61,20 +91,10 @@ int BenchTrackTrace(const std::string& preset, int frames, int width, const std:
                     uint64_t seed, int from, int to) {
   if (variants.size() != 2)
     throw Error("bench track --trace: give exactly two --variants to compare (e.g. ours,no-app-prev)");
-  BedScene scene = MakeBedPreset(preset, seed);
-  scene.frames = frames;
-  scene.rig.width = width;
-  scene.rig.height = width / 2;
+  const BedScene scene = SizedBedPreset(preset, seed, frames, width);
   const BedSequence seq = RenderBed(scene);
-  const auto inputs = seq.rig.InputCameras();
-  std::array<TrackResult, 2> res;
-  for (int k = 0; k < 2; ++k) {
-    TrackerOptions o;
-    o.fps = scene.fps;
-    ApplyTrackerVariant(variants[k], &o);
-    Tracker t(seq.rig.cameras[inputs[0]], seq.rig.cameras[inputs[1]], &seq.features, o);
-    res[k] = t.Run({});
-  }
+  const std::array<TrackResult, 2> res = {RunBedVariant(scene, seq, variants[0]),
+                                          RunBedVariant(scene, seq, variants[1])};
   const int np = static_cast<int>(scene.people.size());
   std::array<std::vector<int>, 2> main_track;
   for (int k = 0; k < 2; ++k) {
@@ -134,27 +154,16 @@ int BenchTrack(const std::string& people_list, int frames, int width, bool prese
                const std::string& variants_list, uint64_t seed) {
   const auto people = ParseIntList(people_list);
   if (presets) {
-    std::vector<std::string> variants;
-    if (variants_list == "all") variants = TrackerVariantNames();
-    else {
-      std::stringstream ss(variants_list);
-      std::string v;
-      while (std::getline(ss, v, ',')) variants.push_back(v);
-    }
+    const std::vector<std::string> variants =
+        variants_list == "all" ? TrackerVariantNames() : SplitCommas(variants_list);
     std::printf("| preset | variant | accuracy %% | jumps | MOTA %% | IDF1 %% | IDSW |\n|---|---|---|---|---|---|---|\n");
     for (const std::string& name : BedPresetNames()) {
-      BedScene scene = MakeBedPreset(name, seed);
-      scene.frames = frames;
-      scene.rig.width = width;
-      scene.rig.height = width / 2;
+      const BedScene scene = SizedBedPreset(name, seed, frames, width);
       const BedSequence seq = RenderBed(scene);
-      const auto inputs = seq.rig.InputCameras();
       for (const std::string& v : variants) {
         TrackerOptions o;
-        o.fps = scene.fps;
-        ApplyTrackerVariant(v, &o);
-        Tracker t(seq.rig.cameras[inputs[0]], seq.rig.cameras[inputs[1]], &seq.features, o);
-        const TrackEvalReport r = EvaluateTracking(BedEval(seq, t.Run({}), o.track.jump_min_frames));
+        const TrackResult result = RunBedVariant(scene, seq, v, &o);
+        const TrackEvalReport r = EvaluateTracking(BedEval(seq, result, o.track.jump_min_frames));
         std::printf("| %s | %s | %.1f | %d | %.1f | %.1f | %d |\n", name.c_str(), v.c_str(),
                     100 * r.combined.accuracy, r.combined.jumps, 100 * r.combined.mota, 100 * r.combined.idf1,
                     r.combined.id_switches);
@@ -166,10 +175,7 @@ int BenchTrack(const std::string& people_list, int frames, int width, bool prese
   std::printf("| people | frames | segments/frame | tracking ms/frame | features ms/frame | accuracy %% | IDF1 %% |\n"
               "|---|---|---|---|---|---|---|\n");
   for (int n : people) {
-    BedScene scene = MakeBedPreset("crowd-" + std::to_string(n), seed);
-    scene.frames = frames;
-    scene.rig.width = width;
-    scene.rig.height = width / 2;
+    const BedScene scene = SizedBedPreset("crowd-" + std::to_string(n), seed, frames, width);
     BedRenderOptions ro;
     ro.compute_features = false;
     ro.keep_images = false;
@@ -300,13 +306,8 @@ void RegisterTrack(CLI::App& app, Registry& reg) {
   bench->add_option("--from", b->from, "With --trace: first frame printed");
   bench->add_option("--to", b->to, "With --trace: last frame printed");
   reg.Add(bench, [b]() {
-    if (!b->trace.empty()) {
-      std::vector<std::string> variants;
-      std::stringstream ss(b->variants);
-      std::string v;
-      while (std::getline(ss, v, ',')) variants.push_back(v);
-      return BenchTrackTrace(b->trace, b->frames, b->width, variants, b->seed, b->from, b->to);
-    }
+    if (!b->trace.empty())
+      return BenchTrackTrace(b->trace, b->frames, b->width, SplitCommas(b->variants), b->seed, b->from, b->to);
     return BenchTrack(b->people, b->frames, b->width, b->presets, b->variants, b->seed);
   });
 }
