@@ -30,12 +30,18 @@ double Ms(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
 
-std::vector<int> ParseIntList(const std::string& s) {
-  std::vector<int> out;
+std::vector<std::string> SplitCommas(const std::string& s) {
+  std::vector<std::string> out;
   std::stringstream ss(s);
   std::string item;
   while (std::getline(ss, item, ','))
-    if (!item.empty()) out.push_back(std::stoi(item));
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+std::vector<int> ParseIntList(const std::string& s) {
+  std::vector<int> out;
+  for (const std::string& item : SplitCommas(s)) out.push_back(std::stoi(item));
   return out;
 }
 
@@ -70,15 +76,6 @@ TrackResult RunBedVariant(const BedScene& scene, const BedSequence& seq, const s
   Tracker t(seq.rig.cameras[inputs[0]], seq.rig.cameras[inputs[1]], &seq.features, o);
   if (used) *used = o;
   return t.Run({});
-}
-
-std::vector<std::string> SplitCommas(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ','))
-    if (!item.empty()) out.push_back(item);
-  return out;
 }
 
 // `bench track --trace PRESET`: two variants on one bed preset, person by person.
