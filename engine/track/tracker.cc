@@ -40,6 +40,11 @@ constexpr double kMergedMaskNoisePx = 12.0;
 constexpr double kMergedNoiseRatio = 8.0;
 constexpr int kMergedNoiseSamples = 10;
 constexpr double kHeightNoiseWeight = 0.2;  // of the newest sighting in CameraTrackState::iota_noise
+// Duplicate merge (step 8b): the unseen track of the two was seen within this many
+// frames, and the two floor points lie within this distance (metres; two people
+// stand further apart).
+constexpr int kDuplicateRecentFrames = 3;
+constexpr double kDuplicateFloorM = 0.3;
 
 struct Forced {
   int cam, seg, person;
@@ -739,6 +744,7 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
             !user_named(tracks[lose].id)) {
           std::swap(tracks[win].id, tracks[lose].id);
           std::swap(tracks[win].created, tracks[lose].created);
+          std::swap(tracks[win].seen_with, tracks[lose].seen_with);
           for (int k = 0; k < 2; ++k) {
             std::swap(tracks[win].cam[k].first, tracks[lose].cam[k].first);
             std::swap(tracks[win].cam[k].first_app, tracks[lose].cam[k].first_app);
@@ -1286,6 +1292,89 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
     person.floor_valid = floor_valid;
     person.terms = terms;
     out->people.push_back(person);
+  }
+  // 8b. Duplicate merge (ours, TrackerOptions::merge_duplicates, docs/tracking.md
+  // "Duplicate tracks"). Co-sightings first: tracks seen in one camera this frame
+  // are different people.
+  for (int c = 0; c < 2; ++c)
+    for (int t = 0; t < static_cast<int>(tracks.size()); ++t) {
+      if (asg[c][t] < 0) continue;
+      for (int u = t + 1; u < static_cast<int>(tracks.size()); ++u) {
+        if (asg[c][u] < 0) continue;
+        auto note = [](TrackState& x, int id) {
+          if (std::find(x.seen_with.begin(), x.seen_with.end(), id) == x.seen_with.end()) x.seen_with.push_back(id);
+        };
+        note(tracks[t], tracks[u].id);
+        note(tracks[u], tracks[t].id);
+      }
+    }
+  if (options_.merge_duplicates && !options_.nearest_centroid_baseline) {
+    // Never an identity a constraint of this frame names (only this frame's, so an
+    // incremental re-track equals a full run).
+    auto edited = [&](int id) {
+      for (const Forced& f : fc.forced)
+        if (f.person == id) return true;
+      for (const Edit* e : fc.renames)
+        if (e->person == id || e->other_person == id) return true;
+      for (const auto& [person, cam] : fc.occluded)
+        if (person == id) return true;
+      return std::find(fc.protected_people.begin(), fc.protected_people.end(), id) != fc.protected_people.end();
+    };
+    for (int s = 0; s < static_cast<int>(tracks.size()); ++s) {
+      TrackState& seen = tracks[s];
+      if (seen.last_seen != n || seen.floor_frame != n || !seen.confirmed || edited(seen.id)) continue;
+      int best = -1;
+      double best_d = kDuplicateFloorM;
+      for (int d = 0; d < static_cast<int>(tracks.size()); ++d) {
+        const TrackState& gone = tracks[d];
+        if (d == s || gone.last_seen == n || gone.last_seen < n - kDuplicateRecentFrames || !gone.confirmed ||
+            gone.floor_frame < 0 || edited(gone.id))
+          continue;
+        auto saw = [](const TrackState& x, const TrackState& y) {
+          return std::find(x.seen_with.begin(), x.seen_with.end(), y.id) != x.seen_with.end();
+        };
+        if (saw(seen, gone) || saw(gone, seen)) continue;
+        const double dist = (predicted_floor(gone) - seen.floor).norm();
+        if (dist <= best_d) {
+          best_d = dist;
+          best = d;
+        }
+      }
+      if (best < 0) continue;
+      TrackState& gone = tracks[best];
+      const int keep_id = gone.created < seen.created ? gone.id : seen.id;
+      const int drop_id = keep_id == seen.id ? gone.id : seen.id;
+      if (keep_id != seen.id) {
+        // The track seen now carries on with the older identity and first appearance.
+        for (int c = 0; c < 2; ++c) {
+          for (int& p : out->segment_person[c])
+            if (p == seen.id) p = keep_id;
+          if (!gone.cam[c].first.empty()) {
+            seen.cam[c].first = gone.cam[c].first;
+            seen.cam[c].first_app = gone.cam[c].first_app;
+          }
+        }
+        for (TrackedPerson& p : out->people)
+          if (p.id == seen.id) p.id = keep_id;
+        seen.id = keep_id;
+        seen.created = gone.created;
+      }
+      for (int id : gone.seen_with)
+        if (std::find(seen.seen_with.begin(), seen.seen_with.end(), id) == seen.seen_with.end())
+          seen.seen_with.push_back(id);
+      seen.sightings += gone.sightings;
+      for (TrackState& other : tracks)
+        for (int& id : other.seen_with)
+          if (id == drop_id) id = keep_id;
+      state->swaps.erase(std::remove_if(state->swaps.begin(), state->swaps.end(),
+                                        [&](const SwapEvidence& e) {
+                                          return e.a == keep_id || e.b == keep_id || e.a == drop_id ||
+                                                 e.b == drop_id;
+                                        }),
+                         state->swaps.end());
+      tracks.erase(tracks.begin() + best);
+      if (best < s) --s;
+    }
   }
   std::sort(out->people.begin(), out->people.end(),
             [](const TrackedPerson& a, const TrackedPerson& b) { return a.id < b.id; });

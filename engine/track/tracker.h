@@ -138,6 +138,14 @@ struct TrackerOptions {
   // over 8 times its own height noise in that camera (CameraTrackState::iota_noise,
   // at least 10 sightings): a steady track, not one whose segments flicker.
   bool merged_noise_floor = true;
+  // Duplicate merge (ours, docs/tracking.md "Duplicate tracks"): two confirmed tracks
+  // that have never been seen in one camera in the same frame since the younger was
+  // born, whose floor points lie within 0.3 m of each other (kDuplicateFloorM), and
+  // of which one is seen this frame and the other was seen within the last
+  // kDuplicateRecentFrames: one person whose sightings alternate between two tracks
+  // (a duplicate born from a missed pairing, kept alive by the floor prediction). The
+  // track seen now carries on under the older track's identity; the other is retired.
+  bool merge_duplicates = true;
   // Baseline (a): nearest centroid per camera, no appearance, no wraparound
   // (what a perspective tracker does at the seam).
   bool nearest_centroid_baseline = false;
@@ -233,6 +241,9 @@ struct TrackState {
   int floor_frame = -1;
   int tri_frame = -1;  // last frame the floor point came from both cameras
   FloorFilter filter;  // TrackerOptions::floor_filter
+  // Ids of the tracks seen in one camera in the same frame as this one since it was
+  // born (TrackerOptions::merge_duplicates): those are other people.
+  std::vector<int> seen_with;
 };
 
 // TrackerOptions::swap_repair's evidence for one pair of tracks: an exchange of

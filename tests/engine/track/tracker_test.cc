@@ -100,6 +100,30 @@ TEST(Tracker, FourPeopleRandomWalk) {
   EXPECT_GE(r.combined.idf1, 0.9);
 }
 
+// Duplicate merge (TrackerOptions::merge_duplicates): at 960 columns the outdoor
+// people are a few dozen pixels tall and a missed pairing gives birth to a second
+// track on a person whose own track is still predicted there; the person's
+// sightings then alternate between the two tracks frame by frame (outdoor-2: 62 %
+// without the merge). The two are never seen in one camera together and stand at
+// one floor point: the merge keeps one track, under the older identity.
+TEST(Tracker, ADuplicateTrackOnOnePersonIsMergedIntoTheOlderOne) {
+  const BedSequence seq = RenderBed(Small(MakeBedPreset("outdoor-2"), 150));
+  TrackerOptions off;
+  off.merge_duplicates = false;
+  Tracker with = MakeBedTracker(seq), without = MakeBedTracker(seq, off);
+  const TrackResult& rw = with.Run({});
+  const TrackEvalReport a = EvaluateTracking(BedEvalInput(seq, rw));
+  const TrackEvalReport b = EvaluateTracking(BedEvalInput(seq, without.Run({})));
+  EXPECT_GE(a.combined.accuracy, 0.97) << FormatTrackEvalTable(a);
+  EXPECT_LT(b.combined.accuracy, a.combined.accuracy - 0.1) << FormatTrackEvalTable(b);
+  EXPECT_LT(a.combined.id_switches, b.combined.id_switches);
+  // Two people, two identities over the whole run.
+  std::set<int> ids;
+  for (const TrackFrame& f : rw.frames)
+    for (const TrackedPerson& p : f.people) ids.insert(p.id);
+  EXPECT_EQ(ids.size(), 2u);
+}
+
 // The backward fill (TrackerOptions::backward_fill): a person camera b cannot see
 // for the first 40 frames has no inter-camera pair there, so the forward run gives
 // them a track only from frame 40 and leaves their camera-a segments untracked; the
