@@ -1294,7 +1294,7 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
     out->people.push_back(person);
   }
   // 8b. Duplicate merge (ours, TrackerOptions::merge_duplicates, docs/tracking.md
-  // "Duplicate tracks"). Co-sightings first: tracks seen in one camera this frame
+  // "Duplicate merge"). Co-sightings first: tracks seen in one camera this frame
   // are different people.
   for (int c = 0; c < 2; ++c)
     for (int t = 0; t < static_cast<int>(tracks.size()); ++t) {
@@ -1308,18 +1308,23 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
         note(tracks[u], tracks[t].id);
       }
     }
+  // Identities a constraint of this frame names (seed, reassign, rename, occluded):
+  // never merged this frame, and kept for good (TrackerState::user_named). Only this
+  // frame's constraints and the state, so an incremental re-track equals a full run.
+  auto edited = [&](int id) {
+    for (const Forced& f : fc.forced)
+      if (f.person == id) return true;
+    for (const Edit* e : fc.renames)
+      if (e->person == id || e->other_person == id) return true;
+    for (const auto& [person, cam] : fc.occluded)
+      if (person == id) return true;
+    return std::find(fc.protected_people.begin(), fc.protected_people.end(), id) != fc.protected_people.end();
+  };
+  auto& named = state->user_named;
+  for (const TrackState& tr : tracks)
+    if (edited(tr.id) && std::find(named.begin(), named.end(), tr.id) == named.end()) named.push_back(tr.id);
+  auto user_named = [&](const TrackState& tr) { return std::find(named.begin(), named.end(), tr.id) != named.end(); };
   if (options_.merge_duplicates && !options_.nearest_centroid_baseline) {
-    // Never an identity a constraint of this frame names (only this frame's, so an
-    // incremental re-track equals a full run).
-    auto edited = [&](int id) {
-      for (const Forced& f : fc.forced)
-        if (f.person == id) return true;
-      for (const Edit* e : fc.renames)
-        if (e->person == id || e->other_person == id) return true;
-      for (const auto& [person, cam] : fc.occluded)
-        if (person == id) return true;
-      return std::find(fc.protected_people.begin(), fc.protected_people.end(), id) != fc.protected_people.end();
-    };
     for (int s = 0; s < static_cast<int>(tracks.size()); ++s) {
       TrackState& seen = tracks[s];
       if (seen.last_seen != n || seen.floor_frame != n || !seen.confirmed || edited(seen.id)) continue;
@@ -1328,7 +1333,7 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
       for (int d = 0; d < static_cast<int>(tracks.size()); ++d) {
         const TrackState& gone = tracks[d];
         if (d == s || gone.last_seen == n || gone.last_seen < n - kDuplicateRecentFrames || !gone.confirmed ||
-            gone.floor_frame < 0 || edited(gone.id))
+            gone.floor_frame < 0 || edited(gone.id) || (user_named(seen) && user_named(gone)))
           continue;
         auto saw = [](const TrackState& x, const TrackState& y) {
           return std::find(x.seen_with.begin(), x.seen_with.end(), y.id) != x.seen_with.end();
@@ -1342,7 +1347,9 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
       }
       if (best < 0) continue;
       TrackState& gone = tracks[best];
-      const int keep_id = gone.created < seen.created ? gone.id : seen.id;
+      // The older identity, unless the user named the other one.
+      const bool keep_gone = user_named(gone) || (!user_named(seen) && gone.created < seen.created);
+      const int keep_id = keep_gone ? gone.id : seen.id;
       const int drop_id = keep_id == seen.id ? gone.id : seen.id;
       if (keep_id != seen.id) {
         // The track seen now carries on with the older identity and first appearance.
@@ -1357,8 +1364,8 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
         for (TrackedPerson& p : out->people)
           if (p.id == seen.id) p.id = keep_id;
         seen.id = keep_id;
-        seen.created = gone.created;
       }
+      seen.created = std::min(seen.created, gone.created);
       for (int id : gone.seen_with)
         if (std::find(seen.seen_with.begin(), seen.seen_with.end(), id) == seen.seen_with.end())
           seen.seen_with.push_back(id);

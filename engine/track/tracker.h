@@ -138,13 +138,14 @@ struct TrackerOptions {
   // over 8 times its own height noise in that camera (CameraTrackState::iota_noise,
   // at least 10 sightings): a steady track, not one whose segments flicker.
   bool merged_noise_floor = true;
-  // Duplicate merge (ours, docs/tracking.md "Duplicate tracks"): two confirmed tracks
+  // Duplicate merge (ours, docs/tracking.md "Duplicate merge"): two confirmed tracks
   // that have never been seen in one camera in the same frame since the younger was
   // born, whose floor points lie within 0.3 m of each other (kDuplicateFloorM), and
   // of which one is seen this frame and the other was seen within the last
   // kDuplicateRecentFrames: one person whose sightings alternate between two tracks
   // (a duplicate born from a missed pairing, kept alive by the floor prediction). The
-  // track seen now carries on under the older track's identity; the other is retired.
+  // track seen now carries on under the older track's identity (the one a user edit
+  // named, where one did; never two such); the other is retired.
   bool merge_duplicates = true;
   // Baseline (a): nearest centroid per camera, no appearance, no wraparound
   // (what a perspective tracker does at the seam).
@@ -261,6 +262,9 @@ struct TrackerState {
   int next_id = 0;
   std::vector<TrackState> tracks;
   std::vector<SwapEvidence> swaps;
+  // Identities a user edit (seed, reassign, rename, occluded) has named up to this
+  // frame: the duplicate merge keeps them (TrackerOptions::merge_duplicates).
+  std::vector<int> user_named;
 };
 
 class Tracker {

@@ -222,6 +222,50 @@ TEST(TrackerEdits, RetrackCostIsProportionalToFramesAfterTheEdit) {
     for (int c = 0; c < 2; ++c) EXPECT_EQ(t.result().frames[n].segment_person[c], fr.frames[n].segment_person[c]);
 }
 
+// The duplicate merge (TrackerOptions::merge_duplicates) never renames an identity
+// the user gave. At 960 columns outdoor-2 gives a person a duplicate track; seeding
+// that duplicate's segment as a new person 42 at its birth frame leaves the older
+// track lost nearby, and the merge that follows must keep 42, not the older id.
+TEST(TrackerEdits, TheDuplicateMergeKeepsTheIdentityASeedGave) {
+  BedScene sc = MakeBedPreset("outdoor-2");
+  sc.rig.width = 960;
+  sc.rig.height = 480;
+  sc.frames = 150;
+  const BedSequence seq = RenderBed(sc);
+  TrackerOptions off;
+  off.merge_duplicates = false;
+  Tracker plain = MakeBedTracker(seq, off);
+  const TrackResult& r0 = plain.Run({});
+  // The first frame where camera 0 shows an id beyond the first two people's.
+  int n = -1, seg = -1;
+  for (int f = 0; f < static_cast<int>(r0.frames.size()) && n < 0; ++f) {
+    const auto& sp = r0.frames[f].segment_person[0];
+    for (size_t s = 0; s < sp.size(); ++s)
+      if (sp[s] >= 2 && seq.truth[0][f].segment_person[s] >= 0) {
+        n = f;
+        seg = static_cast<int>(s);
+        break;
+      }
+  }
+  ASSERT_GE(n, 0) << "no duplicate was born: the bed changed";
+  const int person = seq.truth[0][n].segment_person[seg];
+  Edit e = Make(EditKind::kSeed, n, 42);
+  e.camera = seq.detections[0].camera;
+  e.segment = seg;
+  Tracker t = MakeBedTracker(seq);
+  const TrackResult& r = t.Run({e});
+  int on42 = 0, seen = 0;
+  for (int f = n; f < std::min(n + 30, static_cast<int>(r.frames.size())); ++f)
+    for (int c = 0; c < 2; ++c) {
+      const int id = IdOn(seq, r, c, f, person);
+      if (id < 0) continue;
+      ++seen;
+      on42 += id == 42;
+    }
+  ASSERT_GT(seen, 20);
+  EXPECT_GE(on42, seen - 2) << "the seeded identity was renamed: " << on42 << " of " << seen;
+}
+
 TEST(TrackerEdits, BadEditsAreClearErrors) {
   const BedSequence& seq = Seq();
   Tracker t = MakeBedTracker(seq);
