@@ -267,9 +267,12 @@ void RegisterTrack(CLI::App& app, Registry& reg) {
         for (const TrackRepair& r : result.frames[n].repairs) {
           if (++n_repairs > 8) continue;
           char line[160];
-          std::snprintf(line, sizeof line, "%s frame %zu %s %s: %d %s %d", n_repairs > 1 ? "," : "", n,
-                        segs.cameras[r.camera].c_str(), RepairKindName(r.kind),
-                        r.a, r.kind == TrackRepair::Kind::kSwap ? "<->" : "->", r.b);
+          if (r.kind == TrackRepair::Kind::kMerge)
+            std::snprintf(line, sizeof line, "%s frame %zu merge: %d <- %d", n_repairs > 1 ? "," : "", n, r.a, r.b);
+          else
+            std::snprintf(line, sizeof line, "%s frame %zu %s %s: %d %s %d", n_repairs > 1 ? "," : "", n,
+                          segs.cameras[r.camera].c_str(), RepairKindName(r.kind), r.a,
+                          r.kind == TrackRepair::Kind::kSwap ? "<->" : "->", r.b);
           repairs += line;
         }
       if (n_repairs > 0)

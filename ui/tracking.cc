@@ -131,6 +131,7 @@ std::string DescribeRepair(const TrackRepair& r, const std::array<std::string, 2
                               : "camera " + std::to_string(r.camera);
   const std::string a = "P" + std::to_string(r.a), b = "P" + std::to_string(r.b);
   const std::string kind = std::string(" (") + RepairKindName(r.kind) + ")";
+  if (r.kind == TrackRepair::Kind::kMerge) return b + " was a duplicate of " + a + ": merged into " + a + kind;
   if (r.kind == TrackRepair::Kind::kSwap) return cam + ": " + a + " and " + b + " exchanged their segments" + kind;
   return cam + ": " + a + "'s segment went to " + b + kind;
 }

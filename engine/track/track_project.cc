@@ -81,7 +81,12 @@ SequenceFeatures ComputeProjectFeatures(const Project& project, const ProjectSeg
 }
 
 const char* RepairKindName(TrackRepair::Kind kind) {
-  return kind == TrackRepair::Kind::kSwap ? "swap" : "transfer";
+  switch (kind) {
+    case TrackRepair::Kind::kSwap: return "swap";
+    case TrackRepair::Kind::kTransfer: return "transfer";
+    case TrackRepair::Kind::kMerge: return "merge";
+  }
+  return "?";
 }
 
 Json TracksToJson(const std::array<std::string, 2>& cameras, const TrackResult& result) {
@@ -107,7 +112,7 @@ Json TracksToJson(const std::array<std::string, 2>& cameras, const TrackResult& 
       Json repairs = Json::array();
       for (const TrackRepair& r : f.repairs)
         repairs.push_back({{"kind", RepairKindName(r.kind)},
-                           {"camera", cameras[r.camera]},
+                           {"camera", r.camera >= 0 && r.camera < 2 ? Json(cameras[r.camera]) : Json(nullptr)},
                            {"ids", {r.a, r.b}}});
       fj["repairs"] = repairs;
     }
@@ -154,11 +159,18 @@ TracksFile TracksFromJson(const JsonCursor& root) {
         const std::string kind = rj["kind"].AsString();
         if (kind == RepairKindName(TrackRepair::Kind::kSwap)) r.kind = TrackRepair::Kind::kSwap;
         else if (kind == RepairKindName(TrackRepair::Kind::kTransfer)) r.kind = TrackRepair::Kind::kTransfer;
-        else rj["kind"].Fail("expected \"swap\" or \"transfer\"");
-        const std::string cam = rj["camera"].AsString();
-        if (cam == t.cameras[0]) r.camera = 0;
-        else if (cam == t.cameras[1]) r.camera = 1;
-        else rj["camera"].Fail("not one of the file's cameras");
+        else if (kind == RepairKindName(TrackRepair::Kind::kMerge)) r.kind = TrackRepair::Kind::kMerge;
+        else rj["kind"].Fail("expected \"swap\", \"transfer\" or \"merge\"");
+        if (r.kind == TrackRepair::Kind::kMerge) {
+          // Both cameras: the camera is null.
+          if (rj.Has("camera") && !rj["camera"].raw().is_null()) rj["camera"].Fail("a merge names no camera (null)");
+          r.camera = -1;
+        } else {
+          const std::string cam = rj["camera"].AsString();
+          if (cam == t.cameras[0]) r.camera = 0;
+          else if (cam == t.cameras[1]) r.camera = 1;
+          else rj["camera"].Fail("not one of the file's cameras");
+        }
         const JsonCursor ids = rj["ids"];
         if (ids.Size() != 2) ids.Fail("expected two ids");
         r.a = ids.At(0).AsInt();

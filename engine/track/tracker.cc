@@ -1379,6 +1379,7 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
                                                  e.b == drop_id;
                                         }),
                          state->swaps.end());
+      out->repairs.push_back({TrackRepair::Kind::kMerge, -1, keep_id, drop_id});
       tracks.erase(tracks.begin() + best);
       if (best < s) --s;
     }

@@ -194,14 +194,16 @@ struct TrackedPerson {
   AssociationTerms terms;
 };
 
-// An identity change the tracker made on its own in one camera (the swap repair and
-// its transfer): what a user checking the tracks should look at.
+// An identity change the tracker made on its own (the swap repair and its transfer in
+// one camera, the duplicate merge in both): what a user checking the tracks should
+// look at.
 struct TrackRepair {
-  enum class Kind { kSwap, kTransfer };
+  enum class Kind { kSwap, kTransfer, kMerge };
   Kind kind = Kind::kSwap;
-  int camera = 0;
+  int camera = 0;  // -1 for kMerge (both cameras)
   // kSwap: ids a and b exchanged their segments in `camera`; kTransfer: id a's
-  // segment in `camera` went to id b.
+  // segment in `camera` went to id b; kMerge: id b (a duplicate) was merged into id a,
+  // which carries on from this frame.
   int a = -1, b = -1;
 };
 

@@ -1,8 +1,9 @@
 // The tracker's automatic identity repairs on the Player's timeline: the transport
 // offers a step to the previous / next repair (buttons, Ctrl+Left / Right, the Tools
 // menu), a lane describes the repair under the mouse, and a tracking without repairs
-// shows no repair buttons. The small project's tracking has no repairs of its own,
-// so the test installs a copy of it with two, as the background tracking would.
+// shows no repair buttons. The small project's tracking has only duplicate merges
+// of its own, so the test installs a copy of it without them, then one with a swap
+// and a transfer, as the background tracking would.
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
@@ -32,11 +33,18 @@ TEST(TimelineRepairs, TheTransportStepsBetweenRepairsAndALaneDescribesThem) {
   d.Frames(3);
   ASSERT_TRUE(app.state().tracking.result);
   const auto& pl = app.central().player();
+  for (const auto& f : app.state().tracking.result->frames)
+    for (const TrackRepair& r : f.repairs) ASSERT_EQ(r.kind, TrackRepair::Kind::kMerge);
+  auto none = std::make_shared<TrackResult>(*app.state().tracking.result);
+  for (auto& f : none->frames) f.repairs.clear();
+  app.commands().Emplace<ui::SetTrackingCommand>(app.state().project_generation, app.state().edits_version,
+                                                 app.state().tracking.engine, none, "");
+  d.Frames(2);
+  ASSERT_EQ(app.state().tracking.result, none);
   EXPECT_EQ(pl.repair_button(1).w, 0.f) << "no repair buttons while the tracking has no repair";
-  for (const auto& f : app.state().tracking.result->frames) ASSERT_TRUE(f.repairs.empty());
   EXPECT_FALSE(ui::Enabled(ui::Action::kNextRepair, app.state()));
 
-  auto with = std::make_shared<TrackResult>(*app.state().tracking.result);
+  auto with = std::make_shared<TrackResult>(*none);
   const auto [a, b] = TwoIds(*with, 12);
   ASSERT_GE(b, 0);
   with->frames[12].repairs.push_back({TrackRepair::Kind::kSwap, 1, a, b});
@@ -113,6 +121,8 @@ TEST(TimelineRepairs, NextRepairFrameLooksOnlyTheWayAsked) {
   EXPECT_EQ(ui::NextRepairFrame(r, 3, -1), -1);
   EXPECT_EQ(ui::NextRepairFrame(r, 5, -1), 3);
   EXPECT_EQ(ui::DescribeRepair(r.frames[3].repairs[0], {}), "camera 0: P1 and P2 exchanged their segments (swap)");
+  EXPECT_EQ(ui::DescribeRepair({TrackRepair::Kind::kMerge, -1, 0, 4}, {}),
+            "P4 was a duplicate of P0: merged into P0 (merge)");
 }
 
 }  // namespace

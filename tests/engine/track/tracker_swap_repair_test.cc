@@ -183,13 +183,21 @@ TEST(TrackerSwapRepair, RepairsAreWrittenToTheTracksFile) {
   r.frames.resize(3);
   r.frames[1].repairs.push_back({TrackRepair::Kind::kSwap, 0, 2, 5});
   r.frames[2].repairs.push_back({TrackRepair::Kind::kTransfer, 1, 4, 1});
+  r.frames[2].repairs.push_back({TrackRepair::Kind::kMerge, -1, 3, 7});  // both cameras
   const Json j = TracksToJson({"left", "right"}, r);
+  EXPECT_TRUE(j["frames"][2]["repairs"][1]["camera"].is_null());
+  EXPECT_EQ(j["frames"][2]["repairs"][1]["kind"], "merge");
   EXPECT_FALSE(j["frames"][0].contains("repairs"));
   EXPECT_EQ(j["frames"][1]["repairs"][0]["kind"], "swap");
   EXPECT_EQ(j["frames"][2]["repairs"][0]["camera"], "right");
   const TracksFile back = TracksFromJson(JsonCursor(j, "t.json"));
   ASSERT_EQ(back.result.frames.size(), 3u);
-  ASSERT_EQ(back.result.frames[2].repairs.size(), 1u);
+  ASSERT_EQ(back.result.frames[2].repairs.size(), 2u);
+  const TrackRepair& m = back.result.frames[2].repairs[1];
+  EXPECT_EQ(m.kind, TrackRepair::Kind::kMerge);
+  EXPECT_EQ(m.camera, -1);
+  EXPECT_EQ(m.a, 3);
+  EXPECT_EQ(m.b, 7);
   const TrackRepair& t = back.result.frames[2].repairs[0];
   EXPECT_EQ(t.kind, TrackRepair::Kind::kTransfer);
   EXPECT_EQ(t.camera, 1);
@@ -203,6 +211,15 @@ TEST(TrackerSwapRepair, RepairsAreWrittenToTheTracksFile) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("t.json: /frames/1/repairs/0/camera: not one of the file's cameras"),
               std::string::npos)
+        << e.what();
+  }
+  Json named = j;
+  named["frames"][2]["repairs"][1]["camera"] = "left";
+  try {
+    TracksFromJson(JsonCursor(named, "t.json"));
+    ADD_FAILURE();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("/frames/2/repairs/1/camera: a merge names no camera"), std::string::npos)
         << e.what();
   }
 }

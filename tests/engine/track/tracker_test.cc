@@ -117,11 +117,22 @@ TEST(Tracker, ADuplicateTrackOnOnePersonIsMergedIntoTheOlderOne) {
   EXPECT_GE(a.combined.accuracy, 0.97) << FormatTrackEvalTable(a);
   EXPECT_LT(b.combined.accuracy, a.combined.accuracy - 0.1) << FormatTrackEvalTable(b);
   EXPECT_LT(a.combined.id_switches, b.combined.id_switches);
-  // Two people, two identities over the whole run.
+  // Two people, two identities over the whole run; each merge is reported as an
+  // automatic repair (both cameras) naming a kept identity and the retired one.
   std::set<int> ids;
-  for (const TrackFrame& f : rw.frames)
+  int merges = 0;
+  for (const TrackFrame& f : rw.frames) {
     for (const TrackedPerson& p : f.people) ids.insert(p.id);
+    for (const TrackRepair& r : f.repairs) {
+      if (r.kind != TrackRepair::Kind::kMerge) continue;
+      ++merges;
+      EXPECT_EQ(r.camera, -1);
+      EXPECT_TRUE(ids.count(r.a)) << r.a;
+      EXPECT_NE(r.a, r.b);
+    }
+  }
   EXPECT_EQ(ids.size(), 2u);
+  EXPECT_GT(merges, 0);
 }
 
 // The backward fill (TrackerOptions::backward_fill): a person camera b cannot see
