@@ -380,6 +380,16 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
     const int unsure = n - (tr.tri_frame >= 0 ? tr.tri_frame : tr.floor_frame);
     return ts.triangulation_slack_m + ts.max_speed_mps * unsure / options_.fps;
   };
+  // An identity a constraint of this frame names (seed, reassign, rename; occluded,
+  // which ConstraintsAt also lists in protected_people): consolidation and the
+  // duplicate merge never move it.
+  auto named_now = [&](int id) {
+    for (const Forced& f : fc.forced)
+      if (f.person == id) return true;
+    for (const Edit* e : fc.renames)
+      if (e->person == id || e->other_person == id) return true;
+    return std::find(fc.protected_people.begin(), fc.protected_people.end(), id) != fc.protected_people.end();
+  };
 
   // 1. Identity edits effective at this frame. The swap repair's evidence is keyed
   // by id, so it starts afresh when ids change.
@@ -735,13 +745,8 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
         // missed pairing gave birth to); the state (floor, velocity, history) the
         // winner's, whose prediction explained the pair.
         // Never across an identity the user constrains (seeded, occluded, edited).
-        auto user_named = [&](int id) {
-          for (const Forced& f : fc.forced)
-            if (f.person == id) return true;
-          return std::find(fc.protected_people.begin(), fc.protected_people.end(), id) != fc.protected_people.end();
-        };
-        if (tracks[lose].created < tracks[win].created && !user_named(tracks[win].id) &&
-            !user_named(tracks[lose].id)) {
+        if (tracks[lose].created < tracks[win].created && !named_now(tracks[win].id) &&
+            !named_now(tracks[lose].id)) {
           std::swap(tracks[win].id, tracks[lose].id);
           std::swap(tracks[win].created, tracks[lose].created);
           std::swap(tracks[win].seen_with, tracks[lose].seen_with);
@@ -1295,45 +1300,35 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
   }
   // 8b. Duplicate merge (ours, TrackerOptions::merge_duplicates, docs/tracking.md
   // "Duplicate merge"). Co-sightings first: tracks seen in one camera this frame
-  // are different people.
-  for (int c = 0; c < 2; ++c)
-    for (int t = 0; t < static_cast<int>(tracks.size()); ++t) {
-      if (asg[c][t] < 0) continue;
-      for (int u = t + 1; u < static_cast<int>(tracks.size()); ++u) {
-        if (asg[c][u] < 0) continue;
-        auto note = [](TrackState& x, int id) {
-          if (std::find(x.seen_with.begin(), x.seen_with.end(), id) == x.seen_with.end()) x.seen_with.push_back(id);
-        };
-        note(tracks[t], tracks[u].id);
-        note(tracks[u], tracks[t].id);
-      }
-    }
-  // Identities a constraint of this frame names (seed, reassign, rename, occluded):
-  // never merged this frame, and kept for good (TrackerState::user_named). Only this
-  // frame's constraints and the state, so an incremental re-track equals a full run.
-  auto edited = [&](int id) {
-    for (const Forced& f : fc.forced)
-      if (f.person == id) return true;
-    for (const Edit* e : fc.renames)
-      if (e->person == id || e->other_person == id) return true;
-    for (const auto& [person, cam] : fc.occluded)
-      if (person == id) return true;
-    return std::find(fc.protected_people.begin(), fc.protected_people.end(), id) != fc.protected_people.end();
-  };
-  auto& named = state->user_named;
-  for (const TrackState& tr : tracks)
-    if (edited(tr.id) && std::find(named.begin(), named.end(), tr.id) == named.end()) named.push_back(tr.id);
-  auto user_named = [&](const TrackState& tr) { return std::find(named.begin(), named.end(), tr.id) != named.end(); };
+  // are different people. Identities this frame's constraints name are never merged
+  // now, and kept for good (TrackerState::user_named); only this frame's constraints
+  // and the state decide, so an incremental re-track equals a full run.
   if (options_.merge_duplicates && !options_.nearest_centroid_baseline) {
+    auto note = [](TrackState& x, int id) {
+      if (std::find(x.seen_with.begin(), x.seen_with.end(), id) == x.seen_with.end()) x.seen_with.push_back(id);
+    };
+    for (int c = 0; c < 2; ++c)
+      for (int t = 0; t < static_cast<int>(tracks.size()); ++t) {
+        if (asg[c][t] < 0) continue;
+        for (int u = t + 1; u < static_cast<int>(tracks.size()); ++u) {
+          if (asg[c][u] < 0) continue;
+          note(tracks[t], tracks[u].id);
+          note(tracks[u], tracks[t].id);
+        }
+      }
+    auto& named = state->user_named;
+    for (const TrackState& tr : tracks)
+      if (named_now(tr.id) && std::find(named.begin(), named.end(), tr.id) == named.end()) named.push_back(tr.id);
+    auto user_named = [&](const TrackState& tr) { return std::find(named.begin(), named.end(), tr.id) != named.end(); };
     for (int s = 0; s < static_cast<int>(tracks.size()); ++s) {
       TrackState& seen = tracks[s];
-      if (seen.last_seen != n || seen.floor_frame != n || !seen.confirmed || edited(seen.id)) continue;
+      if (seen.last_seen != n || seen.floor_frame != n || !seen.confirmed || named_now(seen.id)) continue;
       int best = -1;
       double best_d = kDuplicateFloorM;
       for (int d = 0; d < static_cast<int>(tracks.size()); ++d) {
         const TrackState& gone = tracks[d];
         if (d == s || gone.last_seen == n || gone.last_seen < n - kDuplicateRecentFrames || !gone.confirmed ||
-            gone.floor_frame < 0 || edited(gone.id) || (user_named(seen) && user_named(gone)))
+            gone.floor_frame < 0 || named_now(gone.id) || (user_named(seen) && user_named(gone)))
           continue;
         auto saw = [](const TrackState& x, const TrackState& y) {
           return std::find(x.seen_with.begin(), x.seen_with.end(), y.id) != x.seen_with.end();

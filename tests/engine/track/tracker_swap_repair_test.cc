@@ -203,25 +203,19 @@ TEST(TrackerSwapRepair, RepairsAreWrittenToTheTracksFile) {
   EXPECT_EQ(t.camera, 1);
   EXPECT_EQ(t.a, 4);
   EXPECT_EQ(t.b, 1);
-  Json bad = j;
-  bad["frames"][1]["repairs"][0]["camera"] = "middle";
-  try {
-    TracksFromJson(JsonCursor(bad, "t.json"));
-    ADD_FAILURE();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("t.json: /frames/1/repairs/0/camera: not one of the file's cameras"),
-              std::string::npos)
-        << e.what();
-  }
-  Json named = j;
-  named["frames"][2]["repairs"][1]["camera"] = "left";
-  try {
-    TracksFromJson(JsonCursor(named, "t.json"));
-    ADD_FAILURE();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("/frames/2/repairs/1/camera: a merge names no camera"), std::string::npos)
-        << e.what();
-  }
+  // A bad camera of repair k in frame f is an error naming the entry.
+  auto expect_error = [&](int f, int k, const std::string& camera, const std::string& message) {
+    Json bad = j;
+    bad["frames"][f]["repairs"][k]["camera"] = camera;
+    try {
+      TracksFromJson(JsonCursor(bad, "t.json"));
+      ADD_FAILURE() << camera;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  };
+  expect_error(1, 0, "middle", "t.json: /frames/1/repairs/0/camera: not one of the file's cameras");
+  expect_error(2, 1, "left", "t.json: /frames/2/repairs/1/camera: a merge names no camera");
 }
 
 // People who are where their labels say get no repair: the tracker's labels on the
