@@ -98,14 +98,51 @@ bool InitialState(const Pose3D& tri, int min_joints, SkeletonState* state) {
 
 using FrameHistory = FitLoopState::History;
 
+BoneLengthOptions BoneOptions(const FitOptions& o) {
+  BoneLengthOptions bl;
+  bl.trim_fraction = o.trim_fraction;
+  bl.symmetric = o.symmetric_bones;
+  bl.prior_relative_sd = o.bone_prior_relative_sd;
+  bl.trim_correction = o.bone_trim_correction;
+  bl.population_relative_sd = o.bone_population_relative_sd;
+  return bl;
+}
+
+// FitOptions::bone_population_prior: each person's prior from everyone else's
+// de-biased (and trim-corrected) estimates. Empty when it does not apply.
+std::vector<BonePopulationPrior> PopulationPriors(const Rig& rig, const std::vector<PersonObservations>& people,
+                                                  const FitOptions& o) {
+  std::vector<BonePopulationPrior> out;
+  if (!o.bone_population_prior || !o.debias_bone_lengths || o.bone_prior_relative_sd <= 0 || people.size() < 2)
+    return out;
+  NaiveTriangulationOptions tri_opt;
+  tri_opt.min_confidence = o.min_confidence;
+  BoneLengthOptions bl = BoneOptions(o);
+  bl.trim_correction = true;
+  std::vector<BoneLengths> data(people.size());
+  for (size_t i = 0; i < people.size(); ++i) {
+    std::vector<NaiveTriangulationResult> tri(people[i].frames.size());
+    for (size_t f = 0; f < tri.size(); ++f) tri[f] = TriangulatePose(rig, people[i].frames[f], tri_opt);
+    data[i] = EstimateBoneLengthsDebiased(tri, bl);
+  }
+  for (size_t i = 0; i < people.size(); ++i) {
+    std::vector<const BoneLengths*> others;
+    for (size_t k = 0; k < people.size(); ++k)
+      if (k != i) others.push_back(&data[k]);
+    out.push_back(EstimateBonePopulationPrior(others, bl));
+  }
+  return out;
+}
+
 // Thrown inside PersonFitter when the progress callback cancels; caught by the
 // entry points (never leaves this file).
 struct FitCancelled {};
 
 class PersonFitter {
  public:
-  PersonFitter(const Rig& rig, const PersonObservations& person, const FitOptions& options)
-      : rig_(rig), person_(person), opt_(options), cams_(MakeProjectors(rig)) {
+  PersonFitter(const Rig& rig, const PersonObservations& person, const FitOptions& options,
+               const BonePopulationPrior* population = nullptr)
+      : rig_(rig), person_(person), opt_(options), population_(population), cams_(MakeProjectors(rig)) {
     for (size_t c = 0; c < rig.cameras.size(); ++c)
       if (rig.cameras[c].role == CameraRole::kInput) inputs_.push_back(static_cast<int>(c));
     shaping_.s = opt_.s;
@@ -129,12 +166,9 @@ class PersonFitter {
     }
     tri_ = tri;
 
-    BoneLengthOptions bl;
-    bl.trim_fraction = opt_.trim_fraction;
-    bl.symmetric = opt_.symmetric_bones;
-    bl.prior_relative_sd = opt_.bone_prior_relative_sd;
-    bl.trim_correction = opt_.bone_trim_correction;
-    out.bones = opt_.debias_bone_lengths ? EstimateBoneLengthsDebiased(tri, bl) : EstimateBoneLengths(out.naive, bl);
+    const BoneLengthOptions bl = BoneOptions(opt_);
+    out.bones = opt_.debias_bone_lengths ? EstimateBoneLengthsDebiased(tri, bl, population_)
+                                         : EstimateBoneLengths(out.naive, bl);
     lengths_ = out.bones.Lengths();
 
     // Cameras that are not inputs (the evaluation camera) get zeros: Eigen leaves a
@@ -1198,6 +1232,7 @@ class PersonFitter {
   const Rig& rig_;
   const PersonObservations& person_;
   FitOptions opt_;
+  const BonePopulationPrior* population_ = nullptr;  // not owned; null: the generic prior
   std::vector<CameraProjector> cams_;
   std::vector<int> inputs_;
   ResidualShaping shaping_;
@@ -1301,6 +1336,8 @@ void FitOptions::Check() const {
     need(std::isfinite(e) && e >= 0 && e <= 8, "damping distance exponents must be in [0, 8]");
   need(min_init_joints >= 1, "min_init_joints must be at least 1");
   need(function_tolerance > 0 && smoother_function_tolerance > 0, "function tolerances must be positive");
+  need(std::isfinite(bone_population_relative_sd) && bone_population_relative_sd >= 0,
+       "bone_population_relative_sd must be >= 0");
   need(std::isfinite(turn_min_deg) && turn_min_deg >= 0 && turn_min_deg <= 180, "turn_min_deg must be in [0, 180]");
 }
 
@@ -1320,7 +1357,8 @@ std::string ResumeKey(const Rig& rig, const FitOptions& o) {
     << o.merge_temporal << ' ' << o.normal_cholesky << ' ' << o.analytic_jacobian << ' ' << o.per_frame_banded << ' '
     << o.function_tolerance
     << ' ' << o.trim_fraction << ' ' << o.symmetric_bones << ' ' << o.debias_bone_lengths << ' '
-    << o.bone_prior_relative_sd << ' ' << o.bone_trim_correction << ' ' << o.refine_bone_lengths << ' ' << o.refine_frames << ' '
+    << o.bone_prior_relative_sd << ' ' << o.bone_trim_correction << ' ' << o.bone_population_prior << ' '
+    << o.bone_population_relative_sd << ' ' << o.refine_bone_lengths << ' ' << o.refine_frames << ' '
     << o.refine_min_frames << ' ' << o.damping_translation << ' ' << o.damping_rotation << ' '
     << o.damping_reference_px << ' ' << o.smoother_damping_scale << ' ' << o.damping_reference_px_per_rad << ' '
     << o.damping_reference_distance_m << ' ' << o.damping_distance_exponent << ' '
@@ -1389,11 +1427,12 @@ void CheckFitInputs(const Rig& rig, const FitOptions& options) {
 // solves n more frames than the resume would have.
 PersonFit RefitOne(const Rig& rig, const PersonObservations& person, const FitOptions& options,
                    const PersonFit* previous, int from_frame, const std::function<bool()>& tick,
-                   const std::function<void(long)>& grow, RefitInfo* info) {
+                   const std::function<void(long)>& grow, RefitInfo* info,
+                   const BonePopulationPrior* population = nullptr) {
   RefitInfo local;
   RefitInfo& in = info ? *info : local;
   in = RefitInfo{};
-  PersonFitter fitter(rig, person, options);
+  PersonFitter fitter(rig, person, options, population);
   fitter.SetTick(tick);
   std::string why = "no previous fit";
   if (previous) {
@@ -1477,6 +1516,7 @@ RefitPeopleResult RefitPeople(const Rig& rig, const std::vector<PersonObservatio
     if (r.from_frame < 0) throw Error("fit: resume frame " + std::to_string(r.from_frame) + " is negative");
   const size_t np = people.size();
   auto request = [&](size_t i) { return requests.empty() ? PersonRefitRequest{} : requests[i]; };
+  const std::vector<BonePopulationPrior> population = PopulationPriors(rig, people, options);
   long total = 0;
   for (size_t i = 0; i < np; ++i) total += ResumeFrames(people[i], options, request(i).previous, request(i).from_frame);
   long done = 0;
@@ -1505,7 +1545,8 @@ RefitPeopleResult RefitPeople(const Rig& rig, const std::vector<PersonObservatio
     for (size_t i; !cancelled && (i = next++) < np;) {
       try {
         const PersonRefitRequest r = request(i);
-        out.people[i] = RefitOne(rig, people[i], options, r.previous, r.from_frame, tick, grow, &out.info[i]);
+        out.people[i] = RefitOne(rig, people[i], options, r.previous, r.from_frame, tick, grow, &out.info[i],
+                                 population.empty() ? nullptr : &population[i]);
       } catch (const FitCancelled&) {
         cancelled = true;
       } catch (...) {
@@ -1527,7 +1568,8 @@ RefitPeopleResult RefitPeople(const Rig& rig, const std::vector<PersonObservatio
 std::vector<PersonFit> FitPeople(const Rig& rig, const std::vector<PersonObservations>& people,
                                  const FitOptions& options, int num_threads,
                                  const std::function<void(int, int)>& progress) {
-  options.Check();
+  CheckFitInputs(rig, options);
+  const std::vector<BonePopulationPrior> population = PopulationPriors(rig, people, options);
   std::vector<PersonFit> out(people.size());
   int n = num_threads > 0 ? num_threads : static_cast<int>(std::thread::hardware_concurrency());
   n = std::max(1, std::min<int>(n, static_cast<int>(people.size())));
@@ -1539,7 +1581,7 @@ std::vector<PersonFit> FitPeople(const Rig& rig, const std::vector<PersonObserva
   auto worker = [&]() {
     for (size_t i; (i = next++) < people.size();) {
       try {
-        out[i] = FitPerson(rig, people[i], options);
+        out[i] = PersonFitter(rig, people[i], options, population.empty() ? nullptr : &population[i]).Run();
       } catch (...) {
         std::lock_guard<std::mutex> lock(error_mutex);
         if (!error) error = std::current_exception();

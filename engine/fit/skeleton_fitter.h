@@ -105,6 +105,15 @@ struct FitOptions {
   double bone_prior_relative_sd = 0.12;
   // BoneLengthOptions::trim_correction (de-biased estimator).
   bool bone_trim_correction = false;
+  // Population prior (ours; docs/fitting.md "Population prior"): in FitPeople
+  // and RefitPeople each person's prior on the face bones is centred on the
+  // proportions of the project's other people (EstimateBonePopulationPrior, their
+  // estimates made with the trim correction); `bone_population_relative_sd` is the
+  // person-to-person spread (BoneLengthOptions::population_relative_sd). One person:
+  // no change. On 75 preset people: face-bone error 13.8 -> 10.0 %, 47 people better
+  // and 17 worse (median -0.3 mm).
+  bool bone_population_prior = true;
+  double bone_population_relative_sd = 0.06;
   // Refine the trimmed-mean lengths by a joint solve over up to `refine_frames`
   // two-view frames, then fit again (ours). Off: on the test bed it costs ~6x the
   // fit time for ~1 mm MPJPE (docs/fitting.md, ablation).

@@ -138,7 +138,8 @@ BoneLengths EstimateBoneLengths(const std::vector<Pose3D>& frames,
 }
 
 BoneLengths EstimateBoneLengthsDebiased(const std::vector<NaiveTriangulationResult>& frames,
-                                        const BoneLengthOptions& options) {
+                                        const BoneLengthOptions& options,
+                                        const BonePopulationPrior* population) {
   std::vector<Pose3D> poses;
   poses.reserve(frames.size());
   for (const auto& f : frames) poses.push_back(f.pose);
@@ -251,10 +252,14 @@ BoneLengths EstimateBoneLengthsDebiased(const std::vector<NaiveTriangulationResu
     std::sort(ratios.begin(), ratios.end());
     scale = ratios[ratios.size() / 2];
   }
+  out.scale = scale;
+  const double tau = std::min(options.population_relative_sd, options.prior_relative_sd);
   for (int b = 0; b < kNumBones; ++b) {
     BoneLengthStats& st = out.bones[b];
-    const double prior = generic[b] * scale;
-    const double prior_sd = options.prior_relative_sd * prior;
+    const bool pooled = population && population->people > 0 && IsFaceBone(b);
+    const double prior = generic[b] * scale * (pooled ? population->ratio[b] : 1.0);
+    const double prior_sd = pooled ? generic[b] * scale * std::hypot(tau, population->ratio_se[b])
+                                   : options.prior_relative_sd * prior;
     if (!have[b]) {
       const int m = BoneOfJoint(kJointMirror[kBones[b].child]);
       st.length_m = have[m] ? out.bones[m].data_m : prior;
@@ -264,6 +269,42 @@ BoneLengths EstimateBoneLengthsDebiased(const std::vector<NaiveTriangulationResu
     const double wd = 1.0 / (st.data_se_m * st.data_se_m + 1e-12), wp = 1.0 / (prior_sd * prior_sd);
     st.prior_weight = options.prior_relative_sd > 0 ? wp / (wd + wp) : 0.0;
     st.length_m = options.prior_relative_sd > 0 ? (wd * st.data_m + wp * prior) / (wd + wp) : st.data_m;
+  }
+  return out;
+}
+
+bool IsFaceBone(int bone) {
+  const int c = kBones[bone].child;
+  return c == kNose || c == kREye || c == kLEye || c == kREar || c == kLEar;
+}
+
+BonePopulationPrior EstimateBonePopulationPrior(const std::vector<const BoneLengths*>& others,
+                                                const BoneLengthOptions& options) {
+  const auto generic = DefaultBoneLengths(options.default_height_m);
+  const double total = options.prior_relative_sd;
+  const double tau = std::min(options.population_relative_sd, total);
+  const double generic_var = std::max(total * total - tau * tau, 1e-12);
+  BonePopulationPrior out;
+  for (const BoneLengths* q : others)
+    if (q) ++out.people;
+  for (int b = 0; b < kNumBones; ++b) {
+    const int m = BoneOfJoint(kJointMirror[kBones[b].child]);
+    double sw = 1.0 / generic_var, swr = sw;  // the generic proportions: r = 1
+    for (const BoneLengths* q : others) {
+      if (!q) continue;
+      for (int k : {b, m}) {
+        const BoneLengthStats& st = q->bones[k];
+        if (!(st.data_m > 0) || !(st.data_se_m > 0) || !(q->scale > 0)) continue;
+        const double g = q->scale * generic[k];
+        const double r = st.data_m / g, se = st.data_se_m / g;
+        const double w = 1.0 / (se * se + tau * tau);
+        sw += w;
+        swr += w * r;
+        if (m == b) break;  // an unpaired bone counts once
+      }
+    }
+    out.ratio[b] = swr / sw;
+    out.ratio_se[b] = std::sqrt(1.0 / sw);
   }
   return out;
 }

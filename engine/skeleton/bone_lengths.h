@@ -32,6 +32,9 @@ struct BoneLengthStats {
 
 struct BoneLengths {
   std::array<BoneLengthStats, kNumBones> bones{};  // indexed like kBones
+  // De-biased estimate only: the person scale (median data / generic length over the
+  // reliable bones) that the anthropometric prior multiplies.
+  double scale = 1.0;
   double Length(int bone) const { return bones[bone].length_m; }
   std::array<double, kNumBones> Lengths() const;
 };
@@ -50,6 +53,20 @@ struct BoneLengthOptions {
   // Remove the trim's own bias under the noise model (ours; the trimmed c_i are
   // right-skewed under heavy noise and the count trim then biases L short).
   bool trim_correction = false;
+  // Population prior (ours, EstimateBonePopulationPrior): the person-to-person spread
+  // of a bone's length relative to the person scale. prior_relative_sd is then read as
+  // this spread combined with the generic proportions' own uncertainty, so with no
+  // other people the population prior is the generic one exactly. Values above
+  // prior_relative_sd count as prior_relative_sd.
+  double population_relative_sd = 0.06;
+};
+
+// The proportions of the other people of a project, as a prior on one person's bone
+// lengths (ours; docs/fitting.md "Population prior"). Per bone, mirror pairs pooled:
+// `ratio` = the length relative to scale x generic, `ratio_se` its standard error.
+struct BonePopulationPrior {
+  std::array<double, kNumBones> ratio{}, ratio_se{};
+  int people = 0;  // how many other people contributed
 };
 
 // Bone lengths from per-frame 3D joints (only joints marked valid are used).
@@ -69,8 +86,29 @@ BoneLengths EstimateBoneLengths(const std::vector<Pose3D>& frames,
 // generic length scaled to the person by the median ratio over the reliable bones
 // (relative se < reliable_relative_se), relative sd prior_relative_sd. This matters
 // for the 4-8 cm face bones, whose triangulation noise exceeds their length.
+// With `population`, for the face bones (IsFaceBone) the prior's centre is
+// generic x scale x population->ratio and its relative sd
+// sqrt(population_relative_sd^2 + ratio_se^2) (no other people: the generic prior
+// above, unchanged). The body bones keep the generic prior: pooling them too was
+// worse (docs/fitting.md "Population prior").
 BoneLengths EstimateBoneLengthsDebiased(const std::vector<NaiveTriangulationResult>& frames,
-                                        const BoneLengthOptions& options = {});
+                                        const BoneLengthOptions& options = {},
+                                        const BonePopulationPrior* population = nullptr);
+
+// The bones ending at the nose, the eyes or the ears: the detector's face keypoints,
+// whose proportions the generic lengths only guess.
+bool IsFaceBone(int bone);
+
+// Ours: a hierarchical (random-effects) pool of the other people's de-biased data
+// estimates. Person q's bone k gives r = data_m / (scale_q x generic_k) with variance
+// (data_se_m / (scale_q x generic_k))^2 + population_relative_sd^2; the generic
+// proportions enter as one more observation, r = 1 with variance
+// prior_relative_sd^2 - population_relative_sd^2; the pool is their inverse-variance
+// mean over the bone and its mirror. `others` should come from estimates with
+// trim_correction on: under heavy noise (the face bones) the count trim biases
+// data_m short, and pooling would keep that bias.
+BonePopulationPrior EstimateBonePopulationPrior(const std::vector<const BoneLengths*>& others,
+                                                const BoneLengthOptions& options = {});
 
 // Generic adult bone lengths (metres) for a person of `height_m`, indexed like kBones.
 std::array<double, kNumBones> DefaultBoneLengths(double height_m = 1.75);

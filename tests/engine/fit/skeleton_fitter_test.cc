@@ -325,6 +325,9 @@ FitOptions ResumableOptions() {
   FitOptions o;
   o.keep_loop_states = true;
   o.bidirectional = false;
+  // These tests compare RefitPeople with FitPerson, which has nobody to pool: the
+  // population prior is tested in FitPeople.ThePopulationPriorPoolsTheOtherPeople.
+  o.bone_population_prior = false;
   return o;
 }
 
@@ -591,6 +594,76 @@ TEST(RefitPeople, MatchesFitPeopleResumesAndCancels) {
   EXPECT_TRUE(stopped.people.empty());
   EXPECT_EQ(calls, 15);  // nobody reports (or starts) another frame after the cancel
   EXPECT_THROW(RefitPeople(rig, scene.observed, opt, {{nullptr, 0}}), Error);
+}
+
+// FitOptions::bone_population_prior: each person's face-bone prior comes from the
+// other people's trim-corrected estimates (leave-one-out), the body bones keep the
+// generic prior, and RefitPeople (the GUI) gives the same fit as FitPeople (the CLI).
+TEST(FitPeople, ThePopulationPriorPoolsTheOtherPeople) {
+  const Rig rig = StereoRig();
+  SyntheticSceneSpec spec = OneWalker(40, Noise2DSpec::OpenPoseLike());
+  spec.people.push_back(WalkerSpec{});
+  spec.people[1].centre = Eigen::Vector2d(1, -3);
+  spec.people.push_back(WalkerSpec{});
+  spec.people[2].radius_m = 0;
+  const SyntheticScene scene = MakeSyntheticScene(rig, spec);
+  ASSERT_TRUE(FitOptions{}.bone_population_prior);  // the default
+  FitOptions off = ResumableOptions(), on = off;
+  on.bone_population_prior = true;
+  const auto plain = FitPeople(rig, scene.observed, off, 1), pooled = FitPeople(rig, scene.observed, on, 2);
+  const RefitPeopleResult gui = RefitPeople(rig, scene.observed, on, {}, 2);
+  ASSERT_FALSE(gui.cancelled);
+  // The others' data estimates, as FitPeople makes them.
+  BoneLengthOptions data_opt;
+  data_opt.trim_fraction = on.trim_fraction;
+  data_opt.prior_relative_sd = on.bone_prior_relative_sd;
+  data_opt.population_relative_sd = on.bone_population_relative_sd;
+  data_opt.trim_correction = true;
+  NaiveTriangulationOptions tri_opt;
+  tri_opt.min_confidence = on.min_confidence;
+  std::vector<std::vector<NaiveTriangulationResult>> tri(3);
+  std::vector<BoneLengths> data;
+  for (int p = 0; p < 3; ++p) {
+    for (const MultiViewPose2D& views : scene.observed[p].frames) tri[p].push_back(TriangulatePose(rig, views, tri_opt));
+    data.push_back(EstimateBoneLengthsDebiased(tri[p], data_opt));
+  }
+  BoneLengthOptions final_opt = data_opt;
+  final_opt.trim_correction = on.bone_trim_correction;
+  int face_changed = 0;
+  for (int p = 0; p < 3; ++p) {
+    std::vector<const BoneLengths*> others;
+    for (int q = 0; q < 3; ++q)
+      if (q != p) others.push_back(&data[q]);
+    const BonePopulationPrior pop = EstimateBonePopulationPrior(others, data_opt);
+    EXPECT_EQ(pop.people, 2);
+    const BoneLengths want = EstimateBoneLengthsDebiased(tri[p], final_opt, &pop);
+    for (int b = 0; b < kNumBones; ++b) {
+      EXPECT_EQ(pooled[p].bones.Length(b), want.Length(b)) << "person " << p << " bone " << b;
+      if (IsFaceBone(b)) {
+        face_changed += pooled[p].bones.Length(b) != plain[p].bones.Length(b);
+      } else {
+        EXPECT_EQ(pooled[p].bones.Length(b), plain[p].bones.Length(b)) << "body bone " << b;
+      }
+    }
+    ExpectSameFrames(gui.people[p], pooled[p], 0, 40, 0.0);
+  }
+  EXPECT_GT(face_changed, 0);
+  // An edit that moves person 1's ears from frame 25 on changes the others' priors:
+  // person 0 refits in full, and the GUI's refit still equals the CLI's fit.
+  std::vector<PersonObservations> edited = scene.observed;
+  for (size_t f = 25; f < edited[1].frames.size(); ++f)
+    if (edited[1].frames[f].size() > 1 && edited[1].frames[f][1])
+      for (int j : {kREar, kLEar})
+        if (edited[1].frames[f][1]->joints[j].present()) edited[1].frames[f][1]->joints[j].px.x() += 6.0;
+  const RefitPeopleResult re = RefitPeople(rig, edited, on, {{&gui.people[0], 40}, {&gui.people[1], 25}, {&gui.people[2], 40}}, 2);
+  ASSERT_FALSE(re.cancelled);
+  EXPECT_FALSE(re.info[0].resumed);
+  EXPECT_NE(re.info[0].why_full.find("bone lengths changed"), std::string::npos) << re.info[0].why_full;
+  const auto cli = FitPeople(rig, edited, on, 1);
+  for (int p = 0; p < 3; ++p) ExpectSameFrames(re.people[p], cli[p], 0, 40, 1e-9);
+  // One person alone: nobody to pool, the generic prior.
+  const auto alone = FitPeople(rig, {scene.observed[0]}, on, 1);
+  for (int b = 0; b < kNumBones; ++b) EXPECT_EQ(alone[0].bones.Length(b), FitPerson(rig, scene.observed[0], off).bones.Length(b));
 }
 
 TEST(ResumeRequests, PairsPeopleByIdFromTheirFirstChangedFrame) {

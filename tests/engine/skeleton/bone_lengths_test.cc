@@ -121,8 +121,8 @@ TEST(TriangulatePose, NoiseFactorAndResidualsFollowTheRayGeometry) {
 // Noisy two-camera observations of a standing skeleton moving about the scene:
 // the plain trimmed mean (section 3.3) is biased long, the de-biased estimate is not.
 std::vector<NaiveTriangulationResult> NoisyTriangulations(const Rig& rig, const std::array<double, kNumBones>& l,
-                                                          double sigma_px, int frames) {
-  std::mt19937 rng(7);
+                                                          double sigma_px, int frames, unsigned seed = 7) {
+  std::mt19937 rng(seed);
   std::normal_distribution<double> n01(0, 1);
   std::array<Eigen::Vector3d, kNumBones> dirs;
   for (int b = 0; b < kNumBones; ++b) dirs[b] = NeutralDirection(b);
@@ -207,6 +207,63 @@ TEST(EstimateBoneLengthsDebiased, TheTrimCorrectionRemovesTheTrimsBiasUnderHeavy
   }
   EXPECT_LT(ea, -0.01) << "the count trim's bias this option exists to remove";
   EXPECT_LT(std::fabs(eb), 0.5 * std::fabs(ea)) << ea << " vs " << eb;
+}
+
+// The standard error of the generic proportions as one observation of the pool.
+double GenericRatioSe(const BoneLengthOptions& o) {
+  return std::sqrt(o.prior_relative_sd * o.prior_relative_sd - o.population_relative_sd * o.population_relative_sd);
+}
+
+// The population prior (FitOptions::bone_population_prior): with nobody else it is
+// the generic prior exactly; with others it moves the face bones to their
+// proportions and leaves the body bones alone.
+TEST(BonePopulationPrior, WithNoOtherPeopleItIsTheGenericPrior) {
+  const Rig rig = NoiseTestRig();
+  const auto tri = NoisyTriangulations(rig, DefaultBoneLengths(1.7), 3.0, 120);
+  const BoneLengthOptions o;
+  const BonePopulationPrior none = EstimateBonePopulationPrior({}, o);
+  EXPECT_EQ(none.people, 0);
+  const double generic_se = GenericRatioSe(o);
+  for (int b = 0; b < kNumBones; ++b) {
+    EXPECT_DOUBLE_EQ(none.ratio[b], 1.0);
+    EXPECT_NEAR(none.ratio_se[b], generic_se, 1e-12);
+  }
+  const BoneLengths a = EstimateBoneLengthsDebiased(tri, o), b = EstimateBoneLengthsDebiased(tri, o, &none);
+  for (int k = 0; k < kNumBones; ++k) EXPECT_EQ(a.Length(k), b.Length(k)) << k;
+}
+
+TEST(BonePopulationPrior, PoolsTheOtherPeoplesFaceProportions) {
+  const Rig rig = NoiseTestRig();
+  // A head 25 % larger than the generic proportions, on everyone.
+  auto truth = DefaultBoneLengths(1.7);
+  for (int b = 0; b < kNumBones; ++b)
+    if (IsFaceBone(b) && kBones[b].child != kNose) truth[b] *= 1.25;
+  BoneLengthOptions data_opt;
+  data_opt.trim_correction = true;  // as FitPeople makes the others' estimates
+  std::vector<BoneLengths> others;
+  for (unsigned seed : {11u, 12u, 13u})
+    others.push_back(EstimateBoneLengthsDebiased(NoisyTriangulations(rig, truth, 3.0, 300, seed), data_opt));
+  const BonePopulationPrior pop = EstimateBonePopulationPrior({&others[0], &others[1], &others[2]}, data_opt);
+  EXPECT_EQ(pop.people, 3);
+  const auto tri = NoisyTriangulations(rig, truth, 3.0, 300, 14);
+  const BoneLengthOptions o;
+  const BoneLengths generic = EstimateBoneLengthsDebiased(tri, o), pooled = EstimateBoneLengthsDebiased(tri, o, &pop);
+  double err_generic = 0, err_pooled = 0;
+  for (int j : {kREye, kLEye, kREar, kLEar}) {
+    const int b = BoneOfJoint(j);
+    EXPECT_GT(pop.ratio[b], 1.1) << "bone " << b << ": the others' heads are 25 % larger";
+    EXPECT_LT(pop.ratio_se[b], GenericRatioSe(o)) << b;
+    err_generic += std::fabs(generic.Length(b) / truth[b] - 1) / 4;
+    err_pooled += std::fabs(pooled.Length(b) / truth[b] - 1) / 4;
+  }
+  // 18 % -> 9.5 %: the pool shrinks towards the generic proportions, and the
+  // person's own (count-trimmed, short) data still has some weight.
+  EXPECT_LT(err_pooled, 0.6 * err_generic) << err_pooled << " vs " << err_generic;
+  for (int b = 0; b < kNumBones; ++b) {
+    if (!IsFaceBone(b)) {
+      EXPECT_EQ(pooled.Length(b), generic.Length(b)) << "body bone " << b;
+    }
+  }
 }
 
 TEST(Kinematics, TemplatedForwardKinematicsMatchesApplyIncrement) {
