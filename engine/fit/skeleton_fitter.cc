@@ -1220,6 +1220,17 @@ class PersonFitter {
   void Coast(FitFrame* ff) {
     Eigen::Vector3d v = Eigen::Vector3d::Zero();
     if (prev_.valid && prev2_.valid) v = prev_.root - prev2_.root;
+    // Ours (coast_windowed_velocity): the root velocity over the last two-view frames
+    // (>= 3 and <= anchor_window apart, as the single-view root prior), not the last
+    // frame's step, which the 2D noise dominates (docs/fitting.md "Coasting").
+    if (opt_.coast_windowed_velocity && frames_unseen_ == 0 && !two_view_roots_.empty()) {
+      const auto& [fa, ra] = two_view_roots_.back();
+      for (const auto& [fb, rb] : two_view_roots_)
+        if (fa - fb <= opt_.anchor_window && fa - fb >= 3) {
+          v = (ra - rb) / (fa - fb);
+          break;
+        }
+    }
     velocity_ = frames_unseen_ == 0 ? v : velocity_;
     velocity_ *= opt_.coast_decay;
     state_.root += velocity_;
@@ -1364,6 +1375,7 @@ std::string ResumeKey(const Rig& rig, const FitOptions& o) {
     << o.damping_reference_distance_m << ' ' << o.damping_distance_exponent << ' '
     << o.damping_distance_exponent_near << ' '
     << o.min_joints_per_view << ' ' << o.min_init_joints << ' ' << o.reinit_after_frames << ' ' << o.coast_decay
+    << ' ' << o.coast_windowed_velocity
     << ' ' << o.constant_velocity_init << ' ' << o.swap_check << ' ' << o.restart_residual_px << ' '
     << o.restart_distance_m << ' ' << o.single_view_root_weight << ' ' << o.single_view_velocity_decay << ' '
     << o.anchor_window << ' ' << o.swap_ratio << ' ' << o.mirror_skeleton << ' ' << o.mirror_min_views << ' '

@@ -147,7 +147,12 @@ struct FitOptions {
   int min_joints_per_view = 3;     // a camera counts as seeing the person from here
   int min_init_joints = 6;         // triangulated joints needed to start (neck included)
   int reinit_after_frames = 15;    // after this many frames unseen, restart from triangulation
-  double coast_decay = 0.8;        // root velocity factor per coasting frame
+  // Coasting (no usable view): the root moves on by its velocity, times coast_decay
+  // per frame (0.98: a half-life of 34 frames, about 1.1 s at 30 fps; was 0.8), the
+  // velocity measured over the last two-view frames when coast_windowed_velocity
+  // (ours; else the last frame's step). docs/fitting.md "Coasting".
+  double coast_decay = 0.98;
+  bool coast_windowed_velocity = true;
   bool constant_velocity_init = true;  // start each solve at previous root + velocity
   // Left/right swaps: per camera and limb group, use the mirrored joints when their
   // error against the predicted skeleton is below this fraction of the direct one.

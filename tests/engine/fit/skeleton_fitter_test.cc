@@ -153,6 +153,33 @@ TEST(FitPerson, MissingForTenFramesCoastsAndRecovers) {
   EXPECT_LT(after.mpjpe_mm, 30.0);
 }
 
+// Coasting (FitOptions::coast_decay, coast_windowed_velocity): a walker hidden for a
+// second walks on at the velocity of its last two-view frames; the old rule (the last
+// frame's noisy step, decaying by 0.8 a frame) stopped it within a few frames.
+TEST(FitPerson, AHiddenWalkerWalksOn) {
+  const Rig rig = StereoRig();
+  SyntheticSceneSpec spec = OneWalker(90, Noise2DSpec::OpenPoseLike());
+  spec.people[0].radius_m = 0;  // a straight line at 1.2 m/s
+  spec.hide_person = 0, spec.hide_from = 40, spec.hide_to = 70;
+  const SyntheticScene scene = MakeSyntheticScene(rig, spec);
+  FitOptions old_rule;
+  old_rule.coast_decay = 0.8;
+  old_rule.coast_windowed_velocity = false;
+  const PersonFit now = FitPerson(rig, scene.observed[0], FitOptions{});
+  const PersonFit before = FitPerson(rig, scene.observed[0], old_rule);
+  ExpectFinite(now);
+  double e_now = 0, e_before = 0;
+  for (int f = 40; f < 70; ++f) {
+    ASSERT_EQ(now.frames[f].status, FitStatus::kCoasting) << f;
+    e_now += (now.frames[f].pose.joints[kNeck] - scene.gt[0][f].joints[kNeck]).norm() / 30;
+    e_before += (before.frames[f].pose.joints[kNeck] - scene.gt[0][f].joints[kNeck]).norm() / 30;
+  }
+  std::printf("hidden walker, mean neck error over 30 coasting frames: %.3f m now, %.3f m with the old rule\n",
+              e_now, e_before);
+  EXPECT_LT(e_now, 0.5 * e_before);
+  EXPECT_LT(e_now, 0.25);
+}
+
 TEST(FitPerson, MissingAtTheStartIsFlaggedInvalid) {
   const Rig rig = StereoRig();
   SyntheticSceneSpec spec = OneWalker(20, Noise2DSpec::Clean());
