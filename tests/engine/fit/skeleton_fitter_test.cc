@@ -574,14 +574,19 @@ TEST(FitPersonWithProgress, CancelStopsWithinAFrame) {
   ExpectSameFrames(*whole, FitPerson(rig, scene.observed[0], FitOptions{}), 0, 40, 0.0);
 }
 
-TEST(RefitPeople, MatchesFitPeopleResumesAndCancels) {
-  const Rig rig = StereoRig();
+// Three walkers over 40 frames under OpenPose-like noise: two circles and a line.
+SyntheticScene ThreeWalkers(const Rig& rig) {
   SyntheticSceneSpec spec = OneWalker(40, Noise2DSpec::OpenPoseLike());
   spec.people.push_back(WalkerSpec{});
   spec.people[1].centre = Eigen::Vector2d(1, -3);
   spec.people.push_back(WalkerSpec{});
   spec.people[2].radius_m = 0;
-  const SyntheticScene scene = MakeSyntheticScene(rig, spec);
+  return MakeSyntheticScene(rig, spec);
+}
+
+TEST(RefitPeople, MatchesFitPeopleResumesAndCancels) {
+  const Rig rig = StereoRig();
+  const SyntheticScene scene = ThreeWalkers(rig);
   const FitOptions opt = ResumableOptions();
   const auto plain = FitPeople(rig, scene.observed, opt, 1);
   const RefitPeopleResult all = RefitPeople(rig, scene.observed, opt, {}, 2);
@@ -628,12 +633,7 @@ TEST(RefitPeople, MatchesFitPeopleResumesAndCancels) {
 // generic prior, and RefitPeople (the GUI) gives the same fit as FitPeople (the CLI).
 TEST(FitPeople, ThePopulationPriorPoolsTheOtherPeople) {
   const Rig rig = StereoRig();
-  SyntheticSceneSpec spec = OneWalker(40, Noise2DSpec::OpenPoseLike());
-  spec.people.push_back(WalkerSpec{});
-  spec.people[1].centre = Eigen::Vector2d(1, -3);
-  spec.people.push_back(WalkerSpec{});
-  spec.people[2].radius_m = 0;
-  const SyntheticScene scene = MakeSyntheticScene(rig, spec);
+  const SyntheticScene scene = ThreeWalkers(rig);
   ASSERT_TRUE(FitOptions{}.bone_population_prior);  // the default
   FitOptions off = ResumableOptions(), on = off;
   on.bone_population_prior = true;
