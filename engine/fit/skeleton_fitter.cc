@@ -752,16 +752,21 @@ class PersonFitter {
   std::optional<Eigen::Vector3d> AnchorTarget(int f) const {
     if (two_view_roots_.empty() || opt_.single_view_root_weight <= 0) return std::nullopt;
     const auto& [fa, ra] = two_view_roots_.back();
-    Eigen::Vector3d v = Eigen::Vector3d::Zero();
-    for (const auto& [fb, rb] : two_view_roots_)
-      if (fa - fb <= opt_.anchor_window && fa - fb >= 3) {
-        v = (ra - rb) / (fa - fb);
-        break;
-      }
+    const Eigen::Vector3d v = TwoViewVelocity().value_or(Eigen::Vector3d::Zero());
     Eigen::Vector3d target = ra;
     double k = 1;
     for (int i = fa; i < f; ++i) k *= opt_.single_view_velocity_decay, target += k * v;
     return target;
+  }
+
+  // The root velocity (per frame) over the last two-view frames: from the oldest kept
+  // two-view root >= 3 and <= anchor_window frames before the newest; nullopt when none.
+  std::optional<Eigen::Vector3d> TwoViewVelocity() const {
+    if (two_view_roots_.empty()) return std::nullopt;
+    const auto& [fa, ra] = two_view_roots_.back();
+    for (const auto& [fb, rb] : two_view_roots_)
+      if (fa - fb <= opt_.anchor_window && fa - fb >= 3) return Eigen::Vector3d((ra - rb) / (fa - fb));
+    return std::nullopt;
   }
 
   // For s = 2 the plain (non-robust) lambda_mv and lambda_ac entries of one
@@ -1221,16 +1226,10 @@ class PersonFitter {
     Eigen::Vector3d v = Eigen::Vector3d::Zero();
     if (prev_.valid && prev2_.valid) v = prev_.root - prev2_.root;
     // Ours (coast_windowed_velocity): the root velocity over the last two-view frames
-    // (>= 3 and <= anchor_window apart, as the single-view root prior), not the last
-    // frame's step, which the 2D noise dominates (docs/fitting.md "Coasting").
-    if (opt_.coast_windowed_velocity && frames_unseen_ == 0 && !two_view_roots_.empty()) {
-      const auto& [fa, ra] = two_view_roots_.back();
-      for (const auto& [fb, rb] : two_view_roots_)
-        if (fa - fb <= opt_.anchor_window && fa - fb >= 3) {
-          v = (ra - rb) / (fa - fb);
-          break;
-        }
-    }
+    // (as the single-view root prior's), not the last frame's step, which the 2D noise
+    // dominates (docs/fitting.md "Coasting").
+    if (opt_.coast_windowed_velocity && frames_unseen_ == 0)
+      if (const std::optional<Eigen::Vector3d> w = TwoViewVelocity()) v = *w;
     velocity_ = frames_unseen_ == 0 ? v : velocity_;
     velocity_ *= opt_.coast_decay;
     state_.root += velocity_;
