@@ -13,6 +13,7 @@
 #include "engine/core/angles.h"
 #include "engine/core/error.h"
 #include "engine/fit/banded_lm.h"
+#include "engine/fit/face_shape.h"
 #include "engine/fit/pose_cost.h"
 #include "engine/skeleton/kinematics.h"
 
@@ -108,6 +109,28 @@ BoneLengthOptions BoneOptions(const FitOptions& o) {
   return bl;
 }
 
+std::vector<int> InputCameras(const Rig& rig) {
+  std::vector<int> inputs;
+  for (size_t c = 0; c < rig.cameras.size(); ++c)
+    if (rig.cameras[c].role == CameraRole::kInput) inputs.push_back(static_cast<int>(c));
+  return inputs;
+}
+
+// FitOptions::face_shape_bundle: the face bones' data estimates from the rigid-head
+// bundle; nullopt when it is off or has no estimate for this person.
+std::optional<BoneDataOverride> FaceShapeData(const std::vector<CameraProjector>& cams, const std::vector<int>& inputs,
+                                              const PersonObservations& person,
+                                              const std::vector<NaiveTriangulationResult>& tri, const FitOptions& o) {
+  if (!o.face_shape_bundle || !o.debias_bone_lengths) return std::nullopt;
+  FaceShapeOptions fo;
+  fo.min_confidence = o.min_confidence;
+  const FaceShapeEstimate e = EstimateFaceShape(cams, inputs, person.frames, tri, DefaultBoneLengths(), fo);
+  if (!e.ok) return std::nullopt;
+  BoneDataOverride d;
+  for (int b : FaceShapeBones()) d.use[b] = true, d.length_m[b] = e.length_m[b], d.se_m[b] = e.se_m[b];
+  return d;
+}
+
 // FitOptions::bone_population_prior: each person's prior from everyone else's
 // de-biased (and trim-corrected) estimates. Empty when it does not apply.
 std::vector<BonePopulationPrior> PopulationPriors(const Rig& rig, const std::vector<PersonObservations>& people,
@@ -120,10 +143,13 @@ std::vector<BonePopulationPrior> PopulationPriors(const Rig& rig, const std::vec
   BoneLengthOptions bl = BoneOptions(o);
   bl.trim_correction = true;
   std::vector<BoneLengths> data(people.size());
+  const std::vector<CameraProjector> cams = MakeProjectors(rig);
+  const std::vector<int> inputs = InputCameras(rig);
   for (size_t i = 0; i < people.size(); ++i) {
     std::vector<NaiveTriangulationResult> tri(people[i].frames.size());
     for (size_t f = 0; f < tri.size(); ++f) tri[f] = TriangulatePose(rig, people[i].frames[f], tri_opt);
-    data[i] = EstimateBoneLengthsDebiased(tri, bl);
+    const auto face = FaceShapeData(cams, inputs, people[i], tri, o);
+    data[i] = EstimateBoneLengthsDebiased(tri, bl, nullptr, face ? &*face : nullptr);
   }
   for (size_t i = 0; i < people.size(); ++i) {
     std::vector<const BoneLengths*> others;
@@ -167,7 +193,8 @@ class PersonFitter {
     tri_ = tri;
 
     const BoneLengthOptions bl = BoneOptions(opt_);
-    out.bones = opt_.debias_bone_lengths ? EstimateBoneLengthsDebiased(tri, bl, population_)
+    const auto face = FaceShapeData(cams_, inputs_, person_, tri, opt_);
+    out.bones = opt_.debias_bone_lengths ? EstimateBoneLengthsDebiased(tri, bl, population_, face ? &*face : nullptr)
                                          : EstimateBoneLengths(out.naive, bl);
     lengths_ = out.bones.Lengths();
 
@@ -1368,6 +1395,7 @@ std::string ResumeKey(const Rig& rig, const FitOptions& o) {
     << o.function_tolerance
     << ' ' << o.trim_fraction << ' ' << o.symmetric_bones << ' ' << o.debias_bone_lengths << ' '
     << o.bone_prior_relative_sd << ' ' << o.bone_trim_correction << ' ' << o.bone_population_prior << ' '
+    << o.face_shape_bundle << ' '
     << o.bone_population_relative_sd << ' ' << o.refine_bone_lengths << ' ' << o.refine_frames << ' '
     << o.refine_min_frames << ' ' << o.damping_translation << ' ' << o.damping_rotation << ' '
     << o.damping_reference_px << ' ' << o.smoother_damping_scale << ' ' << o.damping_reference_px_per_rad << ' '

@@ -114,6 +114,13 @@ struct FitOptions {
   // and 17 worse (median -0.3 mm).
   bool bone_population_prior = true;
   double bone_population_relative_sd = 0.06;
+  // The face bones' data estimates from the rigid-head bundle (EstimateFaceShape,
+  // engine/fit/face_shape.h; docs/fitting.md "Rigid-head face bones") instead of the
+  // distances between triangulated face keypoints; the prior is blended as before,
+  // and these bones no longer set the person scale. On 75 preset people: face-bone
+  // error per family 5-25 % -> 2-15 %, MPJPE mean 51.16 -> 50.60 mm, 35 better and
+  // 27 worse.
+  bool face_shape_bundle = true;
   // Refine the trimmed-mean lengths by a joint solve over up to `refine_frames`
   // two-view frames, then fit again (ours). Off: on the test bed it costs ~6x the
   // fit time for ~1 mm MPJPE (docs/fitting.md, ablation).

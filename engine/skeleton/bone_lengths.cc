@@ -139,7 +139,8 @@ BoneLengths EstimateBoneLengths(const std::vector<Pose3D>& frames,
 
 BoneLengths EstimateBoneLengthsDebiased(const std::vector<NaiveTriangulationResult>& frames,
                                         const BoneLengthOptions& options,
-                                        const BonePopulationPrior* population) {
+                                        const BonePopulationPrior* population,
+                                        const BoneDataOverride* data) {
   std::vector<Pose3D> poses;
   poses.reserve(frames.size());
   for (const auto& f : frames) poses.push_back(f.pose);
@@ -239,14 +240,27 @@ BoneLengths EstimateBoneLengthsDebiased(const std::vector<NaiveTriangulationResu
     have[b] = true;
   }
 
+  if (data)
+    for (int b = 0; b < kNumBones; ++b)
+      if (data->use[b] && data->length_m[b] > 0 && data->se_m[b] > 0) {
+        out.bones[b].data_m = data->length_m[b];
+        out.bones[b].data_se_m = data->se_m[b];
+        have[b] = true;
+      }
+
   // Person scale from the reliable bones.
+  // Bones `data` sets do not count: the scale multiplies the generic proportions, and
+  // the face's are what the generic lengths only guess (the bundle's face bones are
+  // 15-40 % longer than generic on the presets, and as the reliable majority far away
+  // they lengthened every body bone's prior).
   std::vector<double> ratios;
+  const auto counts = [&](int b) { return have[b] && !(data && data->use[b]); };
   for (int b = 0; b < kNumBones; ++b)
-    if (have[b] && out.bones[b].data_se_m < options.reliable_relative_se * out.bones[b].data_m)
+    if (counts(b) && out.bones[b].data_se_m < options.reliable_relative_se * out.bones[b].data_m)
       ratios.push_back(out.bones[b].data_m / generic[b]);
   if (ratios.empty())
     for (int b = 0; b < kNumBones; ++b)
-      if (have[b]) ratios.push_back(out.bones[b].data_m / generic[b]);
+      if (counts(b)) ratios.push_back(out.bones[b].data_m / generic[b]);
   double scale = 1.0;
   if (!ratios.empty()) {
     std::sort(ratios.begin(), ratios.end());

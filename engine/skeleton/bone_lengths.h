@@ -69,6 +69,14 @@ struct BonePopulationPrior {
   int people = 0;  // how many other people contributed
 };
 
+// Data estimates made elsewhere (the rigid-head face bundle, engine/fit/face_shape.h)
+// that replace the triangulation's for the bones marked `use`, before the person
+// scale and the prior are applied (EstimateBoneLengthsDebiased).
+struct BoneDataOverride {
+  std::array<bool, kNumBones> use{};
+  std::array<double, kNumBones> length_m{}, se_m{};
+};
+
 // Bone lengths from per-frame 3D joints (only joints marked valid are used).
 BoneLengths EstimateBoneLengths(const std::vector<Pose3D>& frames,
                                 const BoneLengthOptions& options = {});
@@ -90,10 +98,12 @@ BoneLengths EstimateBoneLengths(const std::vector<Pose3D>& frames,
 // generic x scale x population->ratio and its relative sd
 // sqrt(population_relative_sd^2 + ratio_se^2) (no other people: the generic prior
 // above, unchanged). The body bones keep the generic prior: pooling them too was
-// worse (docs/fitting.md "Population prior").
+// worse (docs/fitting.md "Population prior"). With `data`, the bones it marks take
+// its length and standard error as their data estimate.
 BoneLengths EstimateBoneLengthsDebiased(const std::vector<NaiveTriangulationResult>& frames,
                                         const BoneLengthOptions& options = {},
-                                        const BonePopulationPrior* population = nullptr);
+                                        const BonePopulationPrior* population = nullptr,
+                                        const BoneDataOverride* data = nullptr);
 
 // The bones ending at the nose, the eyes or the ears: the detector's face keypoints,
 // whose proportions the generic lengths only guess.

@@ -10,6 +10,7 @@
 #include "engine/core/error.h"
 #include "engine/eval/pose_metrics.h"
 #include "engine/fit/camera_projector.h"
+#include "engine/fit/face_shape.h"
 #include "engine/fit/synthetic_walker.h"
 
 namespace panopose {
@@ -355,6 +356,10 @@ FitOptions ResumableOptions() {
   // These tests compare RefitPeople with FitPerson, which has nobody to pool: the
   // population prior is tested in FitPeople.ThePopulationPriorPoolsTheOtherPeople.
   o.bone_population_prior = false;
+  // Their edits move keypoints or confidences, which moves the rigid-head bundle's
+  // face bones (a full refit, "the bone lengths changed"); that case is tested in
+  // FitPeople.ThePopulationPriorPoolsTheOtherPeople too.
+  o.face_shape_bundle = false;
   return o;
 }
 
@@ -637,6 +642,7 @@ TEST(FitPeople, ThePopulationPriorPoolsTheOtherPeople) {
   ASSERT_TRUE(FitOptions{}.bone_population_prior);  // the default
   FitOptions off = ResumableOptions(), on = off;
   on.bone_population_prior = true;
+  off.face_shape_bundle = on.face_shape_bundle = true;  // as by default: the pool takes the bundle's face bones
   const auto plain = FitPeople(rig, scene.observed, off, 1), pooled = FitPeople(rig, scene.observed, on, 2);
   const RefitPeopleResult gui = RefitPeople(rig, scene.observed, on, {}, 2);
   ASSERT_FALSE(gui.cancelled);
@@ -650,9 +656,19 @@ TEST(FitPeople, ThePopulationPriorPoolsTheOtherPeople) {
   tri_opt.min_confidence = on.min_confidence;
   std::vector<std::vector<NaiveTriangulationResult>> tri(3);
   std::vector<BoneLengths> data;
+  std::vector<BoneDataOverride> face(3);
+  FaceShapeOptions face_opt;
+  face_opt.min_confidence = on.min_confidence;
+  std::vector<int> inputs;
+  for (size_t c = 0; c < rig.cameras.size(); ++c)
+    if (rig.cameras[c].role == CameraRole::kInput) inputs.push_back(static_cast<int>(c));
   for (int p = 0; p < 3; ++p) {
     for (const MultiViewPose2D& views : scene.observed[p].frames) tri[p].push_back(TriangulatePose(rig, views, tri_opt));
-    data.push_back(EstimateBoneLengthsDebiased(tri[p], data_opt));
+    const FaceShapeEstimate e =
+        EstimateFaceShape(MakeProjectors(rig), inputs, scene.observed[p].frames, tri[p], DefaultBoneLengths(), face_opt);
+    ASSERT_TRUE(e.ok) << e.why;
+    for (int b : FaceShapeBones()) face[p].use[b] = true, face[p].length_m[b] = e.length_m[b], face[p].se_m[b] = e.se_m[b];
+    data.push_back(EstimateBoneLengthsDebiased(tri[p], data_opt, nullptr, &face[p]));
   }
   BoneLengthOptions final_opt = data_opt;
   final_opt.trim_correction = on.bone_trim_correction;
@@ -663,7 +679,7 @@ TEST(FitPeople, ThePopulationPriorPoolsTheOtherPeople) {
       if (q != p) others.push_back(&data[q]);
     const BonePopulationPrior pop = EstimateBonePopulationPrior(others, data_opt);
     EXPECT_EQ(pop.people, 2);
-    const BoneLengths want = EstimateBoneLengthsDebiased(tri[p], final_opt, &pop);
+    const BoneLengths want = EstimateBoneLengthsDebiased(tri[p], final_opt, &pop, &face[p]);
     for (int b = 0; b < kNumBones; ++b) {
       EXPECT_EQ(pooled[p].bones.Length(b), want.Length(b)) << "person " << p << " bone " << b;
       if (IsFaceBone(b)) {
@@ -844,6 +860,7 @@ TEST(FitPerson, WindowedSmootherBeatsThePerFramePass) {
   FitOptions off;
   off.smoother_window = 0;
   off.bidirectional = false;  // the resume checks below need a forward-only fit
+  off.face_shape_bundle = false;  // and lengths their confidence edits do not move (ResumableOptions)
   FitOptions on = off;
   on.smoother_window = 10;
   on.keep_loop_states = true;

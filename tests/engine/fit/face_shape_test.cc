@@ -1,0 +1,140 @@
+#include "engine/fit/face_shape.h"
+
+#include <gtest/gtest.h>
+
+#include <ceres/ceres.h>
+
+#include "engine/camera/rig.h"
+#include "engine/fit/synthetic_walker.h"
+#include "engine/skeleton/bone_lengths.h"
+
+namespace panopose {
+namespace {
+
+Rig Stereo() { return MakeStereo360Rig(Stereo360RigOptions{}); }
+
+std::vector<int> Inputs(const Rig& rig) {
+  std::vector<int> in;
+  for (size_t c = 0; c < rig.cameras.size(); ++c)
+    if (rig.cameras[c].role == CameraRole::kInput) in.push_back(static_cast<int>(c));
+  return in;
+}
+
+struct Bed {
+  Rig rig;
+  SyntheticScene scene;
+  std::vector<NaiveTriangulationResult> tri;
+};
+
+// A walker on a circle (the head turns through every heading), 2D per camera.
+Bed CircleWalker(Noise2DSpec noise, int frames = 120, uint64_t seed = 5) {
+  Bed b;
+  b.rig = Stereo();
+  SyntheticSceneSpec s;
+  s.people.push_back(WalkerSpec{});
+  s.frames = frames;
+  s.noise = noise;
+  s.seed = seed;
+  b.scene = MakeSyntheticScene(b.rig, s);
+  for (const auto& f : b.scene.observed[0].frames) b.tri.push_back(TriangulatePose(b.rig, f));
+  return b;
+}
+
+double MeanFaceError(const std::array<double, kNumBones>& l, const std::array<double, kNumBones>& gt) {
+  double sum = 0;
+  for (int b : FaceShapeBones()) sum += std::fabs(l[b] / gt[b] - 1);
+  return sum / 4;
+}
+
+TEST(EstimateFaceShape, RecoversTheFaceExactlyFromNoiseFreeKeypoints) {
+  const Bed b = CircleWalker(Noise2DSpec::Clean());
+  const auto gt = b.scene.gt_bones[0];
+  std::array<double, kNumBones> seed = gt;
+  for (double& x : seed) x *= 0.7;  // start 30 % short
+  // The head-turn prior is not zero at the truth (the head does turn), so only
+  // without it is the fit exact; with it the lengths are still within 0.1 %.
+  for (bool symmetric : {true, false})
+    for (bool turn : {false, true}) {
+    FaceShapeOptions o;
+    o.symmetric = symmetric;
+    if (!turn) o.turn_sd_rad = 0;
+    const FaceShapeEstimate e = EstimateFaceShape(MakeProjectors(b.rig), Inputs(b.rig), b.scene.observed[0].frames,
+                                                  b.tri, seed, o);
+    ASSERT_TRUE(e.ok) << e.why;
+    EXPECT_GE(e.frames, 100);
+    EXPECT_LT(e.rms_px, turn ? 0.1 : 1e-3);
+    for (int bone : FaceShapeBones()) {
+      EXPECT_NEAR(e.length_m[bone], gt[bone], turn ? 1e-3 * gt[bone] : 1e-6)
+          << JointName(kBones[bone].child) << " symmetric " << symmetric << " turn " << turn;
+      EXPECT_LT(e.se_m[bone], 1e-3);
+    }
+  }
+}
+
+// The point of the bundle: under pixel noise, the distance between two
+// triangulated face keypoints knows little about a 4 cm bone, the rigid head's 2D
+// keypoints much more.
+TEST(EstimateFaceShape, BeatsTheTriangulatedFaceUnderNoise) {
+  // Seeds 1-8 measured: triangulated 11-28 %, bundle 1.6-8.7 % (means 20.1 / 5.6 %).
+  double sum_tri = 0, sum_bundle = 0;
+  for (uint64_t seed : {1, 2, 3, 4}) {
+    const Bed b = CircleWalker(Noise2DSpec::OpenPoseLike(), 150, seed);
+    const auto gt = b.scene.gt_bones[0];
+    BoneLengthOptions bl;
+    bl.prior_relative_sd = 0;  // the data alone
+    bl.trim_correction = true;
+    const BoneLengths tri = EstimateBoneLengthsDebiased(b.tri, bl);
+    std::array<double, kNumBones> tri_data{};
+    for (int bone = 0; bone < kNumBones; ++bone) tri_data[bone] = tri.bones[bone].data_m;
+    const FaceShapeEstimate e = EstimateFaceShape(MakeProjectors(b.rig), Inputs(b.rig), b.scene.observed[0].frames,
+                                                  b.tri, DefaultBoneLengths(1.5));
+    ASSERT_TRUE(e.ok) << e.why;
+    sum_tri += MeanFaceError(tri_data, gt);
+    sum_bundle += MeanFaceError(e.length_m, gt);
+    // The standard errors are honest to a factor of about two.
+    for (int bone : FaceShapeBones())
+      EXPECT_LT(std::fabs(e.length_m[bone] - gt[bone]), 4 * e.se_m[bone] + 1e-3) << "seed " << seed;
+  }
+  std::printf("face bones, mean |error| over 4 seeds: triangulated %.1f %%, bundle %.1f %%\n", 25 * sum_tri,
+              25 * sum_bundle);
+  EXPECT_LT(sum_bundle, 0.5 * sum_tri);
+  EXPECT_LT(sum_bundle / 4, 0.08);
+}
+
+TEST(EstimateFaceShape, TooFewFramesIsNoEstimate) {
+  const Bed b = CircleWalker(Noise2DSpec::Clean(), 6);
+  const FaceShapeEstimate e = EstimateFaceShape(MakeProjectors(b.rig), Inputs(b.rig), b.scene.observed[0].frames,
+                                                b.tri, DefaultBoneLengths());
+  EXPECT_FALSE(e.ok);
+  EXPECT_NE(e.why.find("too few frames"), std::string::npos) << e.why;
+}
+
+void CheckGradient(ceres::CostFunction* cost, const std::vector<std::vector<double>>& values) {
+  std::unique_ptr<ceres::CostFunction> owned(cost);
+  std::vector<const double*> params;
+  for (const auto& v : values) params.push_back(v.data());
+  ceres::NumericDiffOptions nd;
+  nd.relative_step_size = 1e-7;
+  const std::vector<const ceres::Manifold*>* no_manifolds = nullptr;
+  ceres::GradientChecker checker(owned.get(), no_manifolds, nd);
+  ceres::GradientChecker::ProbeResults results;
+  EXPECT_TRUE(checker.Probe(params.data(), 1e-5, &results)) << results.error_log;
+}
+
+TEST(FaceShapeCosts, Gradients) {
+  const Rig rig = Stereo();
+  const auto cams = MakeProjectors(rig);
+  Eigen::Matrix3d r0 = Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const std::vector<double> pose = {0.1, -0.2, 0.3, 0.5, 3.0, 1.6};
+  const std::vector<double> t12 = {-0.02, -0.03, 0.03, -0.02, 0.03, 0.03, -0.1, -0.07, 0.0, -0.1, 0.07, 0.0};
+  const std::vector<double> t6 = {-0.02, 0.03, 0.03, -0.1, 0.07, 0.0};
+  for (int slot = -1; slot < 4; ++slot) {
+    CheckGradient(MakeFaceKeypointCost(&cams[0], Eigen::Vector2d(700, 420), 0.8, slot, r0, false), {pose, t12});
+    CheckGradient(MakeFaceKeypointCost(&cams[1], Eigen::Vector2d(300, 450), 0.6, slot, r0, true), {pose, t6});
+  }
+  const Eigen::Matrix3d r1 = Eigen::AngleAxisd(0.9, Eigen::Vector3d(0.2, 0.1, 1).normalized()).toRotationMatrix();
+  CheckGradient(MakeHeadTurnCost(r0, r1, 3.0), {pose, {-0.1, 0.25, 0.05, 0.4, 3.1, 1.6}});
+}
+
+}  // namespace
+}  // namespace panopose
