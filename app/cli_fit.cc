@@ -51,6 +51,7 @@ void ApplyOverride(const std::string& kv, FitOptions* o) {
   else if (k == "bone_trim_correction") o->bone_trim_correction = num() != 0;
   else if (k == "bone_population_prior") o->bone_population_prior = num() != 0;
   else if (k == "face_shape_bundle") o->face_shape_bundle = num() != 0;
+  else if (k == "face_shape_bias_replicates") o->face_shape_bias_replicates = static_cast<int>(num());
   else if (k == "bone_population_relative_sd") o->bone_population_relative_sd = num();
   else if (k == "restart_residual_px") o->restart_residual_px = num();
   else if (k == "restart_distance_m") o->restart_distance_m = num();

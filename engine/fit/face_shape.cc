@@ -3,9 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <random>
 
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
+
+#include "engine/fit/pose_cost.h"
 
 namespace panopose {
 namespace {
@@ -30,6 +33,17 @@ void SlotOffset(const T* tmpl, int slot, T* q) {
   q[2] = v[2];
 }
 
+// Keypoint `slot` of a head pose (w, t): t + R0 Exp(w) p_slot (the nose, slot -1, is t).
+template <bool kSymmetric, typename T>
+void FacePoint(const T* pose, const T* tmpl, int slot, const Eigen::Matrix3d& r0, T* p) {
+  for (int i = 0; i < 3; ++i) p[i] = pose[3 + i];
+  if (slot < 0) return;
+  T off[3], q[3];
+  SlotOffset<kSymmetric>(tmpl, slot, off);
+  ceres::AngleAxisRotatePoint(pose, off, q);
+  for (int i = 0; i < 3; ++i) p[i] += T(r0(i, 0)) * q[0] + T(r0(i, 1)) * q[1] + T(r0(i, 2)) * q[2];
+}
+
 // One face keypoint of one frame in one camera: the weighted, seam-wrapped pixel
 // residual of t + R0 Exp(w) p_slot, pose = (w, t) (the nose, slot -1, is t itself).
 template <bool kSymmetric>
@@ -43,13 +57,8 @@ struct FaceKeypointCost {
 
   template <typename T>
   bool operator()(const T* pose, const T* tmpl, T* r) const {
-    T p[3] = {pose[3], pose[4], pose[5]};
-    if (slot >= 0) {
-      T off[3], q[3];
-      SlotOffset<kSymmetric>(tmpl, slot, off);
-      ceres::AngleAxisRotatePoint(pose, off, q);
-      for (int i = 0; i < 3; ++i) p[i] += T(r0(i, 0)) * q[0] + T(r0(i, 1)) * q[1] + T(r0(i, 2)) * q[2];
-    }
+    T p[3];
+    FacePoint<kSymmetric>(pose, tmpl, slot, r0, p);
     T px[2];
     cam->Project(p, px);
     cam->Residual(target.data(), px, r);
@@ -57,6 +66,70 @@ struct FaceKeypointCost {
     r[1] *= T(weight);
     return true;
   }
+};
+
+// The same residual with a closed-form Jacobian (ours, for speed: autodiff spent
+// two thirds of the bundle's time in the Jacobians). With R = R0 Exp(w) and
+// d/dw Exp(w) v = -Exp(w) [v]x J_r(w) (RightJacobianSO3):
+//   dp/dt = I,  dp/dw = -R0 Exp(w) [off]x J_r(w),  dp/d(template) = R M (M the
+//   slot's mirror, diag(1, +-1, 1)),
+// and the 2x3 projection Jacobian from a 3-dimensional Jet of the same Project.
+template <bool kSymmetric>
+class FaceKeypointAnalyticCost : public ceres::SizedCostFunction<2, 6, FaceKeypointCost<kSymmetric>::kTemplateSize> {
+ public:
+  static constexpr int kN = FaceKeypointCost<kSymmetric>::kTemplateSize;
+  explicit FaceKeypointAnalyticCost(const FaceKeypointCost<kSymmetric>& f) : f_(f) {}
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const double* pose = parameters[0];
+    const double* tmpl = parameters[1];
+    const Eigen::Vector3d w(pose[0], pose[1], pose[2]);
+    Eigen::Vector3d off = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d rot = f_.r0;
+    int base = 0;
+    double sy = 1.0;
+    if (f_.slot >= 0) {
+      SlotOffset<kSymmetric>(tmpl, f_.slot, off.data());
+      const double angle = w.norm();
+      if (angle > 0) rot = f_.r0 * Eigen::AngleAxisd(angle, w / angle).toRotationMatrix();
+      base = kSymmetric ? (f_.slot >= 2 ? 3 : 0) : 3 * f_.slot;
+      sy = kSymmetric && IsRightSlot(f_.slot) ? -1.0 : 1.0;
+    }
+    const Eigen::Vector3d p = Eigen::Vector3d(pose[3], pose[4], pose[5]) + rot * off;
+    using J3 = ceres::Jet<double, 3>;
+    J3 pj[3] = {J3(p[0], 0), J3(p[1], 1), J3(p[2], 2)};
+    J3 px[2], r[2];
+    f_.cam->Project(pj, px);
+    f_.cam->Residual(f_.target.data(), px, r);
+    residuals[0] = f_.weight * r[0].a;
+    residuals[1] = f_.weight * r[1].a;
+    if (!jacobians) return true;
+    Eigen::Matrix<double, 2, 3> dr_dp;
+    for (int k = 0; k < 3; ++k) dr_dp(0, k) = f_.weight * r[0].v[k], dr_dp(1, k) = f_.weight * r[1].v[k];
+    if (jacobians[0]) {
+      Eigen::Map<Eigen::Matrix<double, 2, 6, Eigen::RowMajor>> j(jacobians[0]);
+      j.setZero();
+      j.rightCols<3>() = dr_dp;
+      if (f_.slot >= 0) {
+        Eigen::Matrix3d skew;
+        skew << 0, -off.z(), off.y(), off.z(), 0, -off.x(), -off.y(), off.x(), 0;
+        j.leftCols<3>() = -dr_dp * rot * skew * RightJacobianSO3(w);
+      }
+    }
+    if (jacobians[1]) {
+      Eigen::Map<Eigen::Matrix<double, 2, kN, Eigen::RowMajor>> j(jacobians[1]);
+      j.setZero();
+      if (f_.slot >= 0) {
+        Eigen::Matrix3d m = rot;
+        m.col(1) *= sy;
+        j.template middleCols<3>(base) = dr_dp * m;
+      }
+    }
+    return true;
+  }
+
+ private:
+  FaceKeypointCost<kSymmetric> f_;
 };
 
 // The head turns smoothly: the relative rotation of two nearby frames' heads,
@@ -114,7 +187,9 @@ const std::array<int, 4>& FaceShapeBones() {
 }
 
 ceres::CostFunction* MakeFaceKeypointCost(const CameraProjector* cam, const Eigen::Vector2d& target, double weight,
-                                          int slot, const Eigen::Matrix3d& r0, bool symmetric) {
+                                          int slot, const Eigen::Matrix3d& r0, bool symmetric, bool analytic) {
+  if (analytic && symmetric) return new FaceKeypointAnalyticCost<true>({cam, target, weight, slot, r0});
+  if (analytic) return new FaceKeypointAnalyticCost<false>({cam, target, weight, slot, r0});
   if (symmetric)
     return new ceres::AutoDiffCostFunction<FaceKeypointCost<true>, 2, 6, 6>(
         new FaceKeypointCost<true>{cam, target, weight, slot, r0});
@@ -148,129 +223,71 @@ bool HeadSeed(const Pose3D& p, Eigen::Vector3d* nose) {
   return true;
 }
 
+struct FaceObs {
+  int frame;  // index into the picked frames
+  int camera;
+  int slot;   // -1 the nose, else kFaceJoints' index
+  Eigen::Vector2d target;
+  double weight;   // the keypoint's confidence
+  double knee_px;  // the Cauchy knee of its weighted residual
+};
+
+struct TurnLink {
+  int a, b;  // picked frames
+  double scale;
+};
+
 template <bool kSymmetric>
-FaceShapeEstimate SolveFaceShape(const std::vector<CameraProjector>& cams, const std::vector<int>& inputs,
-                                 const std::vector<MultiViewPose2D>& frames,
-                                 const std::vector<NaiveTriangulationResult>& tri,
-                                 const std::array<double, kNumBones>& init_lengths, const FaceShapeOptions& options,
-                                 const std::vector<UsableFrame>& pick) {
-  constexpr int kN = FaceKeypointCost<kSymmetric>::kTemplateSize;
-  FaceShapeEstimate out;
-  const auto& bones = FaceShapeBones();
-  const std::array<int, 5> face = {kNose, kREye, kLEye, kREar, kLEar};
-
-  // Template seed: anatomical directions (head frame: +X forward, +Y left, +Z up)
-  // at the seed lengths; the symmetric template keeps the left side.
-  std::array<Eigen::Vector3d, 4> seed;
-  const Eigen::Vector3d eye_dir = Eigen::Vector3d(-0.45, 0.65, 0.6).normalized();
-  const Eigen::Vector3d ear_dir = Eigen::Vector3d(-0.85, 0.45, -0.2).normalized();
-  for (int s = 0; s < 4; ++s) {
-    const double side = IsRightSlot(s) ? -1.0 : 1.0;
-    const Eigen::Vector3d& dir = kSlotParent[s] < 0 ? eye_dir : ear_dir;
-    seed[s] = init_lengths[bones[s]] * Eigen::Vector3d(dir.x(), side * dir.y(), dir.z());
-    if (kSlotParent[s] >= 0) seed[s] += seed[kSlotParent[s]];
-  }
+struct FaceBundle {
+  static constexpr int kN = FaceKeypointCost<kSymmetric>::kTemplateSize;
+  std::vector<std::array<double, 6>> pose;  // (w, t) per picked frame
   std::array<double, kN> tmpl{};
-  for (int i = 0; i < kN / 3; ++i) {
-    const Eigen::Vector3d& v = seed[kSymmetric ? (i == 0 ? 1 : 3) : i];
-    for (int k = 0; k < 3; ++k) tmpl[3 * i + k] = v[k];
-  }
+};
 
-  std::vector<std::array<double, 6>> pose(pick.size());  // (w, t) per frame
-  ceres::Problem problem;
-  auto* ordering = new ceres::ParameterBlockOrdering;
-  size_t best = 0;
-  int residuals = 0;
-  std::vector<double> turn_scale(pick.size(), 0.0);
-  for (size_t i = 0; i < pick.size(); ++i) {
-    const int f = pick[i].frame;
-    const Eigen::Vector3d& nose = pick[i].nose;
-    pose[i] = {0, 0, 0, nose.x(), nose.y(), nose.z()};
-    if (pick[i].observations > pick[best].observations) best = i;
-    for (int c : inputs) {
-      if (c >= static_cast<int>(frames[f].size()) || !frames[f][c]) continue;
-      const double px_per_m = cams[c].PixelsPerRadian() / std::max((nose - cams[c].position).norm(), 0.3);
-      turn_scale[i] = std::max(turn_scale[i], options.noise_m * px_per_m);
-      for (int j : face) {
-        const Keypoint2D& kp = frames[f][c]->joints[j];
-        if (kp.confidence < options.min_confidence) continue;
-        int slot = -1;
-        for (int s = 0; s < 4; ++s)
-          if (kFaceJoints[s] == j) slot = s;
-        ceres::CostFunction* cost = MakeFaceKeypointCost(&cams[c], kp.px, kp.confidence, slot, pick[i].r0, kSymmetric);
-        problem.AddResidualBlock(cost, new ceres::CauchyLoss(options.robust_m * px_per_m * kp.confidence),
-                                 pose[i].data(), tmpl.data());
-        residuals += 2;
-      }
-    }
-    ordering->AddElementToGroup(pose[i].data(), 0);
-  }
-  ordering->AddElementToGroup(tmpl.data(), 1);
-  // Head turn prior between frames at most max_turn_gap apart (an sd of
-  // turn_sd_rad per frame, in the units of a noise_m keypoint error). Eliminating
-  // the frames one by one (DENSE_SCHUR) needs them independent, so with the prior
-  // the Schur step is skipped.
-  const bool turn = options.turn_sd_rad > 0;
-  for (size_t i = 0; turn && i + 1 < pick.size(); ++i) {
-    const int gap = pick[i + 1].frame - pick[i].frame;
-    if (gap > options.max_turn_gap) continue;
-    const double scale = std::min(turn_scale[i], turn_scale[i + 1]) / (options.turn_sd_rad * std::sqrt(gap));
-    problem.AddResidualBlock(MakeHeadTurnCost(pick[i].r0, pick[i + 1].r0, scale), nullptr, pose[i].data(),
-                             pose[i + 1].data());
-    residuals += 3;
-  }
+// Builds the bundle's problem on `obs` into `problem` and solves it from `b`.
+template <bool kSymmetric>
+ceres::Solver::Summary SolveBundle(const std::vector<CameraProjector>& cams, const std::vector<UsableFrame>& pick,
+                                   const std::vector<FaceObs>& obs, const std::vector<TurnLink>& links, size_t gauge,
+                                   int max_iterations, FaceBundle<kSymmetric>* b, ceres::Problem* problem) {
+  for (const FaceObs& o : obs)
+    problem->AddResidualBlock(
+        MakeFaceKeypointCost(&cams[o.camera], o.target, o.weight, o.slot, pick[o.frame].r0, kSymmetric),
+        new ceres::CauchyLoss(o.knee_px), b->pose[o.frame].data(), b->tmpl.data());
+  for (const TurnLink& l : links)
+    problem->AddResidualBlock(MakeHeadTurnCost(pick[l.a].r0, pick[l.b].r0, l.scale), nullptr, b->pose[l.a].data(),
+                              b->pose[l.b].data());
   // The gauge. Free template: a rotation shared by every head and the template, so
   // the best-observed frame's head rotation is held. Symmetric template: its mirror
   // plane fixes roll and yaw, and only the pitch (the head frame's y) is held.
   if (kSymmetric)
-    problem.SetManifold(pose[best].data(), new ceres::SubsetManifold(6, {1}));
+    problem->SetManifold(b->pose[gauge].data(), new ceres::SubsetManifold(6, {1}));
   else
-    problem.SetManifold(pose[best].data(), new ceres::SubsetManifold(6, {0, 1, 2}));
-
+    problem->SetManifold(b->pose[gauge].data(), new ceres::SubsetManifold(6, {0, 1, 2}));
   ceres::Solver::Options so;
-  if (turn) {
-    so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-    delete ordering;
-  } else {
+  if (links.empty()) {
+    // The frames are independent given the template: eliminate them (Schur).
+    auto* ordering = new ceres::ParameterBlockOrdering;
+    for (auto& p : b->pose) ordering->AddElementToGroup(p.data(), 0);
+    ordering->AddElementToGroup(b->tmpl.data(), 1);
     so.linear_solver_type = ceres::DENSE_SCHUR;
     so.linear_solver_ordering.reset(ordering);
+  } else {
+    so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
   }
-  so.max_num_iterations = options.max_iterations;
+  so.max_num_iterations = max_iterations;
   so.num_threads = 1;
   so.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
-  if (!summary.IsSolutionUsable()) {
-    out.why = "the head bundle did not converge: " + summary.message;
-    return out;
-  }
-  for (double v : tmpl)
-    if (!std::isfinite(v)) {
-      out.why = "the head bundle diverged";
-      return out;
-    }
+  ceres::Solve(so, problem, &summary);
+  return summary;
+}
 
-  // Residual variance (unit weight) and the template's covariance.
-  ceres::Problem::EvaluateOptions eo;
-  eo.apply_loss_function = false;
-  double raw_cost = 0;
-  problem.Evaluate(eo, &raw_cost, nullptr, nullptr, nullptr);
-  const int n = static_cast<int>(6 * pick.size() - (kSymmetric ? 1 : 3) + kN);
-  out.rms_px = std::sqrt(2 * raw_cost / std::max(residuals, 1));
-  const double sigma2 = 2 * summary.final_cost / std::max(residuals - n, 1);
-
-  ceres::Covariance::Options co;
-  co.num_threads = 1;
-  ceres::Covariance covariance(co);
-  std::vector<std::pair<const double*, const double*>> blocks = {{tmpl.data(), tmpl.data()}};
-  if (!covariance.Compute(blocks, &problem)) {
-    out.why = "the head template's covariance is singular";
-    return out;
-  }
-  Eigen::Matrix<double, kN, kN, Eigen::RowMajor> cov;
-  covariance.GetCovarianceBlock(tmpl.data(), tmpl.data(), cov.data());
-  cov *= sigma2;
-
+// The four bone lengths of a template (FaceShapeBones' order) and their gradients.
+template <bool kSymmetric>
+std::array<double, 4> TemplateLengths(const std::array<double, FaceBundle<kSymmetric>::kN>& tmpl,
+                                      std::array<Eigen::Matrix<double, FaceBundle<kSymmetric>::kN, 1>, 4>* grad) {
+  constexpr int kN = FaceBundle<kSymmetric>::kN;
+  std::array<double, 4> out{};
   for (int s = 0; s < 4; ++s) {
     // Slot s's offset and its Jacobian with respect to the template.
     auto slot_jac = [&](int slot, Eigen::Vector3d* v) {
@@ -288,15 +305,171 @@ FaceShapeEstimate SolveFaceShape(const std::vector<CameraProjector>& cams, const
       jac -= slot_jac(kSlotParent[s], &dp);
       d -= dp;
     }
-    const double len = d.norm();
-    if (!(len > 1e-4)) {
+    out[s] = d.norm();
+    if (grad) (*grad)[s] = out[s] > 0 ? Eigen::Matrix<double, kN, 1>(jac.transpose() * (d / out[s]))
+                                      : Eigen::Matrix<double, kN, 1>::Zero();
+  }
+  return out;
+}
+
+template <bool kSymmetric>
+FaceShapeEstimate SolveFaceShape(const std::vector<CameraProjector>& cams, const std::vector<int>& inputs,
+                                 const std::vector<MultiViewPose2D>& frames,
+                                 const std::array<double, kNumBones>& init_lengths, const FaceShapeOptions& options,
+                                 const std::vector<UsableFrame>& pick) {
+  constexpr int kN = FaceBundle<kSymmetric>::kN;
+  FaceShapeEstimate out;
+  const auto& bones = FaceShapeBones();
+  const std::array<int, 5> face = {kNose, kREye, kLEye, kREar, kLEar};
+
+  // Template seed: anatomical directions (head frame: +X forward, +Y left, +Z up)
+  // at the seed lengths; the symmetric template keeps the left side.
+  std::array<Eigen::Vector3d, 4> seed;
+  const Eigen::Vector3d eye_dir = Eigen::Vector3d(-0.45, 0.65, 0.6).normalized();
+  const Eigen::Vector3d ear_dir = Eigen::Vector3d(-0.85, 0.45, -0.2).normalized();
+  for (int s = 0; s < 4; ++s) {
+    const double side = IsRightSlot(s) ? -1.0 : 1.0;
+    const Eigen::Vector3d& dir = kSlotParent[s] < 0 ? eye_dir : ear_dir;
+    seed[s] = init_lengths[bones[s]] * Eigen::Vector3d(dir.x(), side * dir.y(), dir.z());
+    if (kSlotParent[s] >= 0) seed[s] += seed[kSlotParent[s]];
+  }
+  FaceBundle<kSymmetric> bundle;
+  for (int i = 0; i < kN / 3; ++i) {
+    const Eigen::Vector3d& v = seed[kSymmetric ? (i == 0 ? 1 : 3) : i];
+    for (int k = 0; k < 3; ++k) bundle.tmpl[3 * i + k] = v[k];
+  }
+
+  // Observations, seeds, the turn prior's links and the gauge frame.
+  bundle.pose.resize(pick.size());
+  std::vector<FaceObs> obs;
+  std::vector<double> turn_scale(pick.size(), 0.0);
+  size_t gauge = 0;
+  for (size_t i = 0; i < pick.size(); ++i) {
+    const int f = pick[i].frame;
+    const Eigen::Vector3d& nose = pick[i].nose;
+    bundle.pose[i] = {0, 0, 0, nose.x(), nose.y(), nose.z()};
+    if (pick[i].observations > pick[gauge].observations) gauge = i;
+    for (int c : inputs) {
+      if (c >= static_cast<int>(frames[f].size()) || !frames[f][c]) continue;
+      const double px_per_m = cams[c].PixelsPerRadian() / std::max((nose - cams[c].position).norm(), 0.3);
+      turn_scale[i] = std::max(turn_scale[i], options.noise_m * px_per_m);
+      for (int j : face) {
+        const Keypoint2D& kp = frames[f][c]->joints[j];
+        if (kp.confidence < options.min_confidence) continue;
+        int slot = -1;
+        for (int s = 0; s < 4; ++s)
+          if (kFaceJoints[s] == j) slot = s;
+        obs.push_back({static_cast<int>(i), c, slot, kp.px, kp.confidence, options.robust_m * px_per_m * kp.confidence});
+      }
+    }
+  }
+  // Head turn prior between frames at most max_turn_gap apart: an sd of turn_sd_rad
+  // per frame, in the units of a noise_m keypoint error.
+  std::vector<TurnLink> links;
+  for (size_t i = 0; options.turn_sd_rad > 0 && i + 1 < pick.size(); ++i) {
+    const int gap = pick[i + 1].frame - pick[i].frame;
+    if (gap > options.max_turn_gap) continue;
+    links.push_back({static_cast<int>(i), static_cast<int>(i + 1),
+                     std::min(turn_scale[i], turn_scale[i + 1]) / (options.turn_sd_rad * std::sqrt(gap))});
+  }
+
+  ceres::Problem problem;
+  const ceres::Solver::Summary summary =
+      SolveBundle(cams, pick, obs, links, gauge, options.max_iterations, &bundle, &problem);
+  if (!summary.IsSolutionUsable()) {
+    out.why = "the head bundle did not converge: " + summary.message;
+    return out;
+  }
+  for (double v : bundle.tmpl)
+    if (!std::isfinite(v)) {
+      out.why = "the head bundle diverged";
+      return out;
+    }
+
+  // Residual variance (unit weight) and the template's covariance.
+  ceres::Problem::EvaluateOptions eo;
+  eo.apply_loss_function = false;
+  double raw_cost = 0;
+  std::vector<double> residuals;
+  problem.Evaluate(eo, &raw_cost, &residuals, nullptr, nullptr);
+  const int m = static_cast<int>(2 * obs.size() + 3 * links.size());
+  const int n = static_cast<int>(6 * pick.size() - (kSymmetric ? 1 : 3) + kN);
+  out.rms_px = std::sqrt(2 * raw_cost / std::max(m, 1));
+  const double sigma2 = 2 * summary.final_cost / std::max(m - n, 1);
+
+  ceres::Covariance::Options co;
+  co.num_threads = 1;
+  ceres::Covariance covariance(co);
+  std::vector<std::pair<const double*, const double*>> blocks = {{bundle.tmpl.data(), bundle.tmpl.data()}};
+  if (!covariance.Compute(blocks, &problem)) {
+    out.why = "the head template's covariance is singular";
+    return out;
+  }
+  Eigen::Matrix<double, kN, kN, Eigen::RowMajor> cov;
+  covariance.GetCovarianceBlock(bundle.tmpl.data(), bundle.tmpl.data(), cov.data());
+  cov *= sigma2;
+  std::array<Eigen::Matrix<double, kN, 1>, 4> grad;
+  const std::array<double, 4> lengths = TemplateLengths<kSymmetric>(bundle.tmpl, &grad);
+  std::array<double, 4> se{};
+  for (int s = 0; s < 4; ++s) {
+    if (!(lengths[s] > 1e-4)) {
       out.why = "a face bone collapsed";
       return out;
     }
-    const Eigen::Matrix<double, kN, 1> g = jac.transpose() * (d / len);
-    out.length_m[bones[s]] = len;
-    out.se_m[bones[s]] = std::sqrt(std::max(g.dot(cov * g), 0.0));
+    se[s] = std::sqrt(std::max(grad[s].dot(cov * grad[s]), 0.0));
   }
+
+  // The bundle's own bias (bias_replicates; ours). Every frame brings six unknowns
+  // of its own and few keypoints, so pixel noise the head poses cannot absorb
+  // inflates the template (on the walker bed: ears +5 % at 3 px, +21 % at 6 px). A
+  // parametric bootstrap measures it: `bias_replicates` times, every keypoint is
+  // redrawn about the solution's projection with the residuals' robust spread /
+  // its weight, the bundle re-solved from the solution, and the mean change of
+  // each length subtracted. Its Monte Carlo error joins the standard error.
+  const int reps = options.bias_replicates;
+  if (reps > 0) {
+    std::vector<double> comp;  // weighted keypoint residual components
+    for (size_t k = 0; k < 2 * obs.size(); ++k) comp.push_back(std::fabs(residuals[k]));
+    std::nth_element(comp.begin(), comp.begin() + comp.size() / 2, comp.end());
+    const double sigma_w =
+        1.4826 * comp[comp.size() / 2] * std::sqrt(static_cast<double>(m) / std::max(m - n, 1));
+    std::mt19937 rng(0x5eed1234u);
+    std::normal_distribution<double> n01(0.0, 1.0);
+    std::array<double, 4> sum{}, sum2{};
+    int used = 0;
+    for (int r = 0; r < reps; ++r) {
+      std::vector<FaceObs> sim = obs;
+      for (FaceObs& o : sim) {
+        double p[3];
+        FacePoint<kSymmetric>(bundle.pose[o.frame].data(), bundle.tmpl.data(), o.slot, pick[o.frame].r0, p);
+        double px[2];
+        cams[o.camera].Project(p, px);
+        const double sd = sigma_w / o.weight;
+        o.target = Eigen::Vector2d(px[0] + sd * n01(rng), px[1] + sd * n01(rng));
+      }
+      FaceBundle<kSymmetric> rb = bundle;
+      ceres::Problem rp;
+      const ceres::Solver::Summary rs =
+          SolveBundle(cams, pick, sim, links, gauge, options.max_iterations, &rb, &rp);
+      if (!rs.IsSolutionUsable()) continue;
+      const std::array<double, 4> rl = TemplateLengths<kSymmetric>(rb.tmpl, nullptr);
+      bool finite = true;
+      for (double v : rl) finite = finite && std::isfinite(v);
+      if (!finite) continue;
+      for (int s = 0; s < 4; ++s) sum[s] += rl[s] - lengths[s], sum2[s] += (rl[s] - lengths[s]) * (rl[s] - lengths[s]);
+      ++used;
+    }
+    if (used > 0)
+      for (int s = 0; s < 4; ++s) {
+        const double bias = sum[s] / used;
+        const double var = std::max(sum2[s] / used - bias * bias, 0.0);
+        out.length_m[bones[s]] = std::max(lengths[s] - bias, 0.25 * lengths[s]);
+        out.se_m[bones[s]] = std::sqrt(se[s] * se[s] + var / used);
+      }
+    out.replicates = used;
+  }
+  if (out.replicates == 0)
+    for (int s = 0; s < 4; ++s) out.length_m[bones[s]] = lengths[s], out.se_m[bones[s]] = se[s];
   out.frames = static_cast<int>(pick.size());
   out.ok = true;
   return out;
@@ -338,8 +511,8 @@ FaceShapeEstimate EstimateFaceShape(const std::vector<CameraProjector>& cams, co
   std::vector<UsableFrame> pick;
   const int k = std::min<int>(options.max_frames, static_cast<int>(usable.size()));
   for (int i = 0; i < k; ++i) pick.push_back(usable[(static_cast<long>(i) * usable.size()) / k]);
-  return options.symmetric ? SolveFaceShape<true>(cams, inputs, frames, tri, init_lengths, options, pick)
-                           : SolveFaceShape<false>(cams, inputs, frames, tri, init_lengths, options, pick);
+  return options.symmetric ? SolveFaceShape<true>(cams, inputs, frames, init_lengths, options, pick)
+                           : SolveFaceShape<false>(cams, inputs, frames, init_lengths, options, pick);
 }
 
 }  // namespace panopose

@@ -13,10 +13,13 @@
 // is the confidence-weighted reprojection error of every face keypoint in every input
 // camera (seam-wrapped), with a Cauchy loss whose knee is `robust_m` at the head's
 // distance (left/right detector swaps put an eye ~6 cm off). R0_f faces the way the
-// shoulders (else the hips) face, upright; the gauge (a rotation shared by every R_f
-// and the template) is fixed by holding the best-observed frame's w constant. The
-// bone lengths are |p_eye| and |p_ear - p_eye|, their standard errors from the
-// template's covariance scaled by the residual variance.
+// shoulders (else the hips) face, upright; a head-turn prior ties frames <= 3 apart.
+// The template is mirror-symmetric by default. The gauge (a rotation shared by every
+// R_f and the template) is fixed by holding the best-observed frame's pitch (its
+// whole w with the free template). The bone lengths are |p_eye| and |p_ear - p_eye|,
+// their standard errors from the template's covariance scaled by the residual
+// variance; a parametric bootstrap (`bias_replicates`) removes the inflation that the
+// per-frame head poses' noise-fitting gives the template.
 #pragma once
 
 #include <array>
@@ -42,6 +45,7 @@ struct FaceShapeOptions {
   double turn_sd_rad = 0.15; // head turn prior: sd per frame (<= 0: none)
   int max_turn_gap = 3;      // frames further apart than this get no turn prior
   bool symmetric = true;     // mirror-symmetric template (left = right)
+  int bias_replicates = 4;   // parametric bootstrap of the bundle's own bias (0: none)
   int max_iterations = 50;
 };
 
@@ -51,6 +55,7 @@ struct FaceShapeEstimate {
   std::array<double, kNumBones> length_m{}, se_m{};
   int frames = 0;         // frames in the bundle
   double rms_px = 0;      // weighted reprojection rms at the solution
+  int replicates = 0;     // bootstrap replicates behind the bias correction
   std::string why;        // when !ok
 };
 
@@ -69,9 +74,10 @@ FaceShapeEstimate EstimateFaceShape(const std::vector<CameraProjector>& cams, co
 // The bundle's cost functions (autodiff), exposed for the gradient checks.
 // Keypoint `slot` (-1 the nose; 0..3 REye, LEye, REar, LEar) in camera `cam`:
 // parameters the frame's head pose (w, t) and the template (12 values, or 6 when
-// `symmetric`), residual weight x (target - projection), seam-wrapped.
+// `symmetric`), residual weight x (target - projection), seam-wrapped. `analytic`:
+// the closed-form Jacobian the bundle uses; false: the autodiff reference.
 ceres::CostFunction* MakeFaceKeypointCost(const CameraProjector* cam, const Eigen::Vector2d& target, double weight,
-                                          int slot, const Eigen::Matrix3d& r0, bool symmetric);
+                                          int slot, const Eigen::Matrix3d& r0, bool symmetric, bool analytic = true);
 // The head turn prior between two frames: parameters both head poses (w, t),
 // residual scale x the small-angle rotation vector of R_a^T R_b.
 ceres::CostFunction* MakeHeadTurnCost(const Eigen::Matrix3d& r0a, const Eigen::Matrix3d& r0b, double scale);

@@ -124,6 +124,7 @@ std::optional<BoneDataOverride> FaceShapeData(const std::vector<CameraProjector>
   if (!o.face_shape_bundle || !o.debias_bone_lengths) return std::nullopt;
   FaceShapeOptions fo;
   fo.min_confidence = o.min_confidence;
+  fo.bias_replicates = o.face_shape_bias_replicates;
   const FaceShapeEstimate e = EstimateFaceShape(cams, inputs, person.frames, tri, DefaultBoneLengths(), fo);
   if (!e.ok) return std::nullopt;
   BoneDataOverride d;
@@ -131,11 +132,21 @@ std::optional<BoneDataOverride> FaceShapeData(const std::vector<CameraProjector>
   return d;
 }
 
-// FitOptions::bone_population_prior: each person's prior from everyone else's
-// de-biased (and trim-corrected) estimates. Empty when it does not apply.
-std::vector<BonePopulationPrior> PopulationPriors(const Rig& rig, const std::vector<PersonObservations>& people,
-                                                  const FitOptions& o) {
-  std::vector<BonePopulationPrior> out;
+// The per-person sequence priors FitPeople / RefitPeople compute before the fits.
+struct PeoplePriors {
+  // FitOptions::bone_population_prior: each person's prior from everyone else's
+  // de-biased (and trim-corrected) estimates. Empty when it does not apply.
+  std::vector<BonePopulationPrior> population;
+  // The rigid-head bundle's face data per person, when the pool needed it (the fits
+  // reuse it rather than solve the bundle again). Empty: each fit solves its own.
+  std::vector<std::optional<BoneDataOverride>> face;
+  const BonePopulationPrior* Population(size_t i) const { return population.empty() ? nullptr : &population[i]; }
+  const std::optional<BoneDataOverride>* Face(size_t i) const { return face.empty() ? nullptr : &face[i]; }
+};
+
+PeoplePriors PopulationPriors(const Rig& rig, const std::vector<PersonObservations>& people, const FitOptions& o,
+                              int num_threads) {
+  PeoplePriors out;
   if (!o.bone_population_prior || !o.debias_bone_lengths || o.bone_prior_relative_sd <= 0 || people.size() < 2)
     return out;
   NaiveTriangulationOptions tri_opt;
@@ -145,17 +156,36 @@ std::vector<BonePopulationPrior> PopulationPriors(const Rig& rig, const std::vec
   std::vector<BoneLengths> data(people.size());
   const std::vector<CameraProjector> cams = MakeProjectors(rig);
   const std::vector<int> inputs = InputCameras(rig);
-  for (size_t i = 0; i < people.size(); ++i) {
-    std::vector<NaiveTriangulationResult> tri(people[i].frames.size());
-    for (size_t f = 0; f < tri.size(); ++f) tri[f] = TriangulatePose(rig, people[i].frames[f], tri_opt);
-    const auto face = FaceShapeData(cams, inputs, people[i], tri, o);
-    data[i] = EstimateBoneLengthsDebiased(tri, bl, nullptr, face ? &*face : nullptr);
-  }
+  out.face.resize(people.size());
+  // Per person (the rigid-head bundle is most of it), on up to num_threads threads.
+  std::atomic<size_t> next{0};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  auto worker = [&]() {
+    for (size_t i; (i = next++) < people.size();) {
+      try {
+        std::vector<NaiveTriangulationResult> tri(people[i].frames.size());
+        for (size_t f = 0; f < tri.size(); ++f) tri[f] = TriangulatePose(rig, people[i].frames[f], tri_opt);
+        out.face[i] = FaceShapeData(cams, inputs, people[i], tri, o);
+        data[i] = EstimateBoneLengthsDebiased(tri, bl, nullptr, out.face[i] ? &*out.face[i] : nullptr);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error) error = std::current_exception();
+      }
+    }
+  };
+  int n = num_threads > 0 ? num_threads : static_cast<int>(std::thread::hardware_concurrency());
+  n = std::max(1, std::min<int>(n, static_cast<int>(people.size())));
+  std::vector<std::thread> threads;
+  for (int t = 1; t < n; ++t) threads.emplace_back(worker);
+  worker();
+  for (auto& t : threads) t.join();
+  if (error) std::rethrow_exception(error);
   for (size_t i = 0; i < people.size(); ++i) {
     std::vector<const BoneLengths*> others;
     for (size_t k = 0; k < people.size(); ++k)
       if (k != i) others.push_back(&data[k]);
-    out.push_back(EstimateBonePopulationPrior(others, bl));
+    out.population.push_back(EstimateBonePopulationPrior(others, bl));
   }
   return out;
 }
@@ -166,9 +196,12 @@ struct FitCancelled {};
 
 class PersonFitter {
  public:
+  // `face`: the person's rigid-head face data when already solved (PeoplePriors);
+  // null: Prepare solves it.
   PersonFitter(const Rig& rig, const PersonObservations& person, const FitOptions& options,
-               const BonePopulationPrior* population = nullptr)
-      : rig_(rig), person_(person), opt_(options), population_(population), cams_(MakeProjectors(rig)) {
+               const BonePopulationPrior* population = nullptr,
+               const std::optional<BoneDataOverride>* face = nullptr)
+      : rig_(rig), person_(person), opt_(options), population_(population), face_(face), cams_(MakeProjectors(rig)) {
     for (size_t c = 0; c < rig.cameras.size(); ++c)
       if (rig.cameras[c].role == CameraRole::kInput) inputs_.push_back(static_cast<int>(c));
     shaping_.s = opt_.s;
@@ -193,7 +226,7 @@ class PersonFitter {
     tri_ = tri;
 
     const BoneLengthOptions bl = BoneOptions(opt_);
-    const auto face = FaceShapeData(cams_, inputs_, person_, tri, opt_);
+    const auto face = face_ ? *face_ : FaceShapeData(cams_, inputs_, person_, tri, opt_);
     out.bones = opt_.debias_bone_lengths ? EstimateBoneLengthsDebiased(tri, bl, population_, face ? &*face : nullptr)
                                          : EstimateBoneLengths(out.naive, bl);
     lengths_ = out.bones.Lengths();
@@ -1270,6 +1303,7 @@ class PersonFitter {
   const PersonObservations& person_;
   FitOptions opt_;
   const BonePopulationPrior* population_ = nullptr;  // not owned; null: the generic prior
+  const std::optional<BoneDataOverride>* face_ = nullptr;  // not owned; null: Prepare solves the bundle
   std::vector<CameraProjector> cams_;
   std::vector<int> inputs_;
   ResidualShaping shaping_;
@@ -1375,6 +1409,8 @@ void FitOptions::Check() const {
   need(function_tolerance > 0 && smoother_function_tolerance > 0, "function tolerances must be positive");
   need(std::isfinite(bone_population_relative_sd) && bone_population_relative_sd >= 0,
        "bone_population_relative_sd must be >= 0");
+  need(face_shape_bias_replicates >= 0 && face_shape_bias_replicates <= 64,
+       "face_shape_bias_replicates must be in 0..64");
   need(std::isfinite(turn_min_deg) && turn_min_deg >= 0 && turn_min_deg <= 180, "turn_min_deg must be in [0, 180]");
 }
 
@@ -1395,7 +1431,7 @@ std::string ResumeKey(const Rig& rig, const FitOptions& o) {
     << o.function_tolerance
     << ' ' << o.trim_fraction << ' ' << o.symmetric_bones << ' ' << o.debias_bone_lengths << ' '
     << o.bone_prior_relative_sd << ' ' << o.bone_trim_correction << ' ' << o.bone_population_prior << ' '
-    << o.face_shape_bundle << ' '
+    << o.face_shape_bundle << ' ' << o.face_shape_bias_replicates << ' '
     << o.bone_population_relative_sd << ' ' << o.refine_bone_lengths << ' ' << o.refine_frames << ' '
     << o.refine_min_frames << ' ' << o.damping_translation << ' ' << o.damping_rotation << ' '
     << o.damping_reference_px << ' ' << o.smoother_damping_scale << ' ' << o.damping_reference_px_per_rad << ' '
@@ -1467,11 +1503,12 @@ void CheckFitInputs(const Rig& rig, const FitOptions& options) {
 PersonFit RefitOne(const Rig& rig, const PersonObservations& person, const FitOptions& options,
                    const PersonFit* previous, int from_frame, const std::function<bool()>& tick,
                    const std::function<void(long)>& grow, RefitInfo* info,
-                   const BonePopulationPrior* population = nullptr) {
+                   const BonePopulationPrior* population = nullptr,
+                   const std::optional<BoneDataOverride>* face = nullptr) {
   RefitInfo local;
   RefitInfo& in = info ? *info : local;
   in = RefitInfo{};
-  PersonFitter fitter(rig, person, options, population);
+  PersonFitter fitter(rig, person, options, population, face);
   fitter.SetTick(tick);
   std::string why = "no previous fit";
   if (previous) {
@@ -1555,7 +1592,7 @@ RefitPeopleResult RefitPeople(const Rig& rig, const std::vector<PersonObservatio
     if (r.from_frame < 0) throw Error("fit: resume frame " + std::to_string(r.from_frame) + " is negative");
   const size_t np = people.size();
   auto request = [&](size_t i) { return requests.empty() ? PersonRefitRequest{} : requests[i]; };
-  const std::vector<BonePopulationPrior> population = PopulationPriors(rig, people, options);
+  const PeoplePriors priors = PopulationPriors(rig, people, options, num_threads);
   long total = 0;
   for (size_t i = 0; i < np; ++i) total += ResumeFrames(people[i], options, request(i).previous, request(i).from_frame);
   long done = 0;
@@ -1585,7 +1622,7 @@ RefitPeopleResult RefitPeople(const Rig& rig, const std::vector<PersonObservatio
       try {
         const PersonRefitRequest r = request(i);
         out.people[i] = RefitOne(rig, people[i], options, r.previous, r.from_frame, tick, grow, &out.info[i],
-                                 population.empty() ? nullptr : &population[i]);
+                                 priors.Population(i), priors.Face(i));
       } catch (const FitCancelled&) {
         cancelled = true;
       } catch (...) {
@@ -1608,7 +1645,7 @@ std::vector<PersonFit> FitPeople(const Rig& rig, const std::vector<PersonObserva
                                  const FitOptions& options, int num_threads,
                                  const std::function<void(int, int)>& progress) {
   CheckFitInputs(rig, options);
-  const std::vector<BonePopulationPrior> population = PopulationPriors(rig, people, options);
+  const PeoplePriors priors = PopulationPriors(rig, people, options, num_threads);
   std::vector<PersonFit> out(people.size());
   int n = num_threads > 0 ? num_threads : static_cast<int>(std::thread::hardware_concurrency());
   n = std::max(1, std::min<int>(n, static_cast<int>(people.size())));
@@ -1620,7 +1657,7 @@ std::vector<PersonFit> FitPeople(const Rig& rig, const std::vector<PersonObserva
   auto worker = [&]() {
     for (size_t i; (i = next++) < people.size();) {
       try {
-        out[i] = PersonFitter(rig, people[i], options, population.empty() ? nullptr : &population[i]).Run();
+        out[i] = PersonFitter(rig, people[i], options, priors.Population(i), priors.Face(i)).Run();
       } catch (...) {
         std::lock_guard<std::mutex> lock(error_mutex);
         if (!error) error = std::current_exception();

@@ -118,9 +118,11 @@ struct FitOptions {
   // engine/fit/face_shape.h; docs/fitting.md "Rigid-head face bones") instead of the
   // distances between triangulated face keypoints; the prior is blended as before,
   // and these bones no longer set the person scale. On 75 preset people: face-bone
-  // error per family 5-25 % -> 2-15 %, MPJPE mean 51.16 -> 50.60 mm, 35 better and
-  // 27 worse.
+  // error 9.98 -> 5.32 %, MPJPE mean 51.16 -> 50.12 mm, 43 better and 20 worse.
   bool face_shape_bundle = true;
+  // FaceShapeOptions::bias_replicates: bootstrap replicates of the bundle's own noise
+  // inflation (0: no correction; 4: face 5.59 -> 5.32 %, MPJPE 50.60 -> 50.12 mm).
+  int face_shape_bias_replicates = 4;
   // Refine the trimmed-mean lengths by a joint solve over up to `refine_frames`
   // two-view frames, then fit again (ours). Off: on the test bed it costs ~6x the
   // fit time for ~1 mm MPJPE (docs/fitting.md, ablation).

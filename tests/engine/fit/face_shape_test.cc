@@ -101,6 +101,35 @@ TEST(EstimateFaceShape, BeatsTheTriangulatedFaceUnderNoise) {
   EXPECT_LT(sum_bundle / 4, 0.08);
 }
 
+// FaceShapeOptions::bias_replicates: per-frame head poses absorb some of the pixel
+// noise and the template comes out too large, more so the larger the noise; the
+// parametric bootstrap removes most of it. Measured on seeds 1-8 at 6 px (clean
+// otherwise), mean signed error: eyes / ears +17.7 / +20.7 % without, +7.9 / +2.2 %
+// with.
+TEST(EstimateFaceShape, TheBootstrapRemovesMostOfTheNoiseInflation) {
+  double with[2] = {0, 0}, without[2] = {0, 0};
+  for (uint64_t seed : {1, 2, 3, 4}) {
+    const Bed b = CircleWalker(Noise2DSpec{6, 0, 0, 0, 1, 1}, 150, seed);
+    const auto gt = b.scene.gt_bones[0];
+    for (int reps : {0, 4}) {
+      FaceShapeOptions o;
+      o.bias_replicates = reps;
+      const FaceShapeEstimate e = EstimateFaceShape(MakeProjectors(b.rig), Inputs(b.rig), b.scene.observed[0].frames,
+                                                    b.tri, DefaultBoneLengths(1.5), o);
+      ASSERT_TRUE(e.ok) << e.why;
+      EXPECT_EQ(e.replicates, reps);
+      for (int k = 0; k < 4; ++k) {
+        const int bone = FaceShapeBones()[k];
+        (reps ? with : without)[k / 2] += (e.length_m[bone] / gt[bone] - 1) / 8;  // 4 seeds x 2 sides
+      }
+    }
+  }
+  std::printf("signed error, eyes / ears: without %+.1f / %+.1f %%, with %+.1f / %+.1f %%\n", 100 * without[0],
+              100 * without[1], 100 * with[0], 100 * with[1]);
+  EXPECT_GT(without[1], 0.10);  // the inflation is there
+  for (int k = 0; k < 2; ++k) EXPECT_LT(std::fabs(with[k]), 0.5 * std::fabs(without[k]));
+}
+
 TEST(EstimateFaceShape, TooFewFramesIsNoEstimate) {
   const Bed b = CircleWalker(Noise2DSpec::Clean(), 6);
   const FaceShapeEstimate e = EstimateFaceShape(MakeProjectors(b.rig), Inputs(b.rig), b.scene.observed[0].frames,
@@ -128,10 +157,28 @@ TEST(FaceShapeCosts, Gradients) {
   const std::vector<double> pose = {0.1, -0.2, 0.3, 0.5, 3.0, 1.6};
   const std::vector<double> t12 = {-0.02, -0.03, 0.03, -0.02, 0.03, 0.03, -0.1, -0.07, 0.0, -0.1, 0.07, 0.0};
   const std::vector<double> t6 = {-0.02, 0.03, 0.03, -0.1, 0.07, 0.0};
-  for (int slot = -1; slot < 4; ++slot) {
-    CheckGradient(MakeFaceKeypointCost(&cams[0], Eigen::Vector2d(700, 420), 0.8, slot, r0, false), {pose, t12});
-    CheckGradient(MakeFaceKeypointCost(&cams[1], Eigen::Vector2d(300, 450), 0.6, slot, r0, true), {pose, t6});
-  }
+  for (int slot = -1; slot < 4; ++slot)
+    for (bool analytic : {true, false}) {
+      CheckGradient(MakeFaceKeypointCost(&cams[0], Eigen::Vector2d(700, 420), 0.8, slot, r0, false, analytic),
+                    {pose, t12});
+      CheckGradient(MakeFaceKeypointCost(&cams[1], Eigen::Vector2d(300, 450), 0.6, slot, r0, true, analytic),
+                    {pose, t6});
+    }
+  // The closed form equals the autodiff reference (and the residual across the seam).
+  for (const Eigen::Vector2d& target : {Eigen::Vector2d(700, 420), Eigen::Vector2d(1915, 430)})
+    for (int slot = -1; slot < 4; ++slot) {
+      std::unique_ptr<ceres::CostFunction> a(MakeFaceKeypointCost(&cams[0], target, 0.7, slot, r0, true, true));
+      std::unique_ptr<ceres::CostFunction> d(MakeFaceKeypointCost(&cams[0], target, 0.7, slot, r0, true, false));
+      const double* params[] = {pose.data(), t6.data()};
+      double ra[2], rd[2], ja0[12], ja1[12], jd0[12], jd1[12];
+      double* ja[] = {ja0, ja1};
+      double* jd[] = {jd0, jd1};
+      ASSERT_TRUE(a->Evaluate(params, ra, ja));
+      ASSERT_TRUE(d->Evaluate(params, rd, jd));
+      for (int k = 0; k < 2; ++k) EXPECT_NEAR(ra[k], rd[k], 1e-9);
+      for (int k = 0; k < 12; ++k) EXPECT_NEAR(ja0[k], jd0[k], 1e-6 * (1 + std::fabs(jd0[k]))) << "slot " << slot;
+      for (int k = 0; k < 12; ++k) EXPECT_NEAR(ja1[k], jd1[k], 1e-6 * (1 + std::fabs(jd1[k]))) << "slot " << slot;
+    }
   const Eigen::Matrix3d r1 = Eigen::AngleAxisd(0.9, Eigen::Vector3d(0.2, 0.1, 1).normalized()).toRotationMatrix();
   CheckGradient(MakeHeadTurnCost(r0, r1, 3.0), {pose, {-0.1, 0.25, 0.05, 0.4, 3.1, 1.6}});
 }

@@ -840,7 +840,18 @@ TEST(FitPerson, PerFrameBandedSolverMatchesCeres) {
               ea, eb, diff[diff.size() / 2], MaxJointDifference(a, b, 0));
   EXPECT_NEAR(ea, eb, 0.5);
   EXPECT_LT(diff[diff.size() / 2], 0.003);
-  EXPECT_LT(MaxJointDifference(a, b, 0), 0.05);
+  // Where they part by more than 5 cm, Ceres stopped early and ours went on to a lower
+  // objective (measured with session 21's face bones: frames 9 and 28, 0.096 and
+  // 0.069 m apart, objectives 75783 vs 83040 and 27135 vs 28262).
+  int apart = 0;
+  for (size_t f = 0; f < a.frames.size(); ++f) {
+    double d = 0;
+    for (int j = 0; j < kNumJoints; ++j) d = std::max(d, (a.frames[f].pose.joints[j] - b.frames[f].pose.joints[j]).norm());
+    if (d <= 0.05) continue;
+    ++apart;
+    EXPECT_LE(a.frames[f].objective, b.frames[f].objective) << "frame " << f << ": " << d << " m apart";
+  }
+  EXPECT_LE(apart, 3);
   EXPECT_GT(a.summary.mean_iterations, 1.0);
 
   const SyntheticScene clean = MakeSyntheticScene(rig, OneWalker(30, Noise2DSpec::Clean()));
