@@ -52,7 +52,8 @@ Json FitResultsToJson(const FitResults& r) {
       bones.push_back({{"parent", JointName(kBones[b].parent)}, {"child", JointName(kBones[b].child)},
                        {"length_m", s.length_m}, {"std_m", s.std_m}, {"iqr_m", s.iqr_m},
                        {"count", s.count}, {"estimated", s.estimated},
-                       {"trimmed_mean_m", s.trimmed_mean_m}, {"refined", s.refined}});
+                       {"trimmed_mean_m", s.trimmed_mean_m}, {"refined", s.refined},
+                       {"face_bundle", s.data_override}});
     }
     pj["bones"] = bones;
     pj["summary"] = {{"fitted", p.summary.fitted}, {"single_view", p.summary.single_view},
@@ -113,6 +114,7 @@ FitResults FitResultsFromJson(const JsonCursor& root) {
       s.estimated = bj.GetBool("estimated", true);
       s.trimmed_mean_m = bj.GetDouble("trimmed_mean_m", s.length_m);
       s.refined = bj.GetBool("refined", false);
+      s.data_override = bj.GetBool("face_bundle", false);
     }
     if (pj.Has("summary")) {
       const JsonCursor sj = pj["summary"];

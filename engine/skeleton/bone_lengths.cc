@@ -245,6 +245,7 @@ BoneLengths EstimateBoneLengthsDebiased(const std::vector<NaiveTriangulationResu
       if (data->use[b] && data->length_m[b] > 0 && data->se_m[b] > 0) {
         out.bones[b].data_m = data->length_m[b];
         out.bones[b].data_se_m = data->se_m[b];
+        out.bones[b].data_override = true;
         have[b] = true;
       }
 
@@ -254,7 +255,7 @@ BoneLengths EstimateBoneLengthsDebiased(const std::vector<NaiveTriangulationResu
   // 15-40 % longer than generic on the presets, and as the reliable majority far away
   // they lengthened every body bone's prior).
   std::vector<double> ratios;
-  const auto counts = [&](int b) { return have[b] && !(data && data->use[b]); };
+  const auto counts = [&](int b) { return have[b] && !out.bones[b].data_override; };
   for (int b = 0; b < kNumBones; ++b)
     if (counts(b) && out.bones[b].data_se_m < options.reliable_relative_se * out.bones[b].data_m)
       ratios.push_back(out.bones[b].data_m / generic[b]);

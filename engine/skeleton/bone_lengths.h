@@ -28,6 +28,7 @@ struct BoneLengthStats {
   // De-biased estimate only (EstimateBoneLengthsDebiased): the data estimate and its
   // standard error before the prior is blended in, and the prior's weight (0..1).
   double data_m = 0, data_se_m = 0, prior_weight = 0;
+  bool data_override = false;  // data_m / data_se_m came from a BoneDataOverride (the face bundle)
 };
 
 struct BoneLengths {

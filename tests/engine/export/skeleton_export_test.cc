@@ -106,6 +106,7 @@ TEST(FitResultsIo, RoundTrip) {
   r.people[0].frames[2].backward = true;
   r.people[0].frames[1].mirrored_groups = 2;
   r.people[0].frames[2].swapped_groups = 1;
+  r.people[0].bones.bones[BoneOfJoint(kLEar)].data_override = true;
   SaveFitResults(r, dir / "res" / "skeletons.json");
   const FitResults back = LoadFitResults(dir / "res" / "skeletons.json");
   ASSERT_EQ(back.people.size(), 1u);
@@ -127,7 +128,10 @@ TEST(FitResultsIo, RoundTrip) {
       EXPECT_EQ(b.naive[f].valid[j], a.naive[f].valid[j]);
     }
   }
-  for (int k = 0; k < kNumBones; ++k) EXPECT_DOUBLE_EQ(b.bones.Length(k), a.bones.Length(k));
+  for (int k = 0; k < kNumBones; ++k) {
+    EXPECT_DOUBLE_EQ(b.bones.Length(k), a.bones.Length(k));
+    EXPECT_EQ(b.bones.bones[k].data_override, k == BoneOfJoint(kLEar)) << k;
+  }
   // A bad status names the file and the JSON pointer.
   Json j = FitResultsToJson(r);
   j["people"][0]["frames"][1]["status"] = "flying";

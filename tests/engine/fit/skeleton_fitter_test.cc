@@ -682,6 +682,7 @@ TEST(FitPeople, ThePopulationPriorPoolsTheOtherPeople) {
     const BoneLengths want = EstimateBoneLengthsDebiased(tri[p], final_opt, &pop, &face[p]);
     for (int b = 0; b < kNumBones; ++b) {
       EXPECT_EQ(pooled[p].bones.Length(b), want.Length(b)) << "person " << p << " bone " << b;
+      EXPECT_EQ(pooled[p].bones.bones[b].data_override, face[p].use[b]) << "person " << p << " bone " << b;
       if (IsFaceBone(b)) {
         face_changed += pooled[p].bones.Length(b) != plain[p].bones.Length(b);
       } else {
