@@ -53,6 +53,7 @@ Json FitResultsToJson(const FitResults& r) {
                        {"length_m", s.length_m}, {"std_m", s.std_m}, {"iqr_m", s.iqr_m},
                        {"count", s.count}, {"estimated", s.estimated},
                        {"trimmed_mean_m", s.trimmed_mean_m}, {"refined", s.refined},
+                       {"data_m", s.data_m}, {"data_se_m", s.data_se_m}, {"prior_weight", s.prior_weight},
                        {"face_bundle", s.data_override}});
     }
     pj["bones"] = bones;
@@ -114,6 +115,9 @@ FitResults FitResultsFromJson(const JsonCursor& root) {
       s.estimated = bj.GetBool("estimated", true);
       s.trimmed_mean_m = bj.GetDouble("trimmed_mean_m", s.length_m);
       s.refined = bj.GetBool("refined", false);
+      s.data_m = bj.GetDouble("data_m", 0);
+      s.data_se_m = bj.GetDouble("data_se_m", 0);
+      s.prior_weight = bj.GetDouble("prior_weight", 0);
       s.data_override = bj.GetBool("face_bundle", false);
     }
     if (pj.Has("summary")) {
