@@ -55,20 +55,20 @@ TEST(EstimateFaceShape, RecoversTheFaceExactlyFromNoiseFreeKeypoints) {
   // without it is the fit exact; with it the lengths are still within 0.1 %.
   for (bool symmetric : {true, false})
     for (bool turn : {false, true}) {
-    FaceShapeOptions o;
-    o.symmetric = symmetric;
-    if (!turn) o.turn_sd_rad = 0;
-    const FaceShapeEstimate e = EstimateFaceShape(MakeProjectors(b.rig), Inputs(b.rig), b.scene.observed[0].frames,
-                                                  b.tri, seed, o);
-    ASSERT_TRUE(e.ok) << e.why;
-    EXPECT_GE(e.frames, 100);
-    EXPECT_LT(e.rms_px, turn ? 0.1 : 1e-3);
-    for (int bone : FaceShapeBones()) {
-      EXPECT_NEAR(e.length_m[bone], gt[bone], turn ? 1e-3 * gt[bone] : 1e-6)
-          << JointName(kBones[bone].child) << " symmetric " << symmetric << " turn " << turn;
-      EXPECT_LT(e.se_m[bone], 1e-3);
+      FaceShapeOptions o;
+      o.symmetric = symmetric;
+      if (!turn) o.turn_sd_rad = 0;
+      const FaceShapeEstimate e = EstimateFaceShape(MakeProjectors(b.rig), Inputs(b.rig), b.scene.observed[0].frames,
+                                                    b.tri, seed, o);
+      ASSERT_TRUE(e.ok) << e.why;
+      EXPECT_GE(e.frames, 100);
+      EXPECT_LT(e.rms_px, turn ? 0.1 : 1e-3);
+      for (int bone : FaceShapeBones()) {
+        EXPECT_NEAR(e.length_m[bone], gt[bone], turn ? 1e-3 * gt[bone] : 1e-6)
+            << JointName(kBones[bone].child) << " symmetric " << symmetric << " turn " << turn;
+        EXPECT_LT(e.se_m[bone], 1e-3);
+      }
     }
-  }
 }
 
 // The point of the bundle: under pixel noise, the distance between two
