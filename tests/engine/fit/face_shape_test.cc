@@ -118,9 +118,10 @@ TEST(EstimateFaceShape, TheBootstrapRemovesMostOfTheNoiseInflation) {
                                                     b.tri, DefaultBoneLengths(1.5), o);
       ASSERT_TRUE(e.ok) << e.why;
       EXPECT_EQ(e.replicates, reps);
+      double* sum = reps > 0 ? with : without;
       for (int k = 0; k < 4; ++k) {
         const int bone = FaceShapeBones()[k];
-        (reps ? with : without)[k / 2] += (e.length_m[bone] / gt[bone] - 1) / 8;  // 4 seeds x 2 sides
+        sum[k / 2] += (e.length_m[bone] / gt[bone] - 1) / 8;  // 4 seeds x 2 sides
       }
     }
   }
