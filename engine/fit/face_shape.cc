@@ -13,24 +13,35 @@
 namespace panopose {
 namespace {
 
-constexpr std::array<int, 4> kFaceJoints = {kREye, kLEye, kREar, kLEar};  // template slots
+// The five face keypoints: slot -1 is the nose (the head's origin), slots 0..3 the
+// template's points.
+constexpr std::array<int, 4> kFaceJoints = {kREye, kLEye, kREar, kLEar};
+int SlotJoint(int slot) { return slot < 0 ? kNose : kFaceJoints[slot]; }
 // The slot each ear hangs from (its parent eye's slot).
 constexpr std::array<int, 4> kSlotParent = {-1, -1, 0, 1};
 constexpr bool IsRightSlot(int s) { return s == 0 || s == 2; }
 
-// Keypoint `slot`'s offset from the nose in the head frame. Free template: 12
-// values, slot s at 3 s. Mirror-symmetric template: 6 values, the left eye then the
-// left ear; a right keypoint is its left one with y negated.
+// Where slot s (>= 0) lives in the template: its 3 values from `base`, the y one
+// times `sy`. Free template: 12 values, slot s at 3 s. Mirror-symmetric template: 6
+// values, the left eye then the left ear; a right keypoint is its left one with y
+// negated.
+struct SlotLayout {
+  int base;
+  double sy;
+};
+template <bool kSymmetric>
+SlotLayout Layout(int slot) {
+  if (!kSymmetric) return {3 * slot, 1.0};
+  return {slot >= 2 ? 3 : 0, IsRightSlot(slot) ? -1.0 : 1.0};
+}
+
+// Keypoint `slot`'s offset from the nose in the head frame.
 template <bool kSymmetric, typename T>
 void SlotOffset(const T* tmpl, int slot, T* q) {
-  if (!kSymmetric) {
-    for (int i = 0; i < 3; ++i) q[i] = tmpl[3 * slot + i];
-    return;
-  }
-  const T* v = tmpl + (slot >= 2 ? 3 : 0);
-  q[0] = v[0];
-  q[1] = IsRightSlot(slot) ? -v[1] : v[1];
-  q[2] = v[2];
+  const SlotLayout l = Layout<kSymmetric>(slot);
+  q[0] = tmpl[l.base];
+  q[1] = T(l.sy) * tmpl[l.base + 1];
+  q[2] = tmpl[l.base + 2];
 }
 
 // Keypoint `slot` of a head pose (w, t): t + R0 Exp(w) p_slot (the nose, slot -1, is t).
@@ -86,14 +97,12 @@ class FaceKeypointAnalyticCost : public ceres::SizedCostFunction<2, 6, FaceKeypo
     const Eigen::Vector3d w(pose[0], pose[1], pose[2]);
     Eigen::Vector3d off = Eigen::Vector3d::Zero();
     Eigen::Matrix3d rot = f_.r0;
-    int base = 0;
-    double sy = 1.0;
     if (f_.slot >= 0) {
       SlotOffset<kSymmetric>(tmpl, f_.slot, off.data());
+      // Eigen's angle-axis, not ExpSO3 (pose_cost.h): equal up to rounding, and the
+      // documented session-21 results were measured with this one.
       const double angle = w.norm();
       if (angle > 0) rot = f_.r0 * Eigen::AngleAxisd(angle, w / angle).toRotationMatrix();
-      base = kSymmetric ? (f_.slot >= 2 ? 3 : 0) : 3 * f_.slot;
-      sy = kSymmetric && IsRightSlot(f_.slot) ? -1.0 : 1.0;
     }
     const Eigen::Vector3d p = Eigen::Vector3d(pose[3], pose[4], pose[5]) + rot * off;
     using J3 = ceres::Jet<double, 3>;
@@ -110,19 +119,16 @@ class FaceKeypointAnalyticCost : public ceres::SizedCostFunction<2, 6, FaceKeypo
       Eigen::Map<Eigen::Matrix<double, 2, 6, Eigen::RowMajor>> j(jacobians[0]);
       j.setZero();
       j.rightCols<3>() = dr_dp;
-      if (f_.slot >= 0) {
-        Eigen::Matrix3d skew;
-        skew << 0, -off.z(), off.y(), off.z(), 0, -off.x(), -off.y(), off.x(), 0;
-        j.leftCols<3>() = -dr_dp * rot * skew * RightJacobianSO3(w);
-      }
+      if (f_.slot >= 0) j.leftCols<3>() = -dr_dp * rot * Skew(off) * RightJacobianSO3(w);
     }
     if (jacobians[1]) {
       Eigen::Map<Eigen::Matrix<double, 2, kN, Eigen::RowMajor>> j(jacobians[1]);
       j.setZero();
       if (f_.slot >= 0) {
+        const SlotLayout l = Layout<kSymmetric>(f_.slot);
         Eigen::Matrix3d m = rot;
-        m.col(1) *= sy;
-        j.template middleCols<3>(base) = dr_dp * m;
+        m.col(1) *= l.sy;
+        j.template middleCols<3>(l.base) = dr_dp * m;
       }
     }
     return true;
@@ -292,10 +298,9 @@ std::array<double, 4> TemplateLengths(const std::array<double, FaceBundle<kSymme
     // Slot s's offset and its Jacobian with respect to the template.
     auto slot_jac = [&](int slot, Eigen::Vector3d* v) {
       Eigen::Matrix<double, 3, kN> jac = Eigen::Matrix<double, 3, kN>::Zero();
-      const int base = kSymmetric ? (slot >= 2 ? 3 : 0) : 3 * slot;
-      const double sy = kSymmetric && IsRightSlot(slot) ? -1.0 : 1.0;
-      *v = Eigen::Vector3d(tmpl[base], sy * tmpl[base + 1], tmpl[base + 2]);
-      jac(0, base) = 1, jac(1, base + 1) = sy, jac(2, base + 2) = 1;
+      const SlotLayout l = Layout<kSymmetric>(slot);
+      SlotOffset<kSymmetric>(tmpl.data(), slot, v->data());
+      jac(0, l.base) = 1, jac(1, l.base + 1) = l.sy, jac(2, l.base + 2) = 1;
       return jac;
     };
     Eigen::Vector3d d;
@@ -320,7 +325,6 @@ FaceShapeEstimate SolveFaceShape(const std::vector<CameraProjector>& cams, const
   constexpr int kN = FaceBundle<kSymmetric>::kN;
   FaceShapeEstimate out;
   const auto& bones = FaceShapeBones();
-  const std::array<int, 5> face = {kNose, kREye, kLEye, kREar, kLEar};
 
   // Template seed: anatomical directions (head frame: +X forward, +Y left, +Z up)
   // at the seed lengths; the symmetric template keeps the left side.
@@ -334,9 +338,11 @@ FaceShapeEstimate SolveFaceShape(const std::vector<CameraProjector>& cams, const
     if (kSlotParent[s] >= 0) seed[s] += seed[kSlotParent[s]];
   }
   FaceBundle<kSymmetric> bundle;
-  for (int i = 0; i < kN / 3; ++i) {
-    const Eigen::Vector3d& v = seed[kSymmetric ? (i == 0 ? 1 : 3) : i];
-    for (int k = 0; k < 3; ++k) bundle.tmpl[3 * i + k] = v[k];
+  for (int s = 0; s < 4; ++s) {  // the seed is mirror-symmetric: both sides write the same
+    const SlotLayout l = Layout<kSymmetric>(s);
+    bundle.tmpl[l.base] = seed[s].x();
+    bundle.tmpl[l.base + 1] = l.sy * seed[s].y();
+    bundle.tmpl[l.base + 2] = seed[s].z();
   }
 
   // Observations, seeds, the turn prior's links and the gauge frame.
@@ -353,12 +359,9 @@ FaceShapeEstimate SolveFaceShape(const std::vector<CameraProjector>& cams, const
       if (c >= static_cast<int>(frames[f].size()) || !frames[f][c]) continue;
       const double px_per_m = cams[c].PixelsPerRadian() / std::max((nose - cams[c].position).norm(), 0.3);
       turn_scale[i] = std::max(turn_scale[i], options.noise_m * px_per_m);
-      for (int j : face) {
-        const Keypoint2D& kp = frames[f][c]->joints[j];
+      for (int slot = -1; slot < 4; ++slot) {
+        const Keypoint2D& kp = frames[f][c]->joints[SlotJoint(slot)];
         if (kp.confidence < options.min_confidence) continue;
-        int slot = -1;
-        for (int s = 0; s < 4; ++s)
-          if (kFaceJoints[s] == j) slot = s;
         obs.push_back({static_cast<int>(i), c, slot, kp.px, kp.confidence, options.robust_m * px_per_m * kp.confidence});
       }
     }
@@ -487,7 +490,6 @@ FaceShapeEstimate EstimateFaceShape(const std::vector<CameraProjector>& cams, co
   // min_keypoints face keypoints over the input cameras, and face keypoints in two
   // of them (the head's depth).
   std::vector<UsableFrame> usable;
-  const std::array<int, 5> face = {kNose, kREye, kLEye, kREar, kLEar};
   for (int f = 0; f < nf; ++f) {
     const Pose3D& p = tri[f].pose;
     Eigen::Matrix3d r0;
@@ -497,7 +499,7 @@ FaceShapeEstimate EstimateFaceShape(const std::vector<CameraProjector>& cams, co
     for (int c : inputs) {
       if (c >= static_cast<int>(frames[f].size()) || !frames[f][c]) continue;
       int k = 0;
-      for (int j : face) k += frames[f][c]->joints[j].confidence >= options.min_confidence;
+      for (int slot = -1; slot < 4; ++slot) k += frames[f][c]->joints[SlotJoint(slot)].confidence >= options.min_confidence;
       obs += k;
       views += k > 0;
     }

@@ -3,7 +3,6 @@
 #include <stdexcept>
 
 namespace panopose {
-namespace {
 
 Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
   Eigen::Matrix3d m;
@@ -16,6 +15,8 @@ Eigen::Matrix3d ExpSO3(const double* w) {
   ceres::AngleAxisToRotationMatrix(w, ceres::ColumnMajorAdapter3x3(r.data()));
   return r;
 }
+
+namespace {
 
 // Ancestor bones of every joint (the bone ending at it first), root excluded.
 struct Chains {

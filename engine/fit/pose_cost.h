@@ -173,6 +173,10 @@ class TemporalSmoothingCost : public ceres::CostFunction {
 
 // The right Jacobian of SO(3) at axis-angle w (row-major 3x3 into `out`).
 Eigen::Matrix3d RightJacobianSO3(const Eigen::Vector3d& w);
+// [v]x, the cross-product matrix: Skew(v) u = v x u.
+Eigen::Matrix3d Skew(const Eigen::Vector3d& v);
+// The rotation of axis-angle w (3 values), Exp(w).
+Eigen::Matrix3d ExpSO3(const double* w);
 
 // The same residuals with the bone lengths as a second parameter block (17
 // values): used to refine the lengths jointly over many frames.

@@ -109,11 +109,32 @@ BoneLengthOptions BoneOptions(const FitOptions& o) {
   return bl;
 }
 
-std::vector<int> InputCameras(const Rig& rig) {
-  std::vector<int> inputs;
-  for (size_t c = 0; c < rig.cameras.size(); ++c)
-    if (rig.cameras[c].role == CameraRole::kInput) inputs.push_back(static_cast<int>(c));
-  return inputs;
+// Runs body(i) for every i in [0, count) on up to num_threads threads (<= 0: all
+// cores). Every i runs; `after`, when set, is called after each body, thrown or not;
+// the first exception is rethrown once all have finished.
+void ForEachPerson(size_t count, int num_threads, const std::function<void(size_t)>& body,
+                   const std::function<void()>& after = {}) {
+  std::atomic<size_t> next{0};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  auto worker = [&]() {
+    for (size_t i; (i = next++) < count;) {
+      try {
+        body(i);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error) error = std::current_exception();
+      }
+      if (after) after();
+    }
+  };
+  int n = num_threads > 0 ? num_threads : static_cast<int>(std::thread::hardware_concurrency());
+  n = std::max(1, std::min<int>(n, static_cast<int>(count)));
+  std::vector<std::thread> threads;
+  for (int t = 1; t < n; ++t) threads.emplace_back(worker);
+  worker();
+  for (auto& t : threads) t.join();
+  if (error) std::rethrow_exception(error);
 }
 
 // FitOptions::face_shape_bundle: the face bones' data estimates from the rigid-head
@@ -155,32 +176,15 @@ PeoplePriors PopulationPriors(const Rig& rig, const std::vector<PersonObservatio
   bl.trim_correction = true;
   std::vector<BoneLengths> data(people.size());
   const std::vector<CameraProjector> cams = MakeProjectors(rig);
-  const std::vector<int> inputs = InputCameras(rig);
+  const std::vector<int> inputs = rig.InputCameras();
   out.face.resize(people.size());
-  // Per person (the rigid-head bundle is most of it), on up to num_threads threads.
-  std::atomic<size_t> next{0};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  auto worker = [&]() {
-    for (size_t i; (i = next++) < people.size();) {
-      try {
-        std::vector<NaiveTriangulationResult> tri(people[i].frames.size());
-        for (size_t f = 0; f < tri.size(); ++f) tri[f] = TriangulatePose(rig, people[i].frames[f], tri_opt);
-        out.face[i] = FaceShapeData(cams, inputs, people[i], tri, o);
-        data[i] = EstimateBoneLengthsDebiased(tri, bl, nullptr, out.face[i] ? &*out.face[i] : nullptr);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error) error = std::current_exception();
-      }
-    }
-  };
-  int n = num_threads > 0 ? num_threads : static_cast<int>(std::thread::hardware_concurrency());
-  n = std::max(1, std::min<int>(n, static_cast<int>(people.size())));
-  std::vector<std::thread> threads;
-  for (int t = 1; t < n; ++t) threads.emplace_back(worker);
-  worker();
-  for (auto& t : threads) t.join();
-  if (error) std::rethrow_exception(error);
+  // Per person (the rigid-head bundle is most of it).
+  ForEachPerson(people.size(), num_threads, [&](size_t i) {
+    std::vector<NaiveTriangulationResult> tri(people[i].frames.size());
+    for (size_t f = 0; f < tri.size(); ++f) tri[f] = TriangulatePose(rig, people[i].frames[f], tri_opt);
+    out.face[i] = FaceShapeData(cams, inputs, people[i], tri, o);
+    data[i] = EstimateBoneLengthsDebiased(tri, bl, nullptr, out.face[i] ? &*out.face[i] : nullptr);
+  });
   for (size_t i = 0; i < people.size(); ++i) {
     std::vector<const BoneLengths*> others;
     for (size_t k = 0; k < people.size(); ++k)
@@ -201,9 +205,13 @@ class PersonFitter {
   PersonFitter(const Rig& rig, const PersonObservations& person, const FitOptions& options,
                const BonePopulationPrior* population = nullptr,
                const std::optional<BoneDataOverride>* face = nullptr)
-      : rig_(rig), person_(person), opt_(options), population_(population), face_(face), cams_(MakeProjectors(rig)) {
-    for (size_t c = 0; c < rig.cameras.size(); ++c)
-      if (rig.cameras[c].role == CameraRole::kInput) inputs_.push_back(static_cast<int>(c));
+      : rig_(rig),
+        person_(person),
+        opt_(options),
+        population_(population),
+        face_(face),
+        cams_(MakeProjectors(rig)),
+        inputs_(rig.InputCameras()) {
     shaping_.s = opt_.s;
     shaping_.robust_px = opt_.robust_loss_px;
   }
@@ -1647,33 +1655,18 @@ std::vector<PersonFit> FitPeople(const Rig& rig, const std::vector<PersonObserva
   CheckFitInputs(rig, options);
   const PeoplePriors priors = PopulationPriors(rig, people, options, num_threads);
   std::vector<PersonFit> out(people.size());
-  int n = num_threads > 0 ? num_threads : static_cast<int>(std::thread::hardware_concurrency());
-  n = std::max(1, std::min<int>(n, static_cast<int>(people.size())));
-  std::atomic<size_t> next{0};
   std::atomic<int> done{0};
   std::mutex progress_mutex;
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  auto worker = [&]() {
-    for (size_t i; (i = next++) < people.size();) {
-      try {
-        out[i] = PersonFitter(rig, people[i], options, priors.Population(i), priors.Face(i)).Run();
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error) error = std::current_exception();
-      }
-      const int d = ++done;
-      if (progress) {
-        std::lock_guard<std::mutex> lock(progress_mutex);
-        progress(d, static_cast<int>(people.size()));
-      }
-    }
-  };
-  std::vector<std::thread> threads;
-  for (int t = 1; t < n; ++t) threads.emplace_back(worker);
-  worker();
-  for (auto& t : threads) t.join();
-  if (error) std::rethrow_exception(error);
+  ForEachPerson(
+      people.size(), num_threads,
+      [&](size_t i) { out[i] = PersonFitter(rig, people[i], options, priors.Population(i), priors.Face(i)).Run(); },
+      [&]() {
+        const int d = ++done;
+        if (progress) {
+          std::lock_guard<std::mutex> lock(progress_mutex);
+          progress(d, static_cast<int>(people.size()));
+        }
+      });
   return out;
 }
 

@@ -13,13 +13,6 @@ namespace {
 
 Rig Stereo() { return MakeStereo360Rig(Stereo360RigOptions{}); }
 
-std::vector<int> Inputs(const Rig& rig) {
-  std::vector<int> in;
-  for (size_t c = 0; c < rig.cameras.size(); ++c)
-    if (rig.cameras[c].role == CameraRole::kInput) in.push_back(static_cast<int>(c));
-  return in;
-}
-
 struct Bed {
   Rig rig;
   SyntheticScene scene;
@@ -58,7 +51,7 @@ TEST(EstimateFaceShape, RecoversTheFaceExactlyFromNoiseFreeKeypoints) {
       FaceShapeOptions o;
       o.symmetric = symmetric;
       if (!turn) o.turn_sd_rad = 0;
-      const FaceShapeEstimate e = EstimateFaceShape(MakeProjectors(b.rig), Inputs(b.rig), b.scene.observed[0].frames,
+      const FaceShapeEstimate e = EstimateFaceShape(MakeProjectors(b.rig), b.rig.InputCameras(), b.scene.observed[0].frames,
                                                     b.tri, seed, o);
       ASSERT_TRUE(e.ok) << e.why;
       EXPECT_GE(e.frames, 100);
@@ -86,7 +79,7 @@ TEST(EstimateFaceShape, BeatsTheTriangulatedFaceUnderNoise) {
     const BoneLengths tri = EstimateBoneLengthsDebiased(b.tri, bl);
     std::array<double, kNumBones> tri_data{};
     for (int bone = 0; bone < kNumBones; ++bone) tri_data[bone] = tri.bones[bone].data_m;
-    const FaceShapeEstimate e = EstimateFaceShape(MakeProjectors(b.rig), Inputs(b.rig), b.scene.observed[0].frames,
+    const FaceShapeEstimate e = EstimateFaceShape(MakeProjectors(b.rig), b.rig.InputCameras(), b.scene.observed[0].frames,
                                                   b.tri, DefaultBoneLengths(1.5));
     ASSERT_TRUE(e.ok) << e.why;
     sum_tri += MeanFaceError(tri_data, gt);
@@ -114,7 +107,7 @@ TEST(EstimateFaceShape, TheBootstrapRemovesMostOfTheNoiseInflation) {
     for (int reps : {0, 4}) {
       FaceShapeOptions o;
       o.bias_replicates = reps;
-      const FaceShapeEstimate e = EstimateFaceShape(MakeProjectors(b.rig), Inputs(b.rig), b.scene.observed[0].frames,
+      const FaceShapeEstimate e = EstimateFaceShape(MakeProjectors(b.rig), b.rig.InputCameras(), b.scene.observed[0].frames,
                                                     b.tri, DefaultBoneLengths(1.5), o);
       ASSERT_TRUE(e.ok) << e.why;
       EXPECT_EQ(e.replicates, reps);
@@ -133,7 +126,7 @@ TEST(EstimateFaceShape, TheBootstrapRemovesMostOfTheNoiseInflation) {
 
 TEST(EstimateFaceShape, TooFewFramesIsNoEstimate) {
   const Bed b = CircleWalker(Noise2DSpec::Clean(), 6);
-  const FaceShapeEstimate e = EstimateFaceShape(MakeProjectors(b.rig), Inputs(b.rig), b.scene.observed[0].frames,
+  const FaceShapeEstimate e = EstimateFaceShape(MakeProjectors(b.rig), b.rig.InputCameras(), b.scene.observed[0].frames,
                                                 b.tri, DefaultBoneLengths());
   EXPECT_FALSE(e.ok);
   EXPECT_NE(e.why.find("too few frames"), std::string::npos) << e.why;

@@ -659,9 +659,7 @@ TEST(FitPeople, ThePopulationPriorPoolsTheOtherPeople) {
   std::vector<BoneDataOverride> face(3);
   FaceShapeOptions face_opt;
   face_opt.min_confidence = on.min_confidence;
-  std::vector<int> inputs;
-  for (size_t c = 0; c < rig.cameras.size(); ++c)
-    if (rig.cameras[c].role == CameraRole::kInput) inputs.push_back(static_cast<int>(c));
+  const std::vector<int> inputs = rig.InputCameras();
   for (int p = 0; p < 3; ++p) {
     for (const MultiViewPose2D& views : scene.observed[p].frames) tri[p].push_back(TriangulatePose(rig, views, tri_opt));
     const FaceShapeEstimate e =
