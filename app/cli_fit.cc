@@ -57,6 +57,7 @@ void ApplyOverride(const std::string& kv, FitOptions* o) {
   else if (k == "restart_distance_m") o->restart_distance_m = num();
   else if (k == "single_view_root_weight") o->single_view_root_weight = num();
   else if (k == "single_view_velocity_decay") o->single_view_velocity_decay = num();
+  else if (k == "single_view_floor_weight") o->single_view_floor_weight = num();
   else if (k == "function_tolerance") o->function_tolerance = num();
   else if (k == "max_iterations") o->max_iterations = static_cast<int>(num());
   else if (k == "analytic_jacobian") o->analytic_jacobian = num() != 0;

@@ -138,6 +138,34 @@ class RootPriorCost : public ceres::SizedCostFunction<3, kNumPoseParams> {
   double sqrt_w_;
 };
 
+// Floor contact (ours, FitOptions::single_view_floor_weight): in a frame one camera
+// sees, the lower ankle (chosen on the base skeleton) at the person's usual lower
+// ankle height h: sqrt(w) (z_ankle - h). One camera's rays leave the depth to the
+// temporal terms; the floor fixes it where the rays meet the floor.
+class FloorContactCost {
+ public:
+  FloorContactCost(std::shared_ptr<const PoseFitModel> model, int joint, double height, double weight)
+      : model_(std::move(model)), joint_(joint), height_(height), sqrt_w_(std::sqrt(weight)) {}
+  template <typename T>
+  bool operator()(const T* x, T* residual) const {
+    std::array<std::array<T, 3>, kNumJoints> joints;
+    ForwardKinematics(model_->base_root, model_->base_root_rotation, model_->base_local, model_->lengths.data(), x,
+                      &joints);
+    residual[0] = T(sqrt_w_) * (joints[joint_][2] - T(height_));
+    return true;
+  }
+  static ceres::CostFunction* Create(std::shared_ptr<const PoseFitModel> model, int joint, double height,
+                                     double weight) {
+    return new ceres::AutoDiffCostFunction<FloorContactCost, 1, kNumPoseParams>(
+        new FloorContactCost(std::move(model), joint, height, weight));
+  }
+
+ private:
+  std::shared_ptr<const PoseFitModel> model_;
+  int joint_;
+  double height_, sqrt_w_;
+};
+
 // Eq. 7's temporal terms for the windowed smoother (FitOptions::smoother_window,
 // ours: the paper solves each frame given the previous ones) with the previous
 // frames' projections unknowns too: for frame n and every (camera, joint) entry,

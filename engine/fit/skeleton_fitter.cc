@@ -62,6 +62,21 @@ Projections ProjectPose(const std::vector<CameraProjector>& cams, const Pose3D& 
 
 bool Usable(const Keypoint2D& k, double min_conf) { return k.present() && k.confidence >= min_conf; }
 
+// The person's floor height for the floor contact (FitOptions::single_view_floor_weight):
+// the median over the frames of the lower triangulated ankle's height; none from
+// fewer than 5 such frames.
+std::optional<double> FloorHeight(const std::vector<NaiveTriangulationResult>& tri) {
+  std::vector<double> z;
+  for (const auto& t : tri) {
+    const bool r = t.pose.valid[kRAnkle], l = t.pose.valid[kLAnkle];
+    if (r && l) z.push_back(std::min(t.pose.joints[kRAnkle].z(), t.pose.joints[kLAnkle].z()));
+    else if (r || l) z.push_back(t.pose.joints[r ? kRAnkle : kLAnkle].z());
+  }
+  if (z.size() < 5) return std::nullopt;
+  std::nth_element(z.begin(), z.begin() + z.size() / 2, z.end());
+  return z[z.size() / 2];
+}
+
 // An initial skeleton from the naive triangulation: root at the neck, body frame
 // from shoulders/hips, triangulated bone directions, neutral ones elsewhere.
 bool InitialState(const Pose3D& tri, int min_joints, SkeletonState* state) {
@@ -238,6 +253,7 @@ class PersonFitter {
     out.bones = opt_.debias_bone_lengths ? EstimateBoneLengthsDebiased(tri, bl, population_, face ? &*face : nullptr)
                                          : EstimateBoneLengths(out.naive, bl);
     lengths_ = out.bones.Lengths();
+    floor_height_ = FloorHeight(tri);
 
     // Cameras that are not inputs (the evaluation camera) get zeros: Eigen leaves a
     // default-constructed vector uninitialised, and Resume compares every camera's psi.
@@ -551,10 +567,12 @@ class PersonFitter {
                              DampingCost(opt_.smoother_damping_scale *
                                          DampingImageScale(*pass_states_[f], pass_cv_[f]))),
                          std::vector<int>{i});
-      if (pass_root_target_[f])
+      if (pass_root_target_[f]) {  // a single-view frame
         terms.emplace_back(std::make_unique<RootPriorCost>(*pass_root_target_[f] - pass_states_[f]->root,
                                                            opt_.single_view_root_weight),
                            std::vector<int>{i});
+        if (auto floor = FloorCost(m, *pass_states_[f])) terms.emplace_back(std::move(floor), std::vector<int>{i});
+      }
     }
     const double scale = opt_.smoother_temporal_scale;
     for (int i = 0; i < n; ++i) {
@@ -770,7 +788,10 @@ class PersonFitter {
                              ? static_cast<ceres::CostFunction*>(new SkeletonProjectionAnalyticCost(model, entries, shaping_))
                              : SkeletonProjectionCost::Create(model, entries, shaping_));
     costs.emplace_back(DampingCost(DampingImageScale(start, entries)));
-    if (root_target) costs.emplace_back(new RootPriorCost(*root_target - start.root, opt_.single_view_root_weight));
+    if (root_target) {  // a single-view frame
+      costs.emplace_back(new RootPriorCost(*root_target - start.root, opt_.single_view_root_weight));
+      if (auto floor = FloorCost(model, start)) costs.push_back(std::move(floor));
+    }
     std::vector<double> x(kNumPoseParams, 0.0);
     if (opt_.per_frame_banded) {
       BandedProblem problem(1, kNumPoseParams);
@@ -813,6 +834,17 @@ class PersonFitter {
     std::nth_element(e.begin(), e.begin() + e.size() / 2, e.end());
     *expected = e[e.size() / 2];
     return d[d.size() / 2];
+  }
+
+  // FitOptions::single_view_floor_weight: the ankle of `base` nearer the floor held at
+  // the person's floor height; null when off or no height is known.
+  std::unique_ptr<ceres::CostFunction> FloorCost(const std::shared_ptr<PoseFitModel>& model,
+                                                 const SkeletonState& base) const {
+    if (opt_.single_view_floor_weight <= 0 || !floor_height_) return nullptr;
+    const Pose3D pose = StatePose(base, lengths_);
+    const int joint = pose.joints[kRAnkle].z() <= pose.joints[kLAnkle].z() ? kRAnkle : kLAnkle;
+    return std::unique_ptr<ceres::CostFunction>(
+        FloorContactCost::Create(model, joint, *floor_height_, opt_.single_view_floor_weight));
   }
 
   // Root target of a single-view frame: the last two-view root moved on by the
@@ -1324,6 +1356,7 @@ class PersonFitter {
   Eigen::Vector3d velocity_ = Eigen::Vector3d::Zero();
   FrameHistory prev_, prev2_;
   std::vector<NaiveTriangulationResult> tri_;
+  std::optional<double> floor_height_;  // FloorHeight(tri_)
   std::vector<std::pair<int, Eigen::Vector3d>> two_view_roots_;  // since the last (re)start
   std::vector<std::optional<SkeletonState>> solved_states_;  // two-view frames of this pass
   std::vector<std::vector<ProjectionEntry>> solved_cv_;       // their lambda_cv entries
@@ -1419,6 +1452,7 @@ void FitOptions::Check() const {
        "bone_population_relative_sd must be >= 0");
   need(face_shape_bias_replicates >= 0 && face_shape_bias_replicates <= 64,
        "face_shape_bias_replicates must be in 0..64");
+  need(std::isfinite(single_view_floor_weight), "single_view_floor_weight must be finite");
   need(std::isfinite(turn_min_deg) && turn_min_deg >= 0 && turn_min_deg <= 180, "turn_min_deg must be in [0, 180]");
 }
 
@@ -1449,7 +1483,7 @@ std::string ResumeKey(const Rig& rig, const FitOptions& o) {
     << ' ' << o.coast_windowed_velocity
     << ' ' << o.constant_velocity_init << ' ' << o.swap_check << ' ' << o.restart_residual_px << ' '
     << o.restart_distance_m << ' ' << o.single_view_root_weight << ' ' << o.single_view_velocity_decay << ' '
-    << o.anchor_window << ' ' << o.swap_ratio << ' ' << o.mirror_skeleton << ' ' << o.mirror_min_views << ' '
+    << o.anchor_window << ' ' << o.single_view_floor_weight << ' ' << o.swap_ratio << ' ' << o.mirror_skeleton << ' ' << o.mirror_min_views << ' '
     << o.mirror_cost_ratio << ' ' << o.turn_check << ' ' << o.turn_min_deg << ' ' << o.bidirectional << ' ' << o.branch_check << ' '
     << o.smoother_window << ' '
     << o.smoother_temporal_scale << ' ' << o.smoother_iterations << ' ' << o.smoother_banded << ' '

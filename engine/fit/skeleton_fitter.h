@@ -180,6 +180,12 @@ struct FitOptions {
   double single_view_root_weight = 1e3;
   double single_view_velocity_decay = 1.0;
   int anchor_window = 10;
+  // Floor contact in single-view frames (ours, docs/fitting.md "Floor contact"): the
+  // lower ankle held at the person's floor height h, the median height of the lower
+  // triangulated ankle over the sequence (pose_cost.h FloorContactCost); weight per
+  // m^2 (<= 0: off). With one camera, nothing but the temporal terms holds the legs
+  // in depth; a planted foot is where they meet the floor.
+  double single_view_floor_weight = 1e4;
   double swap_ratio = 0.5;
   // Mirrored-skeleton hypothesis (ours; docs/fitting.md): when the swap check
   // un-swaps a group in some camera, also solve with the skeleton's group mirrored

@@ -217,6 +217,29 @@ namespace {
 // The smoother's temporal cost: residuals against projections computed directly
 // (eq. 7's lambda_mv / lambda_ac of three free frames) and its Jacobian against
 // central differences.
+// The floor contact: sqrt(w) (z_ankle - h) by hand at the base, and its gradient.
+TEST(FloorContactCost, ResidualByHandAndGradient) {
+  auto m = TestModel();
+  std::array<double, kNumPoseParams> zero{};
+  std::array<std::array<double, 3>, kNumJoints> joints;
+  ForwardKinematics(m->base_root, m->base_root_rotation, m->base_local, m->lengths.data(), zero.data(), &joints);
+  for (int joint : {kRAnkle, kLAnkle}) {
+    std::unique_ptr<ceres::CostFunction> cost(FloorContactCost::Create(m, joint, 0.08, 1e4));
+    const double* params[] = {zero.data()};
+    double r = 0;
+    ASSERT_TRUE(cost->Evaluate(params, &r, nullptr));
+    EXPECT_NEAR(r, 100.0 * (joints[joint][2] - 0.08), 1e-9);
+    // Raising the root by 1 cm raises the ankle by 1 cm: the residual grows by 1.
+    std::array<double, kNumPoseParams> up{};
+    up[2] = 0.01;
+    const double* params_up[] = {up.data()};
+    double r_up = 0;
+    ASSERT_TRUE(cost->Evaluate(params_up, &r_up, nullptr));
+    EXPECT_NEAR(r_up - r, 1.0, 1e-9);
+    CheckGradient(FloorContactCost::Create(m, joint, 0.08, 1e4), 0.03);
+  }
+}
+
 TEST(TemporalSmoothingCost, ResidualsByHandAndJacobianMatchesCentralDifferences) {
   auto base = TestModel();
   std::vector<std::shared_ptr<PoseFitModel>> models;

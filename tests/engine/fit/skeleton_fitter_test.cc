@@ -181,6 +181,48 @@ TEST(FitPerson, AHiddenWalkerWalksOn) {
   EXPECT_LT(e_now, 0.25);
 }
 
+// Floor contact (FitOptions::single_view_floor_weight): a walker that camera b loses
+// for a second is fitted from camera a alone. Its rays leave the legs' depth to the
+// temporal terms, and the feet drift off the floor; the lower ankle held on the floor
+// keeps them there. The root's depth is the root prior's either way (measured: a
+// 60-frame gap on this circle leaves the neck 0.36 m off with or without the floor,
+// the prior's straight-line extrapolation; docs/fitting.md "Floor contact").
+TEST(FitPerson, FloorContactKeepsTheFeetOfAWalkerOneCameraLoses) {
+  const Rig rig = StereoRig();
+  const SyntheticScene scene = MakeSyntheticScene(rig, OneWalker(120, Noise2DSpec::OpenPoseLike()));
+  PersonObservations seen_by_a = scene.observed[0];
+  constexpr int kFrom = 40, kTo = 70;
+  for (int f = kFrom; f < kTo; ++f) seen_by_a.frames[f][1].reset();
+  FitOptions off;
+  off.single_view_floor_weight = 0;
+  const PersonFit with = FitPerson(rig, seen_by_a, FitOptions{});
+  const PersonFit without = FitPerson(rig, seen_by_a, off);
+  ExpectFinite(with);
+  const std::vector<Pose3D> gt(scene.gt[0].begin() + kFrom, scene.gt[0].begin() + kTo);
+  auto lost_mpjpe = [&](const PersonFit& fit) {
+    const std::vector<Pose3D> poses = FittedPoses(fit);
+    return ComputePoseErrors(std::vector<Pose3D>(poses.begin() + kFrom, poses.begin() + kTo), gt).mpjpe_mm;
+  };
+  auto lower_ankle = [](const Pose3D& p) { return std::min(p.joints[kRAnkle].z(), p.joints[kLAnkle].z()); };
+  double neck[2] = {0, 0}, ankle[2] = {0, 0};
+  for (int f = kFrom; f < kTo; ++f) {
+    ASSERT_EQ(with.frames[f].status, FitStatus::kSingleView) << f;
+    for (int k = 0; k < 2; ++k) {
+      const Pose3D& p = (k == 0 ? with : without).frames[f].pose;
+      neck[k] += (p.joints[kNeck] - scene.gt[0][f].joints[kNeck]).norm() / (kTo - kFrom);
+      ankle[k] += std::fabs(lower_ankle(p) - lower_ankle(scene.gt[0][f])) / (kTo - kFrom);
+    }
+  }
+  const double mpjpe_with = lost_mpjpe(with), mpjpe_without = lost_mpjpe(without);
+  std::printf("lost by camera b for %d frames, with / without the floor: MPJPE %.1f / %.1f mm, neck %.3f / %.3f m, "
+              "lower ankle height %.3f / %.3f m off\n",
+              kTo - kFrom, mpjpe_with, mpjpe_without, neck[0], neck[1], ankle[0], ankle[1]);
+  EXPECT_LT(ankle[0], 0.02);
+  EXPECT_LT(ankle[0], 0.3 * ankle[1]);
+  EXPECT_LT(mpjpe_with, 0.9 * mpjpe_without);
+  EXPECT_LT(neck[0], neck[1] + 0.01);  // the root is no worse
+}
+
 TEST(FitPerson, MissingAtTheStartIsFlaggedInvalid) {
   const Rig rig = StereoRig();
   SyntheticSceneSpec spec = OneWalker(20, Noise2DSpec::Clean());
