@@ -11,6 +11,7 @@
 namespace panopose {
 struct Project;
 struct PersonFit;
+struct FitOptions;
 }  // namespace panopose
 
 namespace panopose::cli {
@@ -38,6 +39,10 @@ inline CLI::App* BenchCommand(CLI::App& app) {
 // project). Returns the skeletons file. Shared by `fit` and `run` (cli_fit.cc).
 std::filesystem::path WriteFitOutputs(const Project& project, const std::vector<PersonFit>& fits,
                                       const std::string& export_dir);
+
+// `--set key=value` of `fit`, `run` and `bench fit`: one FitOptions override
+// (cli_fit.cc; an unknown key or a bad value is an Error naming it).
+void ApplyFitOverride(const std::string& kv, FitOptions* o);
 
 void RegisterInfo(CLI::App& app, Registry& reg);
 void RegisterDetect(CLI::App& app, Registry& reg);  // detect, bench detect

@@ -23,79 +23,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// `fit --set key=value`: FitOptions overrides on top of the project's settings (for
-// ablations on real projects; the documented settings stay the interface).
-void ApplyOverride(const std::string& kv, FitOptions* o) {
-  const auto eq = kv.find('=');
-  if (eq == std::string::npos) throw Error("--set expects key=value, got '" + kv + "'");
-  const std::string k = kv.substr(0, eq), v = kv.substr(eq + 1);
-  auto num = [&]() {
-    try {
-      return std::stod(v);
-    } catch (...) {
-      throw Error("--set " + k + ": '" + v + "' is not a number");
-    }
-  };
-  if (k == "s") o->s = num();
-  else if (k == "weight_cv") o->weight_cv = num();
-  else if (k == "weight_mv") o->weight_mv = num();
-  else if (k == "weight_ac") o->weight_ac = num();
-  else if (k == "robust_loss_px") o->robust_loss_px = num();
-  else if (k == "unobserved_temporal") {
-    if (v == "both") o->unobserved_temporal = UnobservedTemporal::kBoth;
-    else if (v == "ac_only") o->unobserved_temporal = UnobservedTemporal::kAccelerationOnly;
-    else if (v == "none") o->unobserved_temporal = UnobservedTemporal::kNone;
-    else throw Error("--set unobserved_temporal: both, ac_only or none");
-  } else if (k == "debias_bone_lengths") o->debias_bone_lengths = num() != 0;
-  else if (k == "bone_prior_relative_sd") o->bone_prior_relative_sd = num();
-  else if (k == "bone_trim_correction") o->bone_trim_correction = num() != 0;
-  else if (k == "bone_population_prior") o->bone_population_prior = num() != 0;
-  else if (k == "face_shape_bundle") o->face_shape_bundle = num() != 0;
-  else if (k == "face_shape_bias_replicates") o->face_shape_bias_replicates = static_cast<int>(num());
-  else if (k == "bone_population_relative_sd") o->bone_population_relative_sd = num();
-  else if (k == "restart_residual_px") o->restart_residual_px = num();
-  else if (k == "restart_distance_m") o->restart_distance_m = num();
-  else if (k == "single_view_root_weight") o->single_view_root_weight = num();
-  else if (k == "single_view_velocity_decay") o->single_view_velocity_decay = num();
-  else if (k == "single_view_floor_weight") o->single_view_floor_weight = num();
-  else if (k == "function_tolerance") o->function_tolerance = num();
-  else if (k == "max_iterations") o->max_iterations = static_cast<int>(num());
-  else if (k == "analytic_jacobian") o->analytic_jacobian = num() != 0;
-  else if (k == "merge_temporal") o->merge_temporal = num() != 0;
-  else if (k == "normal_cholesky") o->normal_cholesky = num() != 0;
-  else if (k == "refine_bone_lengths") o->refine_bone_lengths = num() != 0;
-  else if (k == "damping_translation") o->damping_translation = num();
-  else if (k == "damping_rotation") o->damping_rotation = num();
-  else if (k == "damping_reference_px") o->damping_reference_px = num();
-  else if (k == "smoother_damping_scale") o->smoother_damping_scale = num();
-  else if (k == "damping_reference_px_per_rad") o->damping_reference_px_per_rad = num();
-  else if (k == "damping_reference_distance_m") o->damping_reference_distance_m = num();
-  else if (k == "damping_distance_exponent") o->damping_distance_exponent = num();
-  else if (k == "damping_distance_exponent_near") o->damping_distance_exponent_near = num();
-  else if (k == "swap_check") o->swap_check = num() != 0;
-  else if (k == "branch_check") o->branch_check = num() != 0;
-  else if (k == "smoother_window") o->smoother_window = static_cast<int>(num());
-  else if (k == "smoother_temporal_scale") o->smoother_temporal_scale = num();
-  else if (k == "smoother_iterations") o->smoother_iterations = static_cast<int>(num());
-  else if (k == "smoother_banded") o->smoother_banded = num() != 0;
-  else if (k == "per_frame_banded") o->per_frame_banded = num() != 0;
-  else if (k == "smoother_initial_radius") o->smoother_initial_radius = num();
-  else if (k == "smoother_function_tolerance") o->smoother_function_tolerance = num();
-  else if (k == "mirror_skeleton") o->mirror_skeleton = num() != 0;
-  else if (k == "limb_ac_other_cameras") o->limb_ac_other_cameras = num() != 0;
-  else if (k == "limb_ac_scale") o->limb_ac_scale = num();
-  else if (k == "limb_ac_min_views") o->limb_ac_min_views = static_cast<int>(num());
-  else if (k == "mirror_min_views") o->mirror_min_views = static_cast<int>(num());
-  else if (k == "mirror_cost_ratio") o->mirror_cost_ratio = num();
-  else if (k == "turn_check") o->turn_check = num() != 0;
-  else if (k == "turn_min_deg") o->turn_min_deg = num();
-  else if (k == "bidirectional") o->bidirectional = num() != 0;
-  else if (k == "constant_velocity_init") o->constant_velocity_init = num() != 0;
-  else if (k == "coast_decay") o->coast_decay = num();
-  else if (k == "coast_windowed_velocity") o->coast_windowed_velocity = num() != 0;
-  else if (k == "reinit_after_frames") o->reinit_after_frames = static_cast<int>(num());
-  else throw Error("--set: unknown fit option '" + k + "'");
-}
 
 struct FitArgs {
   std::vector<std::string> overrides;
@@ -109,7 +36,7 @@ struct FitArgs {
 int RunFit(const FitArgs& a) {
   const Project project = LoadProject(a.project);
   FitOptions options = FitOptions::FromSettings(project.settings);
-  for (const std::string& kv : a.overrides) ApplyOverride(kv, &options);
+  for (const std::string& kv : a.overrides) ApplyFitOverride(kv, &options);
   GroundTruth gt;
   if (!a.no_gt) gt = LoadGroundTruth(project);
   const LoadedObservations obs = LoadProjectObservations(project, a.no_gt ? nullptr : &gt);
@@ -355,7 +282,7 @@ int RunBench(const BenchArgs& a) {
     const Rig rig = BenchRig(cams);
     const SyntheticScene scene = MakeSyntheticScene(rig, spec);
     FitOptions opt;
-    for (const std::string& kv : a.overrides) ApplyOverride(kv, &opt);
+    for (const std::string& kv : a.overrides) ApplyFitOverride(kv, &opt);
     PrintRow(std::to_string(cams).c_str(), RunOne(rig, scene, opt));
     std::fflush(stdout);
   }
@@ -416,6 +343,80 @@ int RunBench(const BenchArgs& a) {
 }
 
 }  // namespace
+
+// `fit` / `run` / `bench fit` --set key=value: FitOptions overrides on top of the project's settings (for
+// ablations on real projects; the documented settings stay the interface).
+void ApplyFitOverride(const std::string& kv, FitOptions* o) {
+  const auto eq = kv.find('=');
+  if (eq == std::string::npos) throw Error("--set expects key=value, got '" + kv + "'");
+  const std::string k = kv.substr(0, eq), v = kv.substr(eq + 1);
+  auto num = [&]() {
+    try {
+      return std::stod(v);
+    } catch (...) {
+      throw Error("--set " + k + ": '" + v + "' is not a number");
+    }
+  };
+  if (k == "s") o->s = num();
+  else if (k == "weight_cv") o->weight_cv = num();
+  else if (k == "weight_mv") o->weight_mv = num();
+  else if (k == "weight_ac") o->weight_ac = num();
+  else if (k == "robust_loss_px") o->robust_loss_px = num();
+  else if (k == "unobserved_temporal") {
+    if (v == "both") o->unobserved_temporal = UnobservedTemporal::kBoth;
+    else if (v == "ac_only") o->unobserved_temporal = UnobservedTemporal::kAccelerationOnly;
+    else if (v == "none") o->unobserved_temporal = UnobservedTemporal::kNone;
+    else throw Error("--set unobserved_temporal: both, ac_only or none");
+  } else if (k == "debias_bone_lengths") o->debias_bone_lengths = num() != 0;
+  else if (k == "bone_prior_relative_sd") o->bone_prior_relative_sd = num();
+  else if (k == "bone_trim_correction") o->bone_trim_correction = num() != 0;
+  else if (k == "bone_population_prior") o->bone_population_prior = num() != 0;
+  else if (k == "face_shape_bundle") o->face_shape_bundle = num() != 0;
+  else if (k == "face_shape_bias_replicates") o->face_shape_bias_replicates = static_cast<int>(num());
+  else if (k == "bone_population_relative_sd") o->bone_population_relative_sd = num();
+  else if (k == "restart_residual_px") o->restart_residual_px = num();
+  else if (k == "restart_distance_m") o->restart_distance_m = num();
+  else if (k == "single_view_root_weight") o->single_view_root_weight = num();
+  else if (k == "single_view_velocity_decay") o->single_view_velocity_decay = num();
+  else if (k == "single_view_floor_weight") o->single_view_floor_weight = num();
+  else if (k == "function_tolerance") o->function_tolerance = num();
+  else if (k == "max_iterations") o->max_iterations = static_cast<int>(num());
+  else if (k == "analytic_jacobian") o->analytic_jacobian = num() != 0;
+  else if (k == "merge_temporal") o->merge_temporal = num() != 0;
+  else if (k == "normal_cholesky") o->normal_cholesky = num() != 0;
+  else if (k == "refine_bone_lengths") o->refine_bone_lengths = num() != 0;
+  else if (k == "damping_translation") o->damping_translation = num();
+  else if (k == "damping_rotation") o->damping_rotation = num();
+  else if (k == "damping_reference_px") o->damping_reference_px = num();
+  else if (k == "smoother_damping_scale") o->smoother_damping_scale = num();
+  else if (k == "damping_reference_px_per_rad") o->damping_reference_px_per_rad = num();
+  else if (k == "damping_reference_distance_m") o->damping_reference_distance_m = num();
+  else if (k == "damping_distance_exponent") o->damping_distance_exponent = num();
+  else if (k == "damping_distance_exponent_near") o->damping_distance_exponent_near = num();
+  else if (k == "swap_check") o->swap_check = num() != 0;
+  else if (k == "branch_check") o->branch_check = num() != 0;
+  else if (k == "smoother_window") o->smoother_window = static_cast<int>(num());
+  else if (k == "smoother_temporal_scale") o->smoother_temporal_scale = num();
+  else if (k == "smoother_iterations") o->smoother_iterations = static_cast<int>(num());
+  else if (k == "smoother_banded") o->smoother_banded = num() != 0;
+  else if (k == "per_frame_banded") o->per_frame_banded = num() != 0;
+  else if (k == "smoother_initial_radius") o->smoother_initial_radius = num();
+  else if (k == "smoother_function_tolerance") o->smoother_function_tolerance = num();
+  else if (k == "mirror_skeleton") o->mirror_skeleton = num() != 0;
+  else if (k == "limb_ac_other_cameras") o->limb_ac_other_cameras = num() != 0;
+  else if (k == "limb_ac_scale") o->limb_ac_scale = num();
+  else if (k == "limb_ac_min_views") o->limb_ac_min_views = static_cast<int>(num());
+  else if (k == "mirror_min_views") o->mirror_min_views = static_cast<int>(num());
+  else if (k == "mirror_cost_ratio") o->mirror_cost_ratio = num();
+  else if (k == "turn_check") o->turn_check = num() != 0;
+  else if (k == "turn_min_deg") o->turn_min_deg = num();
+  else if (k == "bidirectional") o->bidirectional = num() != 0;
+  else if (k == "constant_velocity_init") o->constant_velocity_init = num() != 0;
+  else if (k == "coast_decay") o->coast_decay = num();
+  else if (k == "coast_windowed_velocity") o->coast_windowed_velocity = num() != 0;
+  else if (k == "reinit_after_frames") o->reinit_after_frames = static_cast<int>(num());
+  else throw Error("--set: unknown fit option '" + k + "'");
+}
 
 void RegisterFit(CLI::App& app, Registry& reg) {
   auto a = std::make_shared<FitArgs>();

@@ -35,10 +35,15 @@ struct RunArgs {
   std::string project, export_dir;
   int threads = 0;
   bool quiet = false;
+  std::vector<std::string> overrides;  // --set key=value (FitOptions)
 };
 
 int RunPipeline(const RunArgs& a) {
   Project project = LoadProject(a.project);
+  // The fit's options first, so that a bad --set fails before any work is done.
+  FitOptions options = FitOptions::FromSettings(project.settings);
+  for (const std::string& kv : a.overrides) ApplyFitOverride(kv, &options);
+  options.Check();
   auto say = [&](const char* fmt, auto... args) {
     if (a.quiet) return;
     std::fprintf(stderr, fmt, args...);
@@ -88,7 +93,6 @@ int RunPipeline(const RunArgs& a) {
   for (int c = 0; c < 2; ++c) attached += AttachPosesToSegments(&segs.detections[c]);
   const LoadedObservations obs = ObservationsFromTracks(rig, segs, tracks, &project.edits);
   if (obs.people.empty()) throw Error(a.project + ": no tracked person has a 2D skeleton; nothing to fit");
-  const FitOptions options = FitOptions::FromSettings(project.settings);
   say("run [3/3] fit: %zu tracked people (%d skeletons attached to segments)\n", obs.people.size(), attached);
   const std::vector<PersonFit> fits = FitPeople(rig, obs.people, options, a.threads, [&](int done, int total) {
     say("\r  fit: %d/%d people   ", done, total);
@@ -118,6 +122,7 @@ void RegisterRun(CLI::App& app, Registry& reg) {
   sub->add_option("project", a->project, "Project file")->required();
   sub->add_option("--threads", a->threads, "Fitting threads across people (0: all cores)")->check(CLI::NonNegativeNumber);
   sub->add_option("--export", a->export_dir, "Also write BVH, CSV, JSON and TRC per person into this directory");
+  sub->add_option("--set", a->overrides, "Override a fit option, key=value (repeatable; as `fit --set`)");
   sub->add_flag("--quiet", a->quiet, "Print nothing but errors");
   reg.Add(sub, [a]() { return RunPipeline(*a); });
 }

@@ -58,6 +58,31 @@ TEST(RunCli, TracksAndFitsASynthProject) {
   EXPECT_TRUE(fs::exists(dir / "rw" / "export" / ("person_" + std::to_string(res.people[0].person_id) + ".bvh")));
 }
 
+// `run --set key=value` overrides a fit option as `fit --set` does; a bad one fails
+// before anything is tracked or written.
+TEST(RunCli, SetOverridesAFitOptionAndABadOneFailsFirst) {
+  test::TempDir dir;
+  std::string out;
+  ASSERT_EQ(test::RunPanopose("synth --preset random-walk --frames 20 --no-videos --out " + (dir / "rw").string(), &out),
+            0)
+      << out;
+  fs::path project;
+  for (const auto& e : fs::directory_iterator(dir / "rw"))
+    if (e.path().string().find(".panopose.json") != std::string::npos) project = e.path();
+  ASSERT_FALSE(project.empty());
+  EXPECT_NE(test::RunPanopose("run " + project.string() + " --set no_such_option=1", &out), 0);
+  EXPECT_NE(out.find("no_such_option"), std::string::npos) << out;
+  EXPECT_NE(test::RunPanopose("run " + project.string() + " --set s=-1", &out), 0);
+  EXPECT_NE(out.find("s must be positive"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(dir / "rw" / "results" / "tracks.json"));
+
+  ASSERT_EQ(test::RunPanopose("run " + project.string() + " --set single_view_floor_weight=0 --quiet", &out), 0) << out;
+  const Project p = LoadProject(project);
+  const FitResults res = LoadFitResults(
+      p.Resolve(p.results.skeletons.empty() ? fs::path("results/skeletons.json") : p.results.skeletons));
+  EXPECT_FALSE(res.people.empty());
+}
+
 TEST(RunCli, ProjectWithoutDetectionsOrDetectorIsAClearError) {
   test::TempDir dir;
   Project p;
