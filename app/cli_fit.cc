@@ -344,8 +344,9 @@ int RunBench(const BenchArgs& a) {
 
 }  // namespace
 
-// `fit` / `run` / `bench fit` --set key=value: FitOptions overrides on top of the project's settings (for
-// ablations on real projects; the documented settings stay the interface).
+// `fit` / `run` / `bench fit` --set key=value: FitOptions overrides on top of the
+// project's settings (for ablations on real projects; the documented settings stay
+// the interface).
 void ApplyFitOverride(const std::string& kv, FitOptions* o) {
   const auto eq = kv.find('=');
   if (eq == std::string::npos) throw Error("--set expects key=value, got '" + kv + "'");
@@ -379,6 +380,7 @@ void ApplyFitOverride(const std::string& kv, FitOptions* o) {
   else if (k == "single_view_root_weight") o->single_view_root_weight = num();
   else if (k == "single_view_velocity_decay") o->single_view_velocity_decay = num();
   else if (k == "single_view_floor_weight") o->single_view_floor_weight = num();
+  else if (k == "bidirectional_gaps") o->bidirectional_gaps = num() != 0;
   else if (k == "function_tolerance") o->function_tolerance = num();
   else if (k == "max_iterations") o->max_iterations = static_cast<int>(num());
   else if (k == "analytic_jacobian") o->analytic_jacobian = num() != 0;

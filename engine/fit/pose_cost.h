@@ -140,8 +140,8 @@ class RootPriorCost : public ceres::SizedCostFunction<3, kNumPoseParams> {
 
 // Floor contact (ours, FitOptions::single_view_floor_weight): in a frame one camera
 // sees, the lower ankle (chosen on the base skeleton) at the person's usual lower
-// ankle height h: sqrt(w) (z_ankle - h). One camera's rays leave the depth to the
-// temporal terms; the floor fixes it where the rays meet the floor.
+// ankle height h: sqrt(w) (z_ankle - h). One camera's rays leave the legs' depth to
+// the temporal terms, and the feet drift off the floor; this keeps them on it.
 class FloorContactCost {
  public:
   FloorContactCost(std::shared_ptr<const PoseFitModel> model, int joint, double height, double weight)

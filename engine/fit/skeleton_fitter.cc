@@ -487,6 +487,8 @@ class PersonFitter {
     PersonFit bo;
     bo.person_id = person_.person_id;
     back.RunPass(rev_naive, &bo.frames, 0, &bo);
+    std::vector<Eigen::Vector3d> forward_root(nf);
+    for (int f = 0; f < nf; ++f) forward_root[f] = (*frames)[f].pose.joints[kNeck];
     for (int f = 0; f < nf; ++f) {
       const int b = nf - 1 - f;
       FitFrame& ff = (*frames)[f];
@@ -503,6 +505,113 @@ class PersonFitter {
       ff = fb;
       ff.iterations = iterations;
       ff.backward = true;
+    }
+    if (opt_.bidirectional_gaps) BlendGaps(back, bo.frames, forward_root, frames);
+  }
+
+  // FitFrame::residual_px of `pose` against the lambda_cv entries `cv`.
+  std::array<double, kNumJoints> ResidualPx(const std::vector<ProjectionEntry>& cv, const Pose3D& pose) const {
+    std::array<double, kNumJoints> sum{}, out{};
+    std::array<int, kNumJoints> cnt{};
+    for (const ProjectionEntry& e : cv) {
+      Eigen::Vector2d px;
+      cams_[e.camera].ProjectPoint(pose.joints[e.joint], &px);
+      sum[e.joint] += cams_[e.camera].Difference(e.target, px).norm();
+      cnt[e.joint]++;
+    }
+    for (int j = 0; j < kNumJoints; ++j) out[j] = cnt[j] > 0 ? sum[j] / cnt[j] : -1.0;
+    return out;
+  }
+
+  // The variance (m^2 per frame^2, summed over x, y, z) of the root velocity a line
+  // fit gives through the two-view roots of `frames` within anchor_window frames of
+  // frame `end` on the side `dir` (-1: before, +1: after), end included; the
+  // residual variance floored at (1 cm)^2. Fewer than three such frames: 1e6 (no
+  // trust).
+  double VelocityVariance(const std::vector<FitFrame>& frames, int end, int dir) const {
+    std::vector<std::pair<double, Eigen::Vector3d>> pts;
+    for (int k = 0; k <= opt_.anchor_window; ++k) {
+      const int g = end + dir * k;
+      if (g < 0 || g >= static_cast<int>(frames.size())) break;
+      if (frames[g].status == FitStatus::kFitted) pts.emplace_back(g, frames[g].pose.joints[kNeck]);
+    }
+    const int n = static_cast<int>(pts.size());
+    if (n < 3) return 1e6;
+    double tm = 0;
+    Eigen::Vector3d pm = Eigen::Vector3d::Zero();
+    for (const auto& [t, p] : pts) tm += t / n, pm += p / n;
+    double stt = 0;
+    Eigen::Vector3d stp = Eigen::Vector3d::Zero();
+    for (const auto& [t, p] : pts) stt += (t - tm) * (t - tm), stp += (t - tm) * (p - pm);
+    const Eigen::Vector3d v = stp / stt;
+    double rss = 0;
+    for (const auto& [t, p] : pts) rss += (p - pm - (t - tm) * v).squaredNorm();
+    return std::max(rss / (n - 2), 1e-4) / stt;
+  }
+
+  // FitOptions::bidirectional_gaps: in a stretch of single-view and coasting frames
+  // between two two-view frames a and e, each pass extrapolates from its own end.
+  // Each pass's roots are first moved by the merged fit's correction at its end
+  // (merged minus the pass's own root at a for the forward pass, at e for the
+  // backward one). Frame f, k_f = f - a and k_b = e - f, then takes the pass whose
+  // extrapolation is the surer, with the root moved to the inverse-variance blend of
+  // the two, an extrapolation's variance taken as k^2 times the variance of the
+  // velocity at its end (VelocityVariance). Likewise the single-view root prior's
+  // target.
+  void BlendGaps(const PersonFitter& back, const std::vector<FitFrame>& bframes,
+                 const std::vector<Eigen::Vector3d>& forward_root, std::vector<FitFrame>* frames) {
+    const int nf = static_cast<int>(frames->size());
+    auto gap = [](FitStatus st) { return st == FitStatus::kSingleView || st == FitStatus::kCoasting; };
+    int f = 0;
+    while (f < nf) {
+      if (!gap((*frames)[f].status) || f == 0 || (*frames)[f - 1].status != FitStatus::kFitted) {
+        ++f;
+        continue;
+      }
+      int e = f;
+      while (e < nf && gap((*frames)[e].status)) ++e;
+      if (e >= nf || (*frames)[e].status != FitStatus::kFitted) {
+        f = e;
+        continue;
+      }
+      const int a = f - 1;
+      const Eigen::Vector3d fix_f = (*frames)[a].pose.joints[kNeck] - forward_root[a];
+      const Eigen::Vector3d fix_b = (*frames)[e].pose.joints[kNeck] - bframes[nf - 1 - e].pose.joints[kNeck];
+      const double var_f = VelocityVariance(*frames, a, -1), var_b = VelocityVariance(*frames, e, +1);
+      for (int g = f; g < e; ++g) {
+        const int b = nf - 1 - g;
+        FitFrame& ff = (*frames)[g];
+        const FitFrame& fb = bframes[b];
+        if (!gap(fb.status) || fb.status != ff.status) continue;
+        const bool single = ff.status == FitStatus::kSingleView;
+        if (single && (!pass_states_[g] || !back.pass_states_[b])) continue;
+        const double kf = g - a, kb = e - g;
+        const double wb = kf * kf * var_f / (kf * kf * var_f + kb * kb * var_b);
+        const Eigen::Vector3d root_f = ff.pose.joints[kNeck], root_b = fb.pose.joints[kNeck];
+        const Eigen::Vector3d root = (1 - wb) * (root_f + fix_f) + wb * (root_b + fix_b);
+        const bool take_back = wb > 0.5;
+        if (take_back) {
+          const int iterations = ff.iterations + fb.iterations;
+          ff = fb;
+          ff.iterations = iterations;
+          ff.backward = true;
+        }
+        const Eigen::Vector3d shift = root - (take_back ? root_b : root_f);
+        for (auto& j : ff.pose.joints) j += shift;
+        if (!single) continue;
+        if (take_back) {
+          pass_states_[g] = back.pass_states_[b];
+          pass_cv_[g] = back.pass_cv_[b];
+        }
+        pass_states_[g]->root += shift;
+        ff.residual_px = ResidualPx(pass_cv_[g], ff.pose);
+        const auto& tf = pass_root_target_[g];
+        const auto& tb = back.pass_root_target_[b];
+        if (tf && tb) pass_root_target_[g] = Eigen::Vector3d((1 - wb) * (*tf + fix_f) + wb * (*tb + fix_b));
+        else if (tf) pass_root_target_[g] = Eigen::Vector3d(*tf + (root - root_f));
+        else if (tb) pass_root_target_[g] = Eigen::Vector3d(*tb + (root - root_b));
+      }
+      f = e;
     }
   }
 
@@ -634,15 +743,7 @@ class PersonFitter {
       if (finite) {
         ff.pose = pose;
         ff.iterations += iterations;
-        std::array<double, kNumJoints> sum{};
-        std::array<int, kNumJoints> cnt{};
-        for (const ProjectionEntry& e : pass_cv_[f]) {
-          Eigen::Vector2d px;
-          cams_[e.camera].ProjectPoint(pose.joints[e.joint], &px);
-          sum[e.joint] += cams_[e.camera].Difference(e.target, px).norm();
-          cnt[e.joint]++;
-        }
-        for (int j = 0; j < kNumJoints; ++j) ff.residual_px[j] = cnt[j] > 0 ? sum[j] / cnt[j] : -1.0;
+        ff.residual_px = ResidualPx(pass_cv_[f], pose);
       }
       (*spx)[f] = ProjectPose(cams_, ff.pose);
     }
@@ -1483,7 +1584,7 @@ std::string ResumeKey(const Rig& rig, const FitOptions& o) {
     << ' ' << o.coast_windowed_velocity
     << ' ' << o.constant_velocity_init << ' ' << o.swap_check << ' ' << o.restart_residual_px << ' '
     << o.restart_distance_m << ' ' << o.single_view_root_weight << ' ' << o.single_view_velocity_decay << ' '
-    << o.anchor_window << ' ' << o.single_view_floor_weight << ' ' << o.swap_ratio << ' ' << o.mirror_skeleton << ' ' << o.mirror_min_views << ' '
+    << o.anchor_window << ' ' << o.single_view_floor_weight << ' ' << o.bidirectional_gaps << ' ' << o.swap_ratio << ' ' << o.mirror_skeleton << ' ' << o.mirror_min_views << ' '
     << o.mirror_cost_ratio << ' ' << o.turn_check << ' ' << o.turn_min_deg << ' ' << o.bidirectional << ' ' << o.branch_check << ' '
     << o.smoother_window << ' '
     << o.smoother_temporal_scale << ' ' << o.smoother_iterations << ' ' << o.smoother_banded << ' '

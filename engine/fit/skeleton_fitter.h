@@ -203,6 +203,11 @@ struct FitOptions {
   // lower lambda_cv is kept before the smoother joins them. Costs one more per-frame
   // pass; a refit after an edit is then a full fit (RefitInfo::why_full says so).
   bool bidirectional = true;
+  // Ours (docs/fitting.md "Gaps from both ends"): in a stretch of single-view and
+  // coasting frames between two-view frames, the root is the inverse-variance blend
+  // of the forward and backward passes' extrapolations (each from its own end), the
+  // pose the surer pass's. Needs `bidirectional`.
+  bool bidirectional_gaps = true;
   // Branch check (ours, docs/fitting.md "Limbs seen by one camera"): after each
   // solve, every arm/leg bone whose child joint is observed by exactly one input
   // camera is also tried mirrored about that camera's ray through the child (the

@@ -163,10 +163,13 @@ TEST(FitPerson, AHiddenWalkerWalksOn) {
   spec.people[0].radius_m = 0;  // a straight line at 1.2 m/s
   spec.hide_person = 0, spec.hide_from = 40, spec.hide_to = 70;
   const SyntheticScene scene = MakeSyntheticScene(rig, spec);
-  FitOptions old_rule;
+  // The coast alone: without the gap blend, which would bring in the backward pass.
+  FitOptions now_rule;
+  now_rule.bidirectional_gaps = false;
+  FitOptions old_rule = now_rule;
   old_rule.coast_decay = 0.8;
   old_rule.coast_windowed_velocity = false;
-  const PersonFit now = FitPerson(rig, scene.observed[0], FitOptions{});
+  const PersonFit now = FitPerson(rig, scene.observed[0], now_rule);
   const PersonFit before = FitPerson(rig, scene.observed[0], old_rule);
   ExpectFinite(now);
   double e_now = 0, e_before = 0;
@@ -221,6 +224,39 @@ TEST(FitPerson, FloorContactKeepsTheFeetOfAWalkerOneCameraLoses) {
   EXPECT_LT(ankle[0], 0.3 * ankle[1]);
   EXPECT_LT(mpjpe_with, 0.9 * mpjpe_without);
   EXPECT_LT(neck[0], neck[1] + 0.01);  // the root is no worse
+}
+
+// FitOptions::bidirectional_gaps: a walker on a circle that both cameras lose for
+// 40 frames (coasting), and later camera b alone for 40 frames (single view). Each
+// pass extrapolates a straight line from its end; the blend weighs the two by how
+// far each end is and how sure its velocity.
+TEST(FitPersonBidirectional, GapsTakeTheNearerEndOfBothPasses) {
+  const Rig rig = StereoRig();
+  SyntheticSceneSpec spec = OneWalker(200, Noise2DSpec::OpenPoseLike());
+  spec.hide_person = 0, spec.hide_from = 30, spec.hide_to = 70;
+  const SyntheticScene scene = MakeSyntheticScene(rig, spec);
+  PersonObservations obs = scene.observed[0];
+  for (int f = 120; f < 160; ++f) obs.frames[f][1].reset();
+  FitOptions off;
+  off.bidirectional_gaps = false;
+  const PersonFit with = FitPerson(rig, obs, FitOptions{});
+  const PersonFit without = FitPerson(rig, obs, off);
+  ExpectFinite(with);
+  for (const auto& [from, to, status] : {std::tuple{30, 70, FitStatus::kCoasting}, {120, 160, FitStatus::kSingleView}}) {
+    double e_with = 0, e_without = 0;
+    for (int f = from; f < to; ++f) {
+      ASSERT_EQ(with.frames[f].status, status) << f;
+      e_with += (with.frames[f].pose.joints[kNeck] - scene.gt[0][f].joints[kNeck]).norm() / (to - from);
+      e_without += (without.frames[f].pose.joints[kNeck] - scene.gt[0][f].joints[kNeck]).norm() / (to - from);
+    }
+    std::printf("frames %d-%d: mean neck error %.3f m with the gap blend, %.3f m without\n", from, to, e_with,
+                e_without);
+    // Measured 0.30 (coasting) and 0.62 (single view) of the error without.
+    EXPECT_LT(e_with, (status == FitStatus::kCoasting ? 0.5 : 0.75) * e_without) << from;
+  }
+  // Two-view frames far from the gaps move only through the smoother's coupling.
+  for (int f : {10, 100, 190})
+    EXPECT_LT((with.frames[f].pose.joints[kNeck] - without.frames[f].pose.joints[kNeck]).norm(), 0.01) << f;
 }
 
 TEST(FitPerson, MissingAtTheStartIsFlaggedInvalid) {
