@@ -17,15 +17,24 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// A `panopose synth` random-walk project of `frames` frames (no videos) in `dir`;
+// its project file, or empty (with a test failure) when synth failed.
+fs::path SynthRandomWalk(const fs::path& dir, int frames) {
+  std::string out;
+  const int rc = test::RunPanopose(
+      "synth --preset random-walk --frames " + std::to_string(frames) + " --no-videos --out " + dir.string(), &out);
+  EXPECT_EQ(rc, 0) << out;
+  if (rc != 0) return {};
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().string().find(".panopose.json") != std::string::npos) return e.path();
+  ADD_FAILURE() << "synth wrote no project file in " << dir;
+  return {};
+}
+
 TEST(RunCli, TracksAndFitsASynthProject) {
   test::TempDir dir;
   std::string out;
-  ASSERT_EQ(test::RunPanopose("synth --preset random-walk --frames 30 --no-videos --out " + (dir / "rw").string(), &out),
-            0)
-      << out;
-  fs::path project;
-  for (const auto& e : fs::directory_iterator(dir / "rw"))
-    if (e.path().string().find(".panopose.json") != std::string::npos) project = e.path();
+  const fs::path project = SynthRandomWalk(dir / "rw", 30);
   ASSERT_FALSE(project.empty());
 
   ASSERT_EQ(test::RunPanopose("run " + project.string() + " --export export", &out), 0) << out;
@@ -63,12 +72,7 @@ TEST(RunCli, TracksAndFitsASynthProject) {
 TEST(RunCli, SetOverridesAFitOptionAndABadOneFailsFirst) {
   test::TempDir dir;
   std::string out;
-  ASSERT_EQ(test::RunPanopose("synth --preset random-walk --frames 20 --no-videos --out " + (dir / "rw").string(), &out),
-            0)
-      << out;
-  fs::path project;
-  for (const auto& e : fs::directory_iterator(dir / "rw"))
-    if (e.path().string().find(".panopose.json") != std::string::npos) project = e.path();
+  const fs::path project = SynthRandomWalk(dir / "rw", 20);
   ASSERT_FALSE(project.empty());
   EXPECT_NE(test::RunPanopose("run " + project.string() + " --set no_such_option=1", &out), 0);
   EXPECT_NE(out.find("no_such_option"), std::string::npos) << out;
@@ -103,12 +107,7 @@ TEST(RunCli, ProjectWithoutDetectionsOrDetectorIsAClearError) {
 TEST(RunCli, TheFitUsesJointFixEdits) {
   test::TempDir dir;
   std::string out;
-  ASSERT_EQ(test::RunPanopose("synth --preset random-walk --frames 20 --no-videos --out " + (dir / "rw").string(), &out),
-            0)
-      << out;
-  fs::path project;
-  for (const auto& e : fs::directory_iterator(dir / "rw"))
-    if (e.path().string().find(".panopose.json") != std::string::npos) project = e.path();
+  const fs::path project = SynthRandomWalk(dir / "rw", 20);
   ASSERT_FALSE(project.empty());
   ASSERT_EQ(test::RunPanopose("run " + project.string() + " --quiet", &out), 0) << out;
   Project p = LoadProject(project);
