@@ -34,11 +34,12 @@ inline CLI::App* BenchCommand(CLI::App& app) {
   return bench;
 }
 
-// Writes results.skeletons (the fit settings and every person) and, when
-// `export_dir` is not empty, BVH/CSV/JSON/TRC per person into it (relative to the
-// project). Returns the skeletons file. Shared by `fit` and `run` (cli_fit.cc).
+// Writes results.skeletons (the fit settings, the --set overrides as
+// settings.overrides, and every person) and, when `export_dir` is not empty,
+// BVH/CSV/JSON/TRC per person into it (relative to the project). Returns the
+// skeletons file. Shared by `fit` and `run` (cli_fit.cc).
 std::filesystem::path WriteFitOutputs(const Project& project, const std::vector<PersonFit>& fits,
-                                      const std::string& export_dir);
+                                      const std::string& export_dir, const std::vector<std::string>& overrides);
 
 // `--set key=value` of `fit`, `run` and `bench fit`: one FitOptions override
 // (cli_fit.cc; an unknown key or a bad value is an Error naming it).

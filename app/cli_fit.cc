@@ -51,7 +51,7 @@ int RunFit(const FitArgs& a) {
         if (!a.quiet) std::fprintf(stderr, "fit: %d/%d people done\n", done, total);
       });
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const fs::path out = WriteFitOutputs(project, fits, a.export_dir);
+  const fs::path out = WriteFitOutputs(project, fits, a.export_dir, a.overrides);
   if (!a.quiet) {
     for (const PersonFit& p : fits)
       std::printf("  person %d: fitted %d, single view %d, coasting %d, missing %d; %.1f iterations/frame; %.2f s\n",
@@ -450,10 +450,12 @@ void RegisterFit(CLI::App& app, Registry& reg) {
   reg.Add(bs, [b]() { return RunBench(*b); });
 }
 
-fs::path WriteFitOutputs(const Project& project, const std::vector<PersonFit>& fits, const std::string& export_dir) {
+fs::path WriteFitOutputs(const Project& project, const std::vector<PersonFit>& fits, const std::string& export_dir,
+                         const std::vector<std::string>& overrides) {
   FitResults results;
   results.fps = project.fps;
   results.settings = SettingsToJson(project.settings)["fit"];
+  if (!overrides.empty()) results.settings["overrides"] = overrides;
   results.people = fits;
   const fs::path file = SkeletonsResultPath(project);
   SaveFitResults(results, file);

@@ -98,7 +98,7 @@ int RunPipeline(const RunArgs& a) {
     say("\r  fit: %d/%d people   ", done, total);
     if (done == total) say("\n");
   });
-  const fs::path skel_file = WriteFitOutputs(project, fits, a.export_dir);
+  const fs::path skel_file = WriteFitOutputs(project, fits, a.export_dir, a.overrides);
   const auto t3 = Clock::now();
 
   if (!a.quiet) {

@@ -85,6 +85,8 @@ TEST(RunCli, SetOverridesAFitOptionAndABadOneFailsFirst) {
   const FitResults res = LoadFitResults(
       p.Resolve(p.results.skeletons.empty() ? fs::path("results/skeletons.json") : p.results.skeletons));
   EXPECT_FALSE(res.people.empty());
+  ASSERT_TRUE(res.settings.contains("overrides"));
+  EXPECT_EQ(res.settings["overrides"], nlohmann::json::array({"single_view_floor_weight=0"}));
 }
 
 TEST(RunCli, ProjectWithoutDetectionsOrDetectorIsAClearError) {
