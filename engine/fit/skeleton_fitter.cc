@@ -950,14 +950,49 @@ class PersonFitter {
 
   // Root target of a single-view frame: the last two-view root moved on by the
   // velocity over the last `anchor_window` two-view frames.
-  std::optional<Eigen::Vector3d> AnchorTarget(int f) const {
+  // With FitOptions::single_view_floor_depth_sd, its depth from camera `cam` is
+  // blended with the floor's (FloorDepth).
+  std::optional<Eigen::Vector3d> AnchorTarget(int f, int cam, const Pose2D* view) const {
     if (two_view_roots_.empty() || opt_.single_view_root_weight <= 0) return std::nullopt;
     const auto& [fa, ra] = two_view_roots_.back();
     const Eigen::Vector3d v = TwoViewVelocity().value_or(Eigen::Vector3d::Zero());
     Eigen::Vector3d target = ra;
     double k = 1;
     for (int i = fa; i < f; ++i) k *= opt_.single_view_velocity_decay, target += k * v;
-    return target;
+    if (opt_.single_view_floor_depth_sd <= 0 || !view) return target;
+    // Depth along the camera's ray to the target: extrapolated (sd grows with the
+    // frames since the last two-view one) and from the floor.
+    const Eigen::Vector3d c = rig_.cameras[static_cast<size_t>(cam)].position;
+    const double rho_e = (target - c).norm();
+    if (rho_e < 1e-6) return target;
+    const Eigen::Vector3d u = (target - c) / rho_e;
+    const double horizontal = u.head<2>().norm();
+    const std::optional<double> d_floor = FloorDepth(cam, *view);
+    if (!d_floor || horizontal < 0.5) return target;
+    const double rho_f = *d_floor / horizontal;
+    const double se = opt_.single_view_velocity_sd * (f - fa), sf = opt_.single_view_floor_depth_sd;
+    const double wf = se * se / (se * se + sf * sf);
+    return Eigen::Vector3d(c + u * ((1 - wf) * rho_e + wf * rho_f));
+  }
+
+  // Horizontal distance from camera `cam` to where its ray through the nearer of the
+  // view's detected ankles meets the person's floor (FloorHeight); nullopt without a
+  // floor height, a usable ankle, or a ray at least 5 degrees below the horizon. A
+  // raised foot's ray meets the floor beyond the foot, so the nearer point is the
+  // planted foot's; an upright person's neck stands over the feet.
+  std::optional<double> FloorDepth(int cam, const Pose2D& view) const {
+    if (!floor_height_) return std::nullopt;
+    std::optional<double> best;
+    for (int j : {kRAnkle, kLAnkle}) {
+      if (!Usable(view.joints[j], opt_.min_confidence)) continue;
+      const std::optional<Ray> ray = rig_.cameras[static_cast<size_t>(cam)].PixelRay(view.joints[j].px);
+      if (!ray || ray->direction.z() > -std::sin(DegToRad(5.0))) continue;
+      const double t = (*floor_height_ - ray->origin.z()) / ray->direction.z();
+      if (t <= 0) continue;
+      const double d = t * ray->direction.head<2>().norm();
+      if (!best || d < *best) best = d;
+    }
+    return best;
   }
 
   // The root velocity (per frame) over the last two-view frames: from the oldest kept
@@ -1263,8 +1298,11 @@ class PersonFitter {
                                            : *views[c];
     }
     int iterations = 0;
+    int seeing = -1;  // the one camera of a single-view frame
+    for (int c : inputs_)
+      if (views[c]) seeing = c;
     const std::optional<Eigen::Vector3d> root_target =
-        num_views == 1 && !fresh ? AnchorTarget(frame_index) : std::nullopt;
+        num_views == 1 && !fresh ? AnchorTarget(frame_index, seeing, views[seeing]) : std::nullopt;
     Hypothesis best = SolveHypothesis(start, std::move(used0), views, fresh, 0, root_target, &iterations);
     // Mirrored-skeleton hypothesis (FitOptions::mirror_skeleton): when the swap
     // check un-swapped a group in some camera, the skeleton may be the one that is
@@ -1554,6 +1592,8 @@ void FitOptions::Check() const {
   need(face_shape_bias_replicates >= 0 && face_shape_bias_replicates <= 64,
        "face_shape_bias_replicates must be in 0..64");
   need(std::isfinite(single_view_floor_weight), "single_view_floor_weight must be finite");
+  need(std::isfinite(single_view_floor_depth_sd), "single_view_floor_depth_sd must be finite");
+  need(std::isfinite(single_view_velocity_sd) && single_view_velocity_sd >= 0, "single_view_velocity_sd must be >= 0");
   need(std::isfinite(turn_min_deg) && turn_min_deg >= 0 && turn_min_deg <= 180, "turn_min_deg must be in [0, 180]");
 }
 
@@ -1584,7 +1624,9 @@ std::string ResumeKey(const Rig& rig, const FitOptions& o) {
     << ' ' << o.coast_windowed_velocity
     << ' ' << o.constant_velocity_init << ' ' << o.swap_check << ' ' << o.restart_residual_px << ' '
     << o.restart_distance_m << ' ' << o.single_view_root_weight << ' ' << o.single_view_velocity_decay << ' '
-    << o.anchor_window << ' ' << o.single_view_floor_weight << ' ' << o.bidirectional_gaps << ' ' << o.swap_ratio << ' ' << o.mirror_skeleton << ' ' << o.mirror_min_views << ' '
+    << o.anchor_window << ' ' << o.single_view_floor_weight << ' ' << o.single_view_floor_depth_sd << ' '
+    << o.single_view_velocity_sd << ' ' << o.bidirectional_gaps << ' ' << o.swap_ratio << ' ' << o.mirror_skeleton
+    << ' ' << o.mirror_min_views << ' '
     << o.mirror_cost_ratio << ' ' << o.turn_check << ' ' << o.turn_min_deg << ' ' << o.bidirectional << ' ' << o.branch_check << ' '
     << o.smoother_window << ' '
     << o.smoother_temporal_scale << ' ' << o.smoother_iterations << ' ' << o.smoother_banded << ' '

@@ -186,6 +186,15 @@ struct FitOptions {
   // m^2 (<= 0: off). With one camera, nothing but the temporal terms holds the legs
   // in depth; a planted foot is where they meet the floor.
   double single_view_floor_weight = 1e4;
+  // Floor depth in single-view frames (ours, docs/fitting.md "Floor depth"): the
+  // seeing camera's ray to the nearer detected ankle meets the floor (height h as
+  // above) under the person; that point's horizontal distance is a depth for the
+  // root of its own. The root prior's target moves along the camera's ray to the
+  // inverse-variance blend of the extrapolated depth (sd = frames since the last
+  // two-view frame x single_view_velocity_sd, metres per frame) and the floor's
+  // (sd single_view_floor_depth_sd, metres). <= 0: off.
+  double single_view_floor_depth_sd = 0.16;
+  double single_view_velocity_sd = 0.004;
   double swap_ratio = 0.5;
   // Mirrored-skeleton hypothesis (ours; docs/fitting.md): when the swap check
   // un-swaps a group in some camera, also solve with the skeleton's group mirrored

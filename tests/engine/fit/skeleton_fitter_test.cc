@@ -196,9 +196,11 @@ TEST(FitPerson, FloorContactKeepsTheFeetOfAWalkerOneCameraLoses) {
   PersonObservations seen_by_a = scene.observed[0];
   constexpr int kFrom = 40, kTo = 70;
   for (int f = kFrom; f < kTo; ++f) seen_by_a.frames[f][1].reset();
-  FitOptions off;
+  FitOptions on, off;
+  on.single_view_floor_depth_sd = 0;  // the floor depth (next test) would confound the legs' part
+  off = on;
   off.single_view_floor_weight = 0;
-  const PersonFit with = FitPerson(rig, seen_by_a, FitOptions{});
+  const PersonFit with = FitPerson(rig, seen_by_a, on);
   const PersonFit without = FitPerson(rig, seen_by_a, off);
   ExpectFinite(with);
   const std::vector<Pose3D> gt(scene.gt[0].begin() + kFrom, scene.gt[0].begin() + kTo);
@@ -226,6 +228,43 @@ TEST(FitPerson, FloorContactKeepsTheFeetOfAWalkerOneCameraLoses) {
   EXPECT_LT(neck[0], neck[1] + 0.01);  // the root is no worse
 }
 
+// Floor depth (FitOptions::single_view_floor_depth_sd): the same walker lost by
+// camera b for its last 60 frames (so no later two-view end closes the gap). The
+// root prior alone extrapolates a straight line off the circle (0.36 m at the neck,
+// above); where camera a's ray to the planted ankle meets the floor gives the root a
+// depth of its own, trusted more the longer the gap lasts.
+TEST(FitPerson, FloorDepthHoldsTheRootOfAWalkerThroughALongGap) {
+  const Rig rig = StereoRig();
+  const SyntheticScene scene = MakeSyntheticScene(rig, OneWalker(100, Noise2DSpec::OpenPoseLike()));
+  PersonObservations seen_by_a = scene.observed[0];
+  constexpr int kFrom = 40, kTo = 100;
+  for (int f = kFrom; f < kTo; ++f) seen_by_a.frames[f][1].reset();
+  FitOptions off;
+  off.single_view_floor_depth_sd = 0;
+  const PersonFit with = FitPerson(rig, seen_by_a, FitOptions{});
+  const PersonFit without = FitPerson(rig, seen_by_a, off);
+  ExpectFinite(with);
+  double neck[2] = {0, 0}, late[2] = {0, 0};  // the whole gap; its second half
+  for (int f = kFrom; f < kTo; ++f) {
+    ASSERT_EQ(with.frames[f].status, FitStatus::kSingleView) << f;
+    for (int k = 0; k < 2; ++k) {
+      const double e = ((k == 0 ? with : without).frames[f].pose.joints[kNeck] - scene.gt[0][f].joints[kNeck]).norm();
+      neck[k] += e / (kTo - kFrom);
+      if (f >= (kFrom + kTo) / 2) late[k] += e / ((kTo - kFrom) / 2);
+    }
+  }
+  std::printf("lost by camera b for %d frames, neck error with / without the floor depth: %.3f / %.3f m "
+              "(second half %.3f / %.3f m)\n",
+              kTo - kFrom, neck[0], neck[1], late[0], late[1]);
+  // Measured 0.163 / 0.375 m, second half 0.270 / 0.673 m: the blend still gives the
+  // extrapolation 31 % of the weight after 60 frames (sds 0.004 m per frame, 0.16 m).
+  EXPECT_LT(neck[0], 0.6 * neck[1]);
+  EXPECT_LT(late[0], 0.5 * late[1]);
+  // The two-view frames before the gap are untouched (the forward pass has not used
+  // the floor depth yet; only the smoother couples them).
+  EXPECT_LT((with.frames[20].pose.joints[kNeck] - without.frames[20].pose.joints[kNeck]).norm(), 0.01);
+}
+
 // FitOptions::bidirectional_gaps: a walker on a circle that both cameras lose for
 // 40 frames (coasting), and later camera b alone for 40 frames (single view). Each
 // pass extrapolates a straight line from its end; the blend weighs the two by how
@@ -251,7 +290,8 @@ TEST(FitPersonBidirectional, GapsTakeTheNearerEndOfBothPasses) {
     }
     std::printf("frames %d-%d: mean neck error %.3f m with the gap blend, %.3f m without\n", from, to, e_with,
                 e_without);
-    // Measured 0.30 (coasting) and 0.62 (single view) of the error without.
+    // Measured 0.30 (coasting) and 0.69 (single view; 0.62 before the floor depth,
+    // which now helps both fits there) of the error without.
     EXPECT_LT(e_with, (status == FitStatus::kCoasting ? 0.5 : 0.75) * e_without) << from;
   }
   // Two-view frames far from the gaps move only through the smoother's coupling.
