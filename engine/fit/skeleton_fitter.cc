@@ -481,6 +481,7 @@ class PersonFitter {
     const std::vector<Pose3D> rev_naive(naive.rbegin(), naive.rend());
     back.tri_.assign(tri_.rbegin(), tri_.rend());
     back.lengths_ = lengths_;
+    back.floor_height_ = floor_height_;  // the floor contact and floor depth of its single-view frames
     back.psi_ = psi_;
     for (auto& per_camera : back.psi_)
       for (auto& m : per_camera) m = -m;

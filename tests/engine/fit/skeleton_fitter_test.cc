@@ -197,7 +197,10 @@ TEST(FitPerson, FloorContactKeepsTheFeetOfAWalkerOneCameraLoses) {
   constexpr int kFrom = 40, kTo = 70;
   for (int f = kFrom; f < kTo; ++f) seen_by_a.frames[f][1].reset();
   FitOptions on, off;
-  on.single_view_floor_depth_sd = 0;  // the floor depth (next test) would confound the legs' part
+  // The floor depth (next test) and the gap blend (the backward pass's poses in the
+  // later half) would confound the legs' part; measured with both: 91.9 / 96.3 mm.
+  on.single_view_floor_depth_sd = 0;
+  on.bidirectional_gaps = false;
   off = on;
   off.single_view_floor_weight = 0;
   const PersonFit with = FitPerson(rig, seen_by_a, on);
@@ -263,6 +266,46 @@ TEST(FitPerson, FloorDepthHoldsTheRootOfAWalkerThroughALongGap) {
   // The two-view frames before the gap are untouched (the forward pass has not used
   // the floor depth yet; only the smoother couples them).
   EXPECT_LT((with.frames[20].pose.joints[kNeck] - without.frames[20].pose.joints[kNeck]).norm(), 0.01);
+}
+
+// A closed 60-frame gap: the gap blend takes each frame's root from both passes and
+// the pose from the surer one, so the backward pass (a fitter of its own) must have
+// the floor too. Its poses are seen with the smoother off.
+TEST(FitPersonBidirectional, TheBackwardPassHasTheFloorToo) {
+  const Rig rig = StereoRig();
+  const SyntheticScene scene = MakeSyntheticScene(rig, OneWalker(130, Noise2DSpec::OpenPoseLike()));
+  PersonObservations seen_by_a = scene.observed[0];
+  constexpr int kFrom = 40, kTo = 100;
+  for (int f = kFrom; f < kTo; ++f) seen_by_a.frames[f][1].reset();
+  FitOptions off, unsmoothed;
+  off.single_view_floor_depth_sd = 0;
+  unsmoothed.smoother_window = 0;
+  const PersonFit with = FitPerson(rig, seen_by_a, FitOptions{});
+  const PersonFit without = FitPerson(rig, seen_by_a, off);
+  const PersonFit passes = FitPerson(rig, seen_by_a, unsmoothed);
+  ExpectFinite(with);
+  double neck[2] = {0, 0};
+  for (int f = kFrom; f < kTo; ++f) {
+    ASSERT_EQ(with.frames[f].status, FitStatus::kSingleView) << f;
+    for (int k = 0; k < 2; ++k)
+      neck[k] += ((k == 0 ? with : without).frames[f].pose.joints[kNeck] - scene.gt[0][f].joints[kNeck]).norm() /
+                 (kTo - kFrom);
+  }
+  // Without the smoother, the later half of the gap has the backward pass's poses:
+  // their feet on the floor (the floor contact) as the forward pass's are.
+  double ankle[2] = {0, 0};  // earlier half, later half
+  auto lower_ankle = [](const Pose3D& p) { return std::min(p.joints[kRAnkle].z(), p.joints[kLAnkle].z()); };
+  for (int f = kFrom; f < kTo; ++f)
+    ankle[f >= (kFrom + kTo) / 2] += std::fabs(lower_ankle(passes.frames[f].pose) -
+                                               lower_ankle(scene.gt[0][f])) / ((kTo - kFrom) / 2);
+  std::printf("lost by camera b over frames %d-%d, neck error with / without the floor depth: %.3f / %.3f m, "
+              "without the smoother the lower ankle %.3f / %.3f m off in the earlier / later half\n",
+              kFrom, kTo, neck[0], neck[1], ankle[0], ankle[1]);
+  // Measured 0.010 / 0.015 m; 0.064 m in the later half while the backward pass
+  // had no floor height (session 22). The neck 0.062 / 0.077 m.
+  EXPECT_LT(neck[0], neck[1]);
+  EXPECT_LT(ankle[0], 0.02);
+  EXPECT_LT(ankle[1], 0.02);
 }
 
 // FitOptions::bidirectional_gaps: a walker on a circle that both cameras lose for
