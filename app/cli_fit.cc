@@ -383,6 +383,7 @@ void ApplyFitOverride(const std::string& kv, FitOptions* o) {
   else if (k == "single_view_floor_depth_sd") o->single_view_floor_depth_sd = num();
   else if (k == "single_view_velocity_sd") o->single_view_velocity_sd = num();
   else if (k == "bidirectional_gaps") o->bidirectional_gaps = num() != 0;
+  else if (k == "bidirectional_lead_in") o->bidirectional_lead_in = num() != 0;
   else if (k == "function_tolerance") o->function_tolerance = num();
   else if (k == "max_iterations") o->max_iterations = static_cast<int>(num());
   else if (k == "analytic_jacobian") o->analytic_jacobian = num() != 0;

@@ -508,6 +508,30 @@ class PersonFitter {
       ff.backward = true;
     }
     if (opt_.bidirectional_gaps) BlendGaps(back, bo.frames, forward_root, frames);
+    if (opt_.bidirectional_lead_in) FillLeadIn(back, bo.frames, frames);
+  }
+
+  // FitOptions::bidirectional_lead_in: the run of frames before the forward pass's
+  // first fitted one, where the backward pass has single-view fits, takes them (and
+  // their smoother inputs). Coasting frames stay missing: nothing saw the person yet.
+  void FillLeadIn(const PersonFitter& back, const std::vector<FitFrame>& bframes, std::vector<FitFrame>* frames) {
+    const int nf = static_cast<int>(frames->size());
+    int first = 0;
+    while (first < nf && (*frames)[first].status == FitStatus::kMissing) ++first;
+    if (first >= nf || (*frames)[first].status != FitStatus::kFitted) return;
+    for (int f = first - 1; f >= 0; --f) {
+      const int b = nf - 1 - f;
+      const FitFrame& fb = bframes[b];
+      if (fb.status != FitStatus::kSingleView || !back.pass_states_[b]) break;
+      FitFrame& ff = (*frames)[f];
+      const int iterations = ff.iterations + fb.iterations;
+      ff = fb;
+      ff.iterations = iterations;
+      ff.backward = true;
+      pass_states_[f] = back.pass_states_[b];
+      pass_cv_[f] = back.pass_cv_[b];
+      pass_root_target_[f] = back.pass_root_target_[b];
+    }
   }
 
   // FitFrame::residual_px of `pose` against the lambda_cv entries `cv`.
@@ -1626,7 +1650,7 @@ std::string ResumeKey(const Rig& rig, const FitOptions& o) {
     << ' ' << o.constant_velocity_init << ' ' << o.swap_check << ' ' << o.restart_residual_px << ' '
     << o.restart_distance_m << ' ' << o.single_view_root_weight << ' ' << o.single_view_velocity_decay << ' '
     << o.anchor_window << ' ' << o.single_view_floor_weight << ' ' << o.single_view_floor_depth_sd << ' '
-    << o.single_view_velocity_sd << ' ' << o.bidirectional_gaps << ' ' << o.swap_ratio << ' ' << o.mirror_skeleton
+    << o.single_view_velocity_sd << ' ' << o.bidirectional_gaps << ' ' << o.bidirectional_lead_in << ' ' << o.swap_ratio << ' ' << o.mirror_skeleton
     << ' ' << o.mirror_min_views << ' '
     << o.mirror_cost_ratio << ' ' << o.turn_check << ' ' << o.turn_min_deg << ' ' << o.bidirectional << ' ' << o.branch_check << ' '
     << o.smoother_window << ' '

@@ -217,6 +217,11 @@ struct FitOptions {
   // of the forward and backward passes' extrapolations (each from its own end), the
   // pose the surer pass's. Needs `bidirectional`.
   bool bidirectional_gaps = true;
+  // Ours (docs/fitting.md "Lead-in"): the single-view frames before the first
+  // two-view frame (missing to the forward pass, which starts only from two views)
+  // take the backward pass's fit, which reaches them from that first two-view frame.
+  // Needs `bidirectional`.
+  bool bidirectional_lead_in = true;
   // Branch check (ours, docs/fitting.md "Limbs seen by one camera"): after each
   // solve, every arm/leg bone whose child joint is observed by exactly one input
   // camera is also tried mirrored about that camera's ray through the child (the

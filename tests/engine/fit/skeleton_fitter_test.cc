@@ -308,6 +308,46 @@ TEST(FitPersonBidirectional, TheBackwardPassHasTheFloorToo) {
   EXPECT_LT(ankle[1], 0.02);
 }
 
+// FitOptions::bidirectional_lead_in: camera b sees the walker only from frame 40.
+// The forward pass starts at the first two-view frame, so frames 0-39 were missing;
+// the backward pass reaches them from there in single view.
+TEST(FitPersonBidirectional, TheLeadInSeenByOneCameraComesFromTheBackwardPass) {
+  const Rig rig = StereoRig();
+  const SyntheticScene scene = MakeSyntheticScene(rig, OneWalker(100, Noise2DSpec::OpenPoseLike()));
+  PersonObservations seen_by_a = scene.observed[0];
+  constexpr int kFirst = 40;
+  for (int f = 0; f < kFirst; ++f) seen_by_a.frames[f][1].reset();
+  FitOptions off;
+  off.bidirectional_lead_in = false;
+  const PersonFit with = FitPerson(rig, seen_by_a, FitOptions{});
+  const PersonFit without = FitPerson(rig, seen_by_a, off);
+  ExpectFinite(with);
+  // Against holding the first two-view skeleton still over the lead-in.
+  double neck = 0, near = 0, hold = 0;  // the whole lead-in; its last 10 frames; held
+  for (int f = 0; f < kFirst; ++f) {
+    hold += (with.frames[kFirst].pose.joints[kNeck] - scene.gt[0][f].joints[kNeck]).norm() / kFirst;
+    EXPECT_EQ(without.frames[f].status, FitStatus::kMissing) << f;
+    ASSERT_EQ(with.frames[f].status, FitStatus::kSingleView) << f;
+    EXPECT_TRUE(with.frames[f].backward) << f;
+    const double e = (with.frames[f].pose.joints[kNeck] - scene.gt[0][f].joints[kNeck]).norm();
+    neck += e / kFirst;
+    if (f >= kFirst - 10) near += e / 10;
+  }
+  const std::vector<Pose3D> poses = FittedPoses(with);
+  const double mpjpe = ComputePoseErrors(std::vector<Pose3D>(poses.begin(), poses.begin() + kFirst),
+                                         std::vector<Pose3D>(scene.gt[0].begin(), scene.gt[0].begin() + kFirst))
+                           .mpjpe_mm;
+  std::printf("lead-in of %d single-view frames from the backward pass: neck %.3f m (last 10 frames %.3f m; "
+              "held still %.3f m), MPJPE %.1f mm\n",
+              kFirst, neck, near, hold, mpjpe);
+  EXPECT_LT(neck, 0.5 * hold);
+  EXPECT_LT(near, 0.15);
+  // The frames from the first two-view one on are the same fit but for the smoother's
+  // coupling to the new frames before them.
+  for (int f : {60, 80, 99})
+    EXPECT_LT((with.frames[f].pose.joints[kNeck] - without.frames[f].pose.joints[kNeck]).norm(), 0.01) << f;
+}
+
 // FitOptions::bidirectional_gaps: a walker on a circle that both cameras lose for
 // 40 frames (coasting), and later camera b alone for 40 frames (single view). Each
 // pass extrapolates a straight line from its end; the blend weighs the two by how
