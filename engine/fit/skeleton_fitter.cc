@@ -1650,9 +1650,9 @@ std::string ResumeKey(const Rig& rig, const FitOptions& o) {
     << ' ' << o.constant_velocity_init << ' ' << o.swap_check << ' ' << o.restart_residual_px << ' '
     << o.restart_distance_m << ' ' << o.single_view_root_weight << ' ' << o.single_view_velocity_decay << ' '
     << o.anchor_window << ' ' << o.single_view_floor_weight << ' ' << o.single_view_floor_depth_sd << ' '
-    << o.single_view_velocity_sd << ' ' << o.bidirectional_gaps << ' ' << o.bidirectional_lead_in << ' ' << o.swap_ratio << ' ' << o.mirror_skeleton
-    << ' ' << o.mirror_min_views << ' '
-    << o.mirror_cost_ratio << ' ' << o.turn_check << ' ' << o.turn_min_deg << ' ' << o.bidirectional << ' ' << o.branch_check << ' '
+    << o.single_view_velocity_sd << ' ' << o.bidirectional_gaps << ' ' << o.bidirectional_lead_in << ' '
+    << o.swap_ratio << ' ' << o.mirror_skeleton << ' ' << o.mirror_min_views << ' ' << o.mirror_cost_ratio << ' '
+    << o.turn_check << ' ' << o.turn_min_deg << ' ' << o.bidirectional << ' ' << o.branch_check << ' '
     << o.smoother_window << ' '
     << o.smoother_temporal_scale << ' ' << o.smoother_iterations << ' ' << o.smoother_banded << ' '
     << o.smoother_initial_radius << ' ' << o.smoother_function_tolerance;

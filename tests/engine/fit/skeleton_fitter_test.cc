@@ -184,6 +184,19 @@ TEST(FitPerson, AHiddenWalkerWalksOn) {
   EXPECT_LT(e_now, 0.25);
 }
 
+// The unit walker (OpenPose-like noise) that camera b does not see over frames
+// [from, to): camera a alone there.
+struct WalkerBLoses {
+  SyntheticScene scene;
+  PersonObservations seen_by_a;
+};
+WalkerBLoses WalkerCameraBLoses(const Rig& rig, int frames, int from, int to) {
+  WalkerBLoses w{MakeSyntheticScene(rig, OneWalker(frames, Noise2DSpec::OpenPoseLike())), {}};
+  w.seen_by_a = w.scene.observed[0];
+  for (int f = from; f < to; ++f) w.seen_by_a.frames[f][1].reset();
+  return w;
+}
+
 // Floor contact (FitOptions::single_view_floor_weight): a walker that camera b loses
 // for a second is fitted from camera a alone. Its rays leave the legs' depth to the
 // temporal terms, and the feet drift off the floor; the lower ankle held on the floor
@@ -192,10 +205,8 @@ TEST(FitPerson, AHiddenWalkerWalksOn) {
 // the prior's straight-line extrapolation; docs/fitting.md "Floor contact").
 TEST(FitPerson, FloorContactKeepsTheFeetOfAWalkerOneCameraLoses) {
   const Rig rig = StereoRig();
-  const SyntheticScene scene = MakeSyntheticScene(rig, OneWalker(120, Noise2DSpec::OpenPoseLike()));
-  PersonObservations seen_by_a = scene.observed[0];
   constexpr int kFrom = 40, kTo = 70;
-  for (int f = kFrom; f < kTo; ++f) seen_by_a.frames[f][1].reset();
+  const auto [scene, seen_by_a] = WalkerCameraBLoses(rig, 120, kFrom, kTo);
   FitOptions on, off;
   // The floor depth (next test) and the gap blend (the backward pass's poses in the
   // later half) would confound the legs' part; measured with both: 91.9 / 96.3 mm.
@@ -238,10 +249,8 @@ TEST(FitPerson, FloorContactKeepsTheFeetOfAWalkerOneCameraLoses) {
 // depth of its own, trusted more the longer the gap lasts.
 TEST(FitPerson, FloorDepthHoldsTheRootOfAWalkerThroughALongGap) {
   const Rig rig = StereoRig();
-  const SyntheticScene scene = MakeSyntheticScene(rig, OneWalker(100, Noise2DSpec::OpenPoseLike()));
-  PersonObservations seen_by_a = scene.observed[0];
   constexpr int kFrom = 40, kTo = 100;
-  for (int f = kFrom; f < kTo; ++f) seen_by_a.frames[f][1].reset();
+  const auto [scene, seen_by_a] = WalkerCameraBLoses(rig, 100, kFrom, kTo);
   FitOptions off;
   off.single_view_floor_depth_sd = 0;
   const PersonFit with = FitPerson(rig, seen_by_a, FitOptions{});
@@ -273,10 +282,8 @@ TEST(FitPerson, FloorDepthHoldsTheRootOfAWalkerThroughALongGap) {
 // the floor too. Its poses are seen with the smoother off.
 TEST(FitPersonBidirectional, TheBackwardPassHasTheFloorToo) {
   const Rig rig = StereoRig();
-  const SyntheticScene scene = MakeSyntheticScene(rig, OneWalker(130, Noise2DSpec::OpenPoseLike()));
-  PersonObservations seen_by_a = scene.observed[0];
   constexpr int kFrom = 40, kTo = 100;
-  for (int f = kFrom; f < kTo; ++f) seen_by_a.frames[f][1].reset();
+  const auto [scene, seen_by_a] = WalkerCameraBLoses(rig, 130, kFrom, kTo);
   FitOptions off, unsmoothed;
   off.single_view_floor_depth_sd = 0;
   unsmoothed.smoother_window = 0;
@@ -313,10 +320,8 @@ TEST(FitPersonBidirectional, TheBackwardPassHasTheFloorToo) {
 // the backward pass reaches them from there in single view.
 TEST(FitPersonBidirectional, TheLeadInSeenByOneCameraComesFromTheBackwardPass) {
   const Rig rig = StereoRig();
-  const SyntheticScene scene = MakeSyntheticScene(rig, OneWalker(100, Noise2DSpec::OpenPoseLike()));
-  PersonObservations seen_by_a = scene.observed[0];
   constexpr int kFirst = 40;
-  for (int f = 0; f < kFirst; ++f) seen_by_a.frames[f][1].reset();
+  const auto [scene, seen_by_a] = WalkerCameraBLoses(rig, 100, 0, kFirst);
   FitOptions off;
   off.bidirectional_lead_in = false;
   const PersonFit with = FitPerson(rig, seen_by_a, FitOptions{});
