@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <initializer_list>
 #include <mutex>
 
 #include <Eigen/Geometry>
@@ -197,6 +198,28 @@ WalkerBLoses WalkerCameraBLoses(const Rig& rig, int frames, int from, int to) {
   return w;
 }
 
+// Mean over frames [from, to) of the neck's distance to the ground truth (metres).
+double MeanNeckError(const PersonFit& fit, const std::vector<Pose3D>& gt, int from, int to) {
+  double sum = 0;
+  for (int f = from; f < to; ++f) sum += (fit.frames[f].pose.joints[kNeck] - gt[f].joints[kNeck]).norm();
+  return sum / (to - from);
+}
+
+double LowerAnkleHeight(const Pose3D& p) { return std::min(p.joints[kRAnkle].z(), p.joints[kLAnkle].z()); }
+
+// Mean over frames [from, to) of the lower ankle's height error (metres).
+double MeanLowerAnkleError(const PersonFit& fit, const std::vector<Pose3D>& gt, int from, int to) {
+  double sum = 0;
+  for (int f = from; f < to; ++f) sum += std::fabs(LowerAnkleHeight(fit.frames[f].pose) - LowerAnkleHeight(gt[f]));
+  return sum / (to - from);
+}
+
+// Frames far from what an option changes keep their neck within 1 cm.
+void ExpectNecksAgree(const PersonFit& a, const PersonFit& b, std::initializer_list<int> frames) {
+  for (int f : frames)
+    EXPECT_LT((a.frames[f].pose.joints[kNeck] - b.frames[f].pose.joints[kNeck]).norm(), 0.01) << f;
+}
+
 // Floor contact (FitOptions::single_view_floor_weight): a walker that camera b loses
 // for a second is fitted from camera a alone. Its rays leave the legs' depth to the
 // temporal terms, and the feet drift off the floor; the lower ankle held on the floor
@@ -222,16 +245,11 @@ TEST(FitPerson, FloorContactKeepsTheFeetOfAWalkerOneCameraLoses) {
     const std::vector<Pose3D> poses = FittedPoses(fit);
     return ComputePoseErrors(std::vector<Pose3D>(poses.begin() + kFrom, poses.begin() + kTo), gt).mpjpe_mm;
   };
-  auto lower_ankle = [](const Pose3D& p) { return std::min(p.joints[kRAnkle].z(), p.joints[kLAnkle].z()); };
-  double neck[2] = {0, 0}, ankle[2] = {0, 0};
-  for (int f = kFrom; f < kTo; ++f) {
-    ASSERT_EQ(with.frames[f].status, FitStatus::kSingleView) << f;
-    for (int k = 0; k < 2; ++k) {
-      const Pose3D& p = (k == 0 ? with : without).frames[f].pose;
-      neck[k] += (p.joints[kNeck] - scene.gt[0][f].joints[kNeck]).norm() / (kTo - kFrom);
-      ankle[k] += std::fabs(lower_ankle(p) - lower_ankle(scene.gt[0][f])) / (kTo - kFrom);
-    }
-  }
+  for (int f = kFrom; f < kTo; ++f) ASSERT_EQ(with.frames[f].status, FitStatus::kSingleView) << f;
+  const double neck[2] = {MeanNeckError(with, scene.gt[0], kFrom, kTo),
+                          MeanNeckError(without, scene.gt[0], kFrom, kTo)};
+  const double ankle[2] = {MeanLowerAnkleError(with, scene.gt[0], kFrom, kTo),
+                           MeanLowerAnkleError(without, scene.gt[0], kFrom, kTo)};
   const double mpjpe_with = lost_mpjpe(with), mpjpe_without = lost_mpjpe(without);
   std::printf("lost by camera b for %d frames, with / without the floor: MPJPE %.1f / %.1f mm, neck %.3f / %.3f m, "
               "lower ankle height %.3f / %.3f m off\n",
@@ -256,15 +274,11 @@ TEST(FitPerson, FloorDepthHoldsTheRootOfAWalkerThroughALongGap) {
   const PersonFit with = FitPerson(rig, seen_by_a, FitOptions{});
   const PersonFit without = FitPerson(rig, seen_by_a, off);
   ExpectFinite(with);
-  double neck[2] = {0, 0}, late[2] = {0, 0};  // the whole gap; its second half
-  for (int f = kFrom; f < kTo; ++f) {
-    ASSERT_EQ(with.frames[f].status, FitStatus::kSingleView) << f;
-    for (int k = 0; k < 2; ++k) {
-      const double e = ((k == 0 ? with : without).frames[f].pose.joints[kNeck] - scene.gt[0][f].joints[kNeck]).norm();
-      neck[k] += e / (kTo - kFrom);
-      if (f >= (kFrom + kTo) / 2) late[k] += e / ((kTo - kFrom) / 2);
-    }
-  }
+  for (int f = kFrom; f < kTo; ++f) ASSERT_EQ(with.frames[f].status, FitStatus::kSingleView) << f;
+  constexpr int kMid = (kFrom + kTo) / 2;  // the whole gap; its second half
+  const double neck[2] = {MeanNeckError(with, scene.gt[0], kFrom, kTo),
+                          MeanNeckError(without, scene.gt[0], kFrom, kTo)};
+  const double late[2] = {MeanNeckError(with, scene.gt[0], kMid, kTo), MeanNeckError(without, scene.gt[0], kMid, kTo)};
   std::printf("lost by camera b for %d frames, neck error with / without the floor depth: %.3f / %.3f m "
               "(second half %.3f / %.3f m)\n",
               kTo - kFrom, neck[0], neck[1], late[0], late[1]);
@@ -274,7 +288,7 @@ TEST(FitPerson, FloorDepthHoldsTheRootOfAWalkerThroughALongGap) {
   EXPECT_LT(late[0], 0.5 * late[1]);
   // The two-view frames before the gap are untouched (the forward pass has not used
   // the floor depth yet; only the smoother couples them).
-  EXPECT_LT((with.frames[20].pose.joints[kNeck] - without.frames[20].pose.joints[kNeck]).norm(), 0.01);
+  ExpectNecksAgree(with, without, {20});
 }
 
 // A closed 60-frame gap: the gap blend takes each frame's root from both passes and
@@ -291,20 +305,14 @@ TEST(FitPersonBidirectional, TheBackwardPassHasTheFloorToo) {
   const PersonFit without = FitPerson(rig, seen_by_a, off);
   const PersonFit passes = FitPerson(rig, seen_by_a, unsmoothed);
   ExpectFinite(with);
-  double neck[2] = {0, 0};
-  for (int f = kFrom; f < kTo; ++f) {
-    ASSERT_EQ(with.frames[f].status, FitStatus::kSingleView) << f;
-    for (int k = 0; k < 2; ++k)
-      neck[k] += ((k == 0 ? with : without).frames[f].pose.joints[kNeck] - scene.gt[0][f].joints[kNeck]).norm() /
-                 (kTo - kFrom);
-  }
+  for (int f = kFrom; f < kTo; ++f) ASSERT_EQ(with.frames[f].status, FitStatus::kSingleView) << f;
+  const double neck[2] = {MeanNeckError(with, scene.gt[0], kFrom, kTo),
+                          MeanNeckError(without, scene.gt[0], kFrom, kTo)};
   // Without the smoother, the later half of the gap has the backward pass's poses:
   // their feet on the floor (the floor contact) as the forward pass's are.
-  double ankle[2] = {0, 0};  // earlier half, later half
-  auto lower_ankle = [](const Pose3D& p) { return std::min(p.joints[kRAnkle].z(), p.joints[kLAnkle].z()); };
-  for (int f = kFrom; f < kTo; ++f)
-    ankle[f >= (kFrom + kTo) / 2] += std::fabs(lower_ankle(passes.frames[f].pose) -
-                                               lower_ankle(scene.gt[0][f])) / ((kTo - kFrom) / 2);
+  constexpr int kMid = (kFrom + kTo) / 2;
+  const double ankle[2] = {MeanLowerAnkleError(passes, scene.gt[0], kFrom, kMid),  // earlier half, later half
+                           MeanLowerAnkleError(passes, scene.gt[0], kMid, kTo)};
   std::printf("lost by camera b over frames %d-%d, neck error with / without the floor depth: %.3f / %.3f m, "
               "without the smoother the lower ankle %.3f / %.3f m off in the earlier / later half\n",
               kFrom, kTo, neck[0], neck[1], ankle[0], ankle[1]);
@@ -328,16 +336,16 @@ TEST(FitPersonBidirectional, TheLeadInSeenByOneCameraComesFromTheBackwardPass) {
   const PersonFit without = FitPerson(rig, seen_by_a, off);
   ExpectFinite(with);
   // Against holding the first two-view skeleton still over the lead-in.
-  double neck = 0, near = 0, hold = 0;  // the whole lead-in; its last 10 frames; held
+  double hold = 0;
   for (int f = 0; f < kFirst; ++f) {
     hold += (with.frames[kFirst].pose.joints[kNeck] - scene.gt[0][f].joints[kNeck]).norm() / kFirst;
     EXPECT_EQ(without.frames[f].status, FitStatus::kMissing) << f;
     ASSERT_EQ(with.frames[f].status, FitStatus::kSingleView) << f;
     EXPECT_TRUE(with.frames[f].backward) << f;
-    const double e = (with.frames[f].pose.joints[kNeck] - scene.gt[0][f].joints[kNeck]).norm();
-    neck += e / kFirst;
-    if (f >= kFirst - 10) near += e / 10;
   }
+  // The whole lead-in; its last 10 frames.
+  const double neck = MeanNeckError(with, scene.gt[0], 0, kFirst);
+  const double near = MeanNeckError(with, scene.gt[0], kFirst - 10, kFirst);
   const std::vector<Pose3D> poses = FittedPoses(with);
   const double mpjpe = ComputePoseErrors(std::vector<Pose3D>(poses.begin(), poses.begin() + kFirst),
                                          std::vector<Pose3D>(scene.gt[0].begin(), scene.gt[0].begin() + kFirst))
@@ -349,8 +357,7 @@ TEST(FitPersonBidirectional, TheLeadInSeenByOneCameraComesFromTheBackwardPass) {
   EXPECT_LT(near, 0.15);
   // The frames from the first two-view one on are the same fit but for the smoother's
   // coupling to the new frames before them.
-  for (int f : {60, 80, 99})
-    EXPECT_LT((with.frames[f].pose.joints[kNeck] - without.frames[f].pose.joints[kNeck]).norm(), 0.01) << f;
+  ExpectNecksAgree(with, without, {60, 80, 99});
 }
 
 // FitOptions::bidirectional_gaps: a walker on a circle that both cameras lose for
@@ -370,21 +377,18 @@ TEST(FitPersonBidirectional, GapsTakeTheNearerEndOfBothPasses) {
   const PersonFit without = FitPerson(rig, obs, off);
   ExpectFinite(with);
   for (const auto& [from, to, status] : {std::tuple{30, 70, FitStatus::kCoasting}, {120, 160, FitStatus::kSingleView}}) {
-    double e_with = 0, e_without = 0;
-    for (int f = from; f < to; ++f) {
-      ASSERT_EQ(with.frames[f].status, status) << f;
-      e_with += (with.frames[f].pose.joints[kNeck] - scene.gt[0][f].joints[kNeck]).norm() / (to - from);
-      e_without += (without.frames[f].pose.joints[kNeck] - scene.gt[0][f].joints[kNeck]).norm() / (to - from);
-    }
+    for (int f = from; f < to; ++f) ASSERT_EQ(with.frames[f].status, status) << f;
+    const double e_with = MeanNeckError(with, scene.gt[0], from, to);
+    const double e_without = MeanNeckError(without, scene.gt[0], from, to);
     std::printf("frames %d-%d: mean neck error %.3f m with the gap blend, %.3f m without\n", from, to, e_with,
                 e_without);
-    // Measured 0.30 (coasting) and 0.69 (single view; 0.62 before the floor depth,
-    // which now helps both fits there) of the error without.
+    // Measured 0.30 (coasting) and 0.59 (single view; 0.62 before the floor depth,
+    // which now helps both fits there, 0.69 with it before the backward pass had
+    // the floor) of the error without.
     EXPECT_LT(e_with, (status == FitStatus::kCoasting ? 0.5 : 0.75) * e_without) << from;
   }
   // Two-view frames far from the gaps move only through the smoother's coupling.
-  for (int f : {10, 100, 190})
-    EXPECT_LT((with.frames[f].pose.joints[kNeck] - without.frames[f].pose.joints[kNeck]).norm(), 0.01) << f;
+  ExpectNecksAgree(with, without, {10, 100, 190});
 }
 
 TEST(FitPerson, MissingAtTheStartIsFlaggedInvalid) {
