@@ -375,6 +375,7 @@ void ApplyFitOverride(const std::string& kv, FitOptions* o) {
   else if (k == "face_shape_bundle") o->face_shape_bundle = num() != 0;
   else if (k == "face_shape_bias_replicates") o->face_shape_bias_replicates = static_cast<int>(num());
   else if (k == "bone_population_relative_sd") o->bone_population_relative_sd = num();
+  else if (k == "bone_population_body_relative_sd") o->bone_population_body_relative_sd = num();
   else if (k == "restart_residual_px") o->restart_residual_px = num();
   else if (k == "restart_distance_m") o->restart_distance_m = num();
   else if (k == "single_view_root_weight") o->single_view_root_weight = num();

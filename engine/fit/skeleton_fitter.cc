@@ -121,6 +121,7 @@ BoneLengthOptions BoneOptions(const FitOptions& o) {
   bl.prior_relative_sd = o.bone_prior_relative_sd;
   bl.trim_correction = o.bone_trim_correction;
   bl.population_relative_sd = o.bone_population_relative_sd;
+  bl.population_body_relative_sd = o.bone_population_body_relative_sd;
   return bl;
 }
 
@@ -1614,6 +1615,8 @@ void FitOptions::Check() const {
   need(function_tolerance > 0 && smoother_function_tolerance > 0, "function tolerances must be positive");
   need(std::isfinite(bone_population_relative_sd) && bone_population_relative_sd >= 0,
        "bone_population_relative_sd must be >= 0");
+  need(std::isfinite(bone_population_body_relative_sd) && bone_population_body_relative_sd >= 0,
+       "bone_population_body_relative_sd must be >= 0");
   need(face_shape_bias_replicates >= 0 && face_shape_bias_replicates <= 64,
        "face_shape_bias_replicates must be in 0..64");
   need(std::isfinite(single_view_floor_weight), "single_view_floor_weight must be finite");
@@ -1640,7 +1643,7 @@ std::string ResumeKey(const Rig& rig, const FitOptions& o) {
     << ' ' << o.trim_fraction << ' ' << o.symmetric_bones << ' ' << o.debias_bone_lengths << ' '
     << o.bone_prior_relative_sd << ' ' << o.bone_trim_correction << ' ' << o.bone_population_prior << ' '
     << o.face_shape_bundle << ' ' << o.face_shape_bias_replicates << ' '
-    << o.bone_population_relative_sd << ' ' << o.refine_bone_lengths << ' ' << o.refine_frames << ' '
+    << o.bone_population_relative_sd << ' ' << o.bone_population_body_relative_sd << ' ' << o.refine_bone_lengths << ' ' << o.refine_frames << ' '
     << o.refine_min_frames << ' ' << o.damping_translation << ' ' << o.damping_rotation << ' '
     << o.damping_reference_px << ' ' << o.smoother_damping_scale << ' ' << o.damping_reference_px_per_rad << ' '
     << o.damping_reference_distance_m << ' ' << o.damping_distance_exponent << ' '

@@ -111,9 +111,12 @@ struct FitOptions {
   // estimates made with the trim correction); `bone_population_relative_sd` is the
   // person-to-person spread (BoneLengthOptions::population_relative_sd). One person:
   // no change. On 75 preset people: face-bone error 13.8 -> 10.0 %, 47 people better
-  // and 17 worse (median -0.3 mm).
+  // and 17 worse (median -0.3 mm). `bone_population_body_relative_sd` pools the body
+  // bones too (session 24: body-bone error 2.76 -> 2.45 %, bones within 3 % 789 ->
+  // 826 of 1275, MPJPE median -0.1 mm).
   bool bone_population_prior = true;
   double bone_population_relative_sd = 0.06;
+  double bone_population_body_relative_sd = 0.06;  // 0: the body bones keep the generic prior
   // The face bones' data estimates from the rigid-head bundle (EstimateFaceShape,
   // engine/fit/face_shape.h; docs/fitting.md "Rigid-head face bones") instead of the
   // distances between triangulated face keypoints; the prior is blended as before,

@@ -268,10 +268,12 @@ BoneLengths EstimateBoneLengthsDebiased(const std::vector<NaiveTriangulationResu
     scale = ratios[ratios.size() / 2];
   }
   out.scale = scale;
-  const double tau = std::min(options.population_relative_sd, options.prior_relative_sd);
   for (int b = 0; b < kNumBones; ++b) {
     BoneLengthStats& st = out.bones[b];
-    const bool pooled = population && population->people > 0 && IsFaceBone(b);
+    const bool pool_body = options.population_body_relative_sd > 0;
+    const double tau = std::min(IsFaceBone(b) ? options.population_relative_sd : options.population_body_relative_sd,
+                                options.prior_relative_sd);
+    const bool pooled = population && population->people > 0 && (IsFaceBone(b) || pool_body);
     const double prior = generic[b] * scale * (pooled ? population->ratio[b] : 1.0);
     const double prior_sd = pooled ? generic[b] * scale * std::hypot(tau, population->ratio_se[b])
                                    : options.prior_relative_sd * prior;
@@ -297,12 +299,13 @@ BonePopulationPrior EstimateBonePopulationPrior(const std::vector<const BoneLeng
                                                 const BoneLengthOptions& options) {
   const auto generic = DefaultBoneLengths(options.default_height_m);
   const double total = options.prior_relative_sd;
-  const double tau = std::min(options.population_relative_sd, total);
-  const double generic_var = std::max(total * total - tau * tau, 1e-12);
   BonePopulationPrior out;
   for (const BoneLengths* q : others)
     if (q) ++out.people;
   for (int b = 0; b < kNumBones; ++b) {
+    const double tau = std::min(IsFaceBone(b) ? options.population_relative_sd : options.population_body_relative_sd,
+                                total);
+    const double generic_var = std::max(total * total - tau * tau, 1e-12);
     const int m = BoneOfJoint(kJointMirror[kBones[b].child]);
     double sw = 1.0 / generic_var, swr = sw;  // the generic proportions: r = 1
     for (const BoneLengths* q : others) {

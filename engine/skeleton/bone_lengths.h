@@ -60,6 +60,10 @@ struct BoneLengthOptions {
   // other people the population prior is the generic one exactly. Values above
   // prior_relative_sd count as prior_relative_sd.
   double population_relative_sd = 0.06;
+  // The same for the body bones (ours, session 24): > 0 pools them too, with this
+  // person-to-person spread; 0 keeps their generic prior (docs/fitting.md
+  // "Population prior": body-bone error 2.76 -> 2.45 % on the 75 preset people).
+  double population_body_relative_sd = 0.06;
 };
 
 // The proportions of the other people of a project, as a prior on one person's bone
@@ -98,9 +102,9 @@ BoneLengths EstimateBoneLengths(const std::vector<Pose3D>& frames,
 // With `population`, for the face bones (IsFaceBone) the prior's centre is
 // generic x scale x population->ratio and its relative sd
 // sqrt(population_relative_sd^2 + ratio_se^2) (no other people: the generic prior
-// above, unchanged). The body bones keep the generic prior: pooling them too was
-// worse (docs/fitting.md "Population prior"). With `data`, the bones it marks take
-// its length and standard error as their data estimate.
+// above, unchanged); the body bones the same with population_body_relative_sd, or
+// the generic prior when that is 0. With `data`, the bones it marks take its length
+// and standard error as their data estimate.
 BoneLengths EstimateBoneLengthsDebiased(const std::vector<NaiveTriangulationResult>& frames,
                                         const BoneLengthOptions& options = {},
                                         const BonePopulationPrior* population = nullptr,
@@ -112,9 +116,10 @@ bool IsFaceBone(int bone);
 
 // Ours: a hierarchical (random-effects) pool of the other people's de-biased data
 // estimates. Person q's bone k gives r = data_m / (scale_q x generic_k) with variance
-// (data_se_m / (scale_q x generic_k))^2 + population_relative_sd^2; the generic
+// (data_se_m / (scale_q x generic_k))^2 + tau^2 (tau = population_relative_sd for the
+// face bones, population_body_relative_sd for the others); the generic
 // proportions enter as one more observation, r = 1 with variance
-// prior_relative_sd^2 - population_relative_sd^2; the pool is their inverse-variance
+// prior_relative_sd^2 - tau^2; the pool is their inverse-variance
 // mean over the bone and its mirror. `others` should come from estimates with
 // trim_correction on: under heavy noise (the face bones) the count trim biases
 // data_m short, and pooling would keep that bias.

@@ -861,6 +861,7 @@ TEST(FitPeople, ThePopulationPriorPoolsTheOtherPeople) {
   data_opt.trim_fraction = on.trim_fraction;
   data_opt.prior_relative_sd = on.bone_prior_relative_sd;
   data_opt.population_relative_sd = on.bone_population_relative_sd;
+  data_opt.population_body_relative_sd = on.bone_population_body_relative_sd;
   data_opt.trim_correction = true;
   NaiveTriangulationOptions tri_opt;
   tri_opt.min_confidence = on.min_confidence;
@@ -880,7 +881,7 @@ TEST(FitPeople, ThePopulationPriorPoolsTheOtherPeople) {
   }
   BoneLengthOptions final_opt = data_opt;
   final_opt.trim_correction = on.bone_trim_correction;
-  int face_changed = 0;
+  int face_changed = 0, body_changed = 0;
   for (int p = 0; p < 3; ++p) {
     std::vector<const BoneLengths*> others;
     for (int q = 0; q < 3; ++q)
@@ -891,15 +892,12 @@ TEST(FitPeople, ThePopulationPriorPoolsTheOtherPeople) {
     for (int b = 0; b < kNumBones; ++b) {
       EXPECT_EQ(pooled[p].bones.Length(b), want.Length(b)) << "person " << p << " bone " << b;
       EXPECT_EQ(pooled[p].bones.bones[b].data_override, face[p].use[b]) << "person " << p << " bone " << b;
-      if (IsFaceBone(b)) {
-        face_changed += pooled[p].bones.Length(b) != plain[p].bones.Length(b);
-      } else {
-        EXPECT_EQ(pooled[p].bones.Length(b), plain[p].bones.Length(b)) << "body bone " << b;
-      }
+      (IsFaceBone(b) ? face_changed : body_changed) += pooled[p].bones.Length(b) != plain[p].bones.Length(b);
     }
     ExpectSameFrames(gui.people[p], pooled[p], 0, 40, 0.0);
   }
   EXPECT_GT(face_changed, 0);
+  EXPECT_GT(body_changed, 0);  // bone_population_body_relative_sd > 0 by default
   // An edit that moves person 1's ears from frame 25 on changes the others' priors:
   // person 0 refits in full, and the GUI's refit still equals the CLI's fit.
   std::vector<PersonObservations> edited = scene.observed;

@@ -216,7 +216,7 @@ double GenericRatioSe(const BoneLengthOptions& o) {
 
 // The population prior (FitOptions::bone_population_prior): with nobody else it is
 // the generic prior exactly; with others it moves the face bones to their
-// proportions and leaves the body bones alone.
+// proportions, and the body bones too unless population_body_relative_sd is 0.
 TEST(BonePopulationPrior, WithNoOtherPeopleItIsTheGenericPrior) {
   const Rig rig = NoiseTestRig();
   const auto tri = NoisyTriangulations(rig, DefaultBoneLengths(1.7), 3.0, 120);
@@ -246,7 +246,8 @@ TEST(BonePopulationPrior, PoolsTheOtherPeoplesFaceProportions) {
   const BonePopulationPrior pop = EstimateBonePopulationPrior({&others[0], &others[1], &others[2]}, data_opt);
   EXPECT_EQ(pop.people, 3);
   const auto tri = NoisyTriangulations(rig, truth, 3.0, 300, 14);
-  const BoneLengthOptions o;
+  BoneLengthOptions o;
+  o.population_body_relative_sd = 0;  // the body bones keep the generic prior
   const BoneLengths generic = EstimateBoneLengthsDebiased(tri, o), pooled = EstimateBoneLengthsDebiased(tri, o, &pop);
   double err_generic = 0, err_pooled = 0;
   for (int j : {kREye, kLEye, kREar, kLEar}) {
@@ -264,6 +265,40 @@ TEST(BonePopulationPrior, PoolsTheOtherPeoplesFaceProportions) {
       EXPECT_EQ(pooled.Length(b), generic.Length(b)) << "body bone " << b;
     }
   }
+}
+
+// Everyone's arms 12 % longer than the generic proportions, under noise heavy enough
+// that the prior carries weight: pooling the body bones (the default) brings the
+// arms nearer the truth than the generic prior does.
+TEST(BonePopulationPrior, PoolsTheOtherPeoplesBodyProportions) {
+  const Rig rig = NoiseTestRig();
+  auto truth = DefaultBoneLengths(1.7);
+  const std::vector<int> arms = {BoneOfJoint(kRElbow), BoneOfJoint(kLElbow), BoneOfJoint(kRWrist),
+                                 BoneOfJoint(kLWrist)};
+  for (int b : arms) truth[b] *= 1.12;
+  BoneLengthOptions data_opt;
+  data_opt.trim_correction = true;
+  std::vector<BoneLengths> others;
+  for (unsigned seed : {21u, 22u, 23u, 24u})
+    others.push_back(EstimateBoneLengthsDebiased(NoisyTriangulations(rig, truth, 10.0, 150, seed), data_opt));
+  const BonePopulationPrior pop =
+      EstimateBonePopulationPrior({&others[0], &others[1], &others[2], &others[3]}, data_opt);
+  const auto tri = NoisyTriangulations(rig, truth, 10.0, 150, 25);
+  BoneLengthOptions generic_body;
+  generic_body.population_body_relative_sd = 0;
+  const BoneLengths generic = EstimateBoneLengthsDebiased(tri, generic_body, &pop);
+  const BoneLengths pooled = EstimateBoneLengthsDebiased(tri, BoneLengthOptions{}, &pop);
+  double err_generic = 0, err_pooled = 0;
+  for (int b : arms) {
+    EXPECT_GT(pop.ratio[b], 1.04) << "bone " << b << ": the others' arms are 12 % longer";
+    EXPECT_GT(generic.bones[b].prior_weight, 0.1) << b << ": the test needs a prior that matters";
+    err_generic += std::fabs(generic.Length(b) / truth[b] - 1) / arms.size();
+    err_pooled += std::fabs(pooled.Length(b) / truth[b] - 1) / arms.size();
+  }
+  // Measured 13.2 % -> 8.7 %: the person's own count-trimmed data is short.
+  EXPECT_LT(err_pooled, 0.7 * err_generic) << err_pooled << " vs " << err_generic;
+  for (int b = 0; b < kNumBones; ++b)  // the face bones are pooled either way
+    if (IsFaceBone(b)) EXPECT_EQ(pooled.Length(b), generic.Length(b)) << "face bone " << b;
 }
 
 TEST(Kinematics, TemplatedForwardKinematicsMatchesApplyIncrement) {
