@@ -54,9 +54,10 @@ int RunFit(const FitArgs& a) {
   const fs::path out = WriteFitOutputs(project, fits, a.export_dir, a.overrides);
   if (!a.quiet) {
     for (const PersonFit& p : fits)
-      std::printf("  person %d: fitted %d, single view %d, coasting %d, missing %d; %.1f iterations/frame; %.2f s\n",
+      std::printf("  person %d: fitted %d, single view %d, coasting %d, missing %d; %.1f iterations/frame; %.2f s%s\n",
                   p.person_id, p.summary.fitted, p.summary.single_view, p.summary.coasting,
-                  p.summary.missing, p.summary.mean_iterations, p.summary.seconds);
+                  p.summary.missing, p.summary.mean_iterations, p.summary.seconds,
+                  p.summary.monocular ? "; one camera only (depth from the floor)" : "");
     std::printf("fit: %.2f s wall; wrote %s\n", secs, out.string().c_str());
   }
   if (!a.export_dir.empty() && !a.quiet)
@@ -119,14 +120,22 @@ int RunEvalPose(const EvalArgs& a) {
     long n = 0;
     void Add(double mean, long count) { sum += mean * count, n += count; }
     double Mean() const { return n > 0 ? sum / n : 0.0; }
-  } fit_all, naive_all, common_all, pa_fit_all, pa_naive_all;
+  } fit_all, naive_all, common_all, pa_fit_all, pa_naive_all, fit_two_view;
   double bone_max_all = 0, bone_mean_all = 0;
-  int scored = 0;
+  int scored = 0, monocular = 0;
+  // A mean of no joints prints as a dash, not 0.0.
+  const auto mm = [](double v, long n) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.1f", v);
+    return n > 0 ? std::string(buf) : std::string("–");
+  };
   for (const PersonFit& p : res.people) {
     const int g = a.match_gt ? MatchGroundTruth(p, gt) : p.person_id;
     if (g < 0 || g >= static_cast<int>(gt.joints3d.size())) continue;
     const PersonScore s = Score(p, gt.joints3d[g], gt.BoneLengths(g));
     fit_all.Add(s.fit.mpjpe_mm, s.fit.joints);
+    if (!p.summary.monocular) fit_two_view.Add(s.fit.mpjpe_mm, s.fit.joints);
+    monocular += p.summary.monocular && s.fit.joints > 0;
     naive_all.Add(s.naive.mpjpe_mm, s.naive.joints);
     common_all.Add(s.fit_common.mpjpe_mm, s.fit_common.joints);
     pa_fit_all.Add(s.fit.pa_mpjpe_mm, s.fit.pa_frames);
@@ -136,19 +145,23 @@ int RunEvalPose(const EvalArgs& a) {
       bone_mean_all += s.bone_mean;
       ++scored;
     }
-    if (a.match_gt) std::printf("| %d (track %d) | %.1f | %.1f | %.1f | %.1f | %.1f | %.0f %% | %.1f %% / %.1f %% |\n", g, p.person_id,
-                s.fit.mpjpe_mm, s.naive.mpjpe_mm, s.fit_common.mpjpe_mm, s.fit.pa_mpjpe_mm,
-                s.naive.pa_mpjpe_mm, s.fit.joints > 0 ? 100.0 * s.naive.joints / s.fit.joints : 0.0,
-                100 * s.bone_max, 100 * s.bone_mean);
-    else std::printf("| %d | %.1f | %.1f | %.1f | %.1f | %.1f | %.0f %% | %.1f %% / %.1f %% |\n", p.person_id,
-                s.fit.mpjpe_mm, s.naive.mpjpe_mm, s.fit_common.mpjpe_mm, s.fit.pa_mpjpe_mm,
-                s.naive.pa_mpjpe_mm, s.fit.joints > 0 ? 100.0 * s.naive.joints / s.fit.joints : 0.0,
-                100 * s.bone_max, 100 * s.bone_mean);
+    std::string who = std::to_string(a.match_gt ? g : p.person_id);
+    if (a.match_gt) who += " (track " + std::to_string(p.person_id) + ")";
+    if (p.summary.monocular) who += " (one camera)";
+    std::printf("| %s | %s | %s | %s | %s | %s | %.0f %% | %.1f %% / %.1f %% |\n", who.c_str(),
+                mm(s.fit.mpjpe_mm, s.fit.joints).c_str(), mm(s.naive.mpjpe_mm, s.naive.joints).c_str(),
+                mm(s.fit_common.mpjpe_mm, s.fit_common.joints).c_str(), mm(s.fit.pa_mpjpe_mm, s.fit.pa_frames).c_str(),
+                mm(s.naive.pa_mpjpe_mm, s.naive.pa_frames).c_str(),
+                s.fit.joints > 0 ? 100.0 * s.naive.joints / s.fit.joints : 0.0, 100 * s.bone_max, 100 * s.bone_mean);
   }
   std::printf("| all (pooled) | %.1f | %.1f | %.1f | %.1f | %.1f | %.0f %% | %.1f %% / %.1f %% |\n", fit_all.Mean(),
               naive_all.Mean(), common_all.Mean(), pa_fit_all.Mean(), pa_naive_all.Mean(),
               fit_all.n > 0 ? 100.0 * naive_all.n / fit_all.n : 0.0, 100 * bone_max_all,
               scored > 0 ? 100 * bone_mean_all / scored : 0.0);
+  // FitOptions::monocular_start: people fitted from one camera alone have no naive
+  // joints to compare with; the fit's pooled MPJPE without them.
+  if (monocular > 0)
+    std::printf("| all without the one-camera people (%d) | %.1f | | | | | | |\n", monocular, fit_two_view.Mean());
   // Table 3: reprojection onto each evaluation camera.
   for (int c : project.rig.EvaluationCameras()) {
     const RigCamera& cam = project.rig.cameras[c];
@@ -385,6 +398,8 @@ void ApplyFitOverride(const std::string& kv, FitOptions* o) {
   else if (k == "single_view_velocity_sd") o->single_view_velocity_sd = num();
   else if (k == "bidirectional_gaps") o->bidirectional_gaps = num() != 0;
   else if (k == "bidirectional_lead_in") o->bidirectional_lead_in = num() != 0;
+  else if (k == "scene_floor") o->scene_floor = num() != 0;
+  else if (k == "monocular_start") o->monocular_start = num() != 0;
   else if (k == "function_tolerance") o->function_tolerance = num();
   else if (k == "max_iterations") o->max_iterations = static_cast<int>(num());
   else if (k == "analytic_jacobian") o->analytic_jacobian = num() != 0;

@@ -103,8 +103,9 @@ int RunPipeline(const RunArgs& a) {
 
   if (!a.quiet) {
     for (const PersonFit& p : fits)
-      std::printf("  person %d: fitted %d, single view %d, coasting %d, missing %d\n", p.person_id, p.summary.fitted,
-                  p.summary.single_view, p.summary.coasting, p.summary.missing);
+      std::printf("  person %d: fitted %d, single view %d, coasting %d, missing %d%s\n", p.person_id, p.summary.fitted,
+                  p.summary.single_view, p.summary.coasting, p.summary.missing,
+                  p.summary.monocular ? "; one camera only (depth from the floor)" : "");
     std::printf("run: detect %.1f s, track %.1f s, fit %.1f s; wrote %s, %s", Secs(t0, t1), Secs(t1, t2),
                 Secs(t2, t3), tracks_file.string().c_str(), skel_file.string().c_str());
     if (!a.export_dir.empty()) std::printf(", exports in %s", project.Resolve(a.export_dir).string().c_str());

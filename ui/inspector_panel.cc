@@ -192,6 +192,10 @@ void InspectorPanel::Draw(PanelContext& ctx) {
         const PersonFitSummary& sum = fit->summary;
         ImGui::Text("fitted %d, single view %d, coasting %d, missing %d frames", sum.fitted, sum.single_view,
                     sum.coasting, sum.missing);
+        if (sum.monocular)
+          ImGui::TextWrapped("Seen by one camera only: depth from the floor, bone lengths scaled %.2f by the "
+                             "apparent height.",
+                             sum.height_scale);
         std::vector<Series> res = {{"mean joint residual", kResidualColour, {}}};
         for (const FitFrame& ff : fit->frames) {
           double sumr = 0;

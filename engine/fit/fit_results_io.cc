@@ -1,5 +1,8 @@
 #include "engine/fit/fit_results_io.h"
 
+#include <cmath>
+#include <limits>
+
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
 
@@ -59,7 +62,10 @@ Json FitResultsToJson(const FitResults& r) {
     pj["bones"] = bones;
     pj["summary"] = {{"fitted", p.summary.fitted}, {"single_view", p.summary.single_view},
                      {"coasting", p.summary.coasting}, {"missing", p.summary.missing},
-                     {"mean_iterations", p.summary.mean_iterations}, {"seconds", p.summary.seconds}};
+                     {"mean_iterations", p.summary.mean_iterations}, {"seconds", p.summary.seconds},
+                     {"monocular", p.summary.monocular}, {"height_scale", p.summary.height_scale},
+                     {"floor_height_m", std::isfinite(p.summary.floor_height_m) ? Json(p.summary.floor_height_m)
+                                                                                 : Json()}};
     Json frames = Json::array();
     for (size_t f = 0; f < p.frames.size(); ++f) {
       const FitFrame& ff = p.frames[f];
@@ -128,6 +134,11 @@ FitResults FitResultsFromJson(const JsonCursor& root) {
       p.summary.missing = sj.GetInt("missing", 0);
       p.summary.mean_iterations = sj.GetDouble("mean_iterations", 0);
       p.summary.seconds = sj.GetDouble("seconds", 0);
+      p.summary.monocular = sj.GetBool("monocular", false);
+      p.summary.height_scale = sj.GetDouble("height_scale", 1.0);
+      p.summary.floor_height_m = sj.Has("floor_height_m") && !sj["floor_height_m"].raw().is_null()
+                                     ? sj.GetDouble("floor_height_m", 0)
+                                     : std::numeric_limits<double>::quiet_NaN();
     }
     const JsonCursor frames = pj["frames"];
     frames.RequireArray();

@@ -179,11 +179,31 @@ struct PeoplePriors {
   std::vector<std::optional<BoneDataOverride>> face;
   const BonePopulationPrior* Population(size_t i) const { return population.empty() ? nullptr : &population[i]; }
   const std::optional<BoneDataOverride>* Face(size_t i) const { return face.empty() ? nullptr : &face[i]; }
+  // FitOptions::scene_floor: the median of the people's own floor heights (none
+  // with fewer than two people or when nobody has one).
+  std::optional<double> floor;
 };
+
+std::optional<double> SceneFloor(const Rig& rig, const std::vector<PersonObservations>& people, const FitOptions& o) {
+  if (!o.scene_floor || people.size() < 2) return std::nullopt;
+  NaiveTriangulationOptions tri_opt;
+  tri_opt.min_confidence = o.min_confidence;
+  std::vector<double> floors;
+  for (const PersonObservations& p : people) {
+    std::vector<NaiveTriangulationResult> tri;
+    tri.reserve(p.frames.size());
+    for (const MultiViewPose2D& views : p.frames) tri.push_back(TriangulatePose(rig, views, tri_opt));
+    if (const std::optional<double> h = FloorHeight(tri)) floors.push_back(*h);
+  }
+  if (floors.empty()) return std::nullopt;
+  std::nth_element(floors.begin(), floors.begin() + floors.size() / 2, floors.end());
+  return floors[floors.size() / 2];
+}
 
 PeoplePriors PopulationPriors(const Rig& rig, const std::vector<PersonObservations>& people, const FitOptions& o,
                               int num_threads) {
   PeoplePriors out;
+  out.floor = SceneFloor(rig, people, o);
   if (!o.bone_population_prior || !o.debias_bone_lengths || o.bone_prior_relative_sd <= 0 || people.size() < 2)
     return out;
   NaiveTriangulationOptions tri_opt;
@@ -218,14 +238,17 @@ class PersonFitter {
  public:
   // `face`: the person's rigid-head face data when already solved (PeoplePriors);
   // null: Prepare solves it.
+  // `scene_floor`: FitOptions::scene_floor's floor height (PeoplePriors::floor).
   PersonFitter(const Rig& rig, const PersonObservations& person, const FitOptions& options,
                const BonePopulationPrior* population = nullptr,
-               const std::optional<BoneDataOverride>* face = nullptr)
+               const std::optional<BoneDataOverride>* face = nullptr,
+               std::optional<double> scene_floor = std::nullopt)
       : rig_(rig),
         person_(person),
         opt_(options),
         population_(population),
         face_(face),
+        scene_floor_(scene_floor),
         cams_(MakeProjectors(rig)),
         inputs_(rig.InputCameras()) {
     shaping_.s = opt_.s;
@@ -255,6 +278,24 @@ class PersonFitter {
                                          : EstimateBoneLengths(out.naive, bl);
     lengths_ = out.bones.Lengths();
     floor_height_ = FloorHeight(tri);
+    if (!floor_height_ && opt_.scene_floor) floor_height_ = scene_floor_;
+    // At least 10 frames with a floor depth: a track fragment of a few frames would
+    // otherwise start a skeleton that coasts for the rest of the clip.
+    monocular_ = opt_.monocular_start && floor_height_ && !AnyTwoViewStart() && MonocularNecks().size() >= 10;
+    height_scale_ = 1.0;
+    if (monocular_) {
+      if (const std::optional<double> r = ApparentHeightScale()) {
+        // The lengths are priors only (nothing triangulated): the apparent height
+        // scales them all.
+        height_scale_ = *r;
+        for (int b = 0; b < kNumBones; ++b) {
+          lengths_[b] *= *r;
+          out.bones.bones[b].length_m *= *r;
+          out.bones.bones[b].trimmed_mean_m *= *r;
+        }
+        out.bones.scale *= *r;
+      }
+    }
 
     // Cameras that are not inputs (the evaluation camera) get zeros: Eigen leaves a
     // default-constructed vector uninitialised, and Resume compares every camera's psi.
@@ -309,6 +350,11 @@ class PersonFitter {
     for (size_t c = 0; c < psi_.size(); ++c)
       for (int j = 0; j < kNumJoints; ++j)
         psi_change = std::max(psi_change, (psi_[c][j] - previous.psi[c][j]).cwiseAbs().maxCoeff());
+    const double floor_now = floor_height_.value_or(std::numeric_limits<double>::quiet_NaN());
+    const double floor_then = previous.summary.floor_height_m;
+    if (!(floor_now == floor_then || (std::isnan(floor_now) && std::isnan(floor_then))) ||
+        previous.summary.monocular != monocular_)
+      return Fail(why, "the floor height changed (the other people's, FitOptions::scene_floor)");
     char buf[160];
     if (bone_change > opt_.resume_bone_tolerance_m) {
       std::snprintf(buf, sizeof buf, "the bone lengths changed (by up to %.3g mm)", 1e3 * bone_change);
@@ -363,6 +409,9 @@ class PersonFitter {
     }
     const int solved = out.summary.fitted + out.summary.single_view;
     out.summary.mean_iterations = solved > 0 ? static_cast<double>(total_iterations) / solved : 0;
+    out.summary.monocular = monocular_;
+    out.summary.height_scale = height_scale_;
+    out.summary.floor_height_m = floor_height_.value_or(std::numeric_limits<double>::quiet_NaN());
     out.summary.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
@@ -483,6 +532,8 @@ class PersonFitter {
     back.tri_.assign(tri_.rbegin(), tri_.rend());
     back.lengths_ = lengths_;
     back.floor_height_ = floor_height_;  // the floor contact and floor depth of its single-view frames
+    back.monocular_ = monocular_;
+    back.height_scale_ = height_scale_;
     back.psi_ = psi_;
     for (auto& per_camera : back.psi_)
       for (auto& m : per_camera) m = -m;
@@ -587,16 +638,23 @@ class PersonFitter {
   void BlendGaps(const PersonFitter& back, const std::vector<FitFrame>& bframes,
                  const std::vector<Eigen::Vector3d>& forward_root, std::vector<FitFrame>* frames) {
     const int nf = static_cast<int>(frames->size());
-    auto gap = [](FitStatus st) { return st == FitStatus::kSingleView || st == FitStatus::kCoasting; };
+    // A monocular person (FitOptions::monocular_start) has no two-view frames: its
+    // single-view frames are the ends, and the gaps its coasting runs.
+    auto end = [&](FitStatus st) {
+      return st == FitStatus::kFitted || (monocular_ && st == FitStatus::kSingleView);
+    };
+    auto gap = [&](FitStatus st) {
+      return st == FitStatus::kCoasting || (!monocular_ && st == FitStatus::kSingleView);
+    };
     int f = 0;
     while (f < nf) {
-      if (!gap((*frames)[f].status) || f == 0 || (*frames)[f - 1].status != FitStatus::kFitted) {
+      if (!gap((*frames)[f].status) || f == 0 || !end((*frames)[f - 1].status)) {
         ++f;
         continue;
       }
       int e = f;
       while (e < nf && gap((*frames)[e].status)) ++e;
-      if (e >= nf || (*frames)[e].status != FitStatus::kFitted) {
+      if (e >= nf || !end((*frames)[e].status)) {
         f = e;
         continue;
       }
@@ -1001,6 +1059,102 @@ class PersonFitter {
     return Eigen::Vector3d(c + u * ((1 - wf) * rho_e + wf * rho_f));
   }
 
+  // FitOptions::monocular_start: whether some frame shows the person to two or more
+  // cameras well enough for InitialState (then the usual two-view start, and the
+  // lead-in, serve).
+  bool AnyTwoViewStart() const {
+    for (size_t f = 0; f < person_.frames.size(); ++f) {
+      int n = 0;
+      Views(person_.frames[f], &n);
+      SkeletonState s;
+      if (n >= 2 && InitialState(tri_[f].pose, opt_.min_init_joints, &s)) return true;
+    }
+    return false;
+  }
+
+  // The point over the floor depth (FloorDepth) on camera `cam`'s ray through the
+  // view's neck keypoint; nullopt without a floor depth, a neck or a ray within 60
+  // degrees of the horizontal.
+  std::optional<Eigen::Vector3d> MonocularNeck(int cam, const Pose2D& view) const {
+    const std::optional<double> d = FloorDepth(cam, view);
+    if (!d || !Usable(view.joints[kNeck], opt_.min_confidence)) return std::nullopt;
+    const std::optional<Ray> ray = rig_.cameras[static_cast<size_t>(cam)].PixelRay(view.joints[kNeck].px);
+    if (!ray) return std::nullopt;
+    const double horizontal = ray->direction.head<2>().norm();
+    if (horizontal < 0.5) return std::nullopt;
+    return Eigen::Vector3d(ray->origin + ray->direction * (*d / horizontal));
+  }
+
+  // MonocularNeck of every single-view frame that has one.
+  std::vector<Eigen::Vector3d> MonocularNecks() const {
+    std::vector<Eigen::Vector3d> out;
+    for (const MultiViewPose2D& frame : person_.frames) {
+      int n = 0;
+      const std::vector<const Pose2D*> views = Views(frame, &n);
+      if (n != 1) continue;
+      for (int c : inputs_)
+        if (views[c])
+          if (const std::optional<Eigen::Vector3d> p = MonocularNeck(c, *views[c])) out.push_back(*p);
+    }
+    return out;
+  }
+
+  // A start from one camera: the neutral skeleton with its neck at MonocularNeck,
+  // facing the camera (FitOne tries the other quarter turns).
+  bool MonocularInitialState(int cam, const Pose2D& view, SkeletonState* state) const {
+    const std::optional<Eigen::Vector3d> root = MonocularNeck(cam, view);
+    if (!root) return false;
+    Eigen::Vector3d forward = rig_.cameras[static_cast<size_t>(cam)].position - *root;
+    forward.z() = 0;
+    if (forward.norm() < 1e-6) return false;
+    forward.normalize();
+    const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+    Eigen::Matrix3d body;
+    body.col(0) = forward;
+    body.col(1) = up.cross(forward);
+    body.col(2) = up;
+    std::array<Eigen::Vector3d, kNumBones> dirs;
+    for (int b = 0; b < kNumBones; ++b) dirs[b] = body * NeutralDirection(b);
+    *state = StateFromDirections(*root, body, dirs);
+    return true;
+  }
+
+  // The root target of a monocular frame: the floor depth along the camera's ray to
+  // the start's root; the start's root itself without a floor depth (the depth held).
+  // (A gate against ankle outliers, dropping floor depths more than 3 or 4
+  // single_view_floor_depth_sd from the start's, was mixed: docs/fitting.md.)
+  Eigen::Vector3d MonocularTarget(int cam, const Pose2D& view, const SkeletonState& start) const {
+    const Eigen::Vector3d c = rig_.cameras[static_cast<size_t>(cam)].position;
+    const double rho = (start.root - c).norm();
+    if (rho < 1e-6) return start.root;
+    const Eigen::Vector3d u = (start.root - c) / rho;
+    const double horizontal = u.head<2>().norm();
+    const std::optional<double> d = FloorDepth(cam, view);
+    if (!d || horizontal < 0.5) return start.root;
+    return Eigen::Vector3d(c + u * (*d / horizontal));
+  }
+
+  // The apparent height (FitOptions::monocular_start): the median over single-view
+  // frames of MonocularNeck's height above the floor, over the skeleton's standing
+  // neck height above its ankles (NeutralDirection, both legs averaged); clamped to
+  // [0.75, 1.3]; nullopt from fewer than 5 frames. No allowance for the gait: on the
+  // people two cameras see (their lengths from the data) the same ratio is 0.96-1.06,
+  // median 1.00 (docs/fitting.md "One camera only").
+  std::optional<double> ApparentHeightScale() const {
+    if (!floor_height_) return std::nullopt;
+    std::vector<double> h;
+    for (const Eigen::Vector3d& p : MonocularNecks()) h.push_back(p.z() - *floor_height_);
+    if (h.size() < 5) return std::nullopt;
+    std::nth_element(h.begin(), h.begin() + h.size() / 2, h.end());
+    double standing = 0;
+    for (int j : {kRHip, kRKnee, kRAnkle, kLHip, kLKnee, kLAnkle}) {
+      const int b = BoneOfJoint(j);
+      standing -= 0.5 * lengths_[b] * NeutralDirection(b).z();
+    }
+    if (standing <= 0) return std::nullopt;
+    return std::clamp(h[h.size() / 2] / standing, 0.75, 1.3);
+  }
+
   // Horizontal distance from camera `cam` to where its ray through the nearer of the
   // view's detected ankles meets the person's floor (FloorHeight); nullopt without a
   // floor height, a usable ankle, or a ray at least 5 degrees below the horizon. A
@@ -1298,6 +1452,18 @@ class PersonFitter {
         prev_ = prev2_ = FrameHistory{};
       }
     }
+    int seeing = -1;  // the one camera of a single-view frame
+    for (int c : inputs_)
+      if (views[c]) seeing = c;
+    if (restart && !fresh && monocular_ && num_views == 1) {
+      SkeletonState init;
+      if (MonocularInitialState(seeing, *views[seeing], &init)) {
+        state_ = init;
+        initialised_ = true;
+        fresh = true;
+        prev_ = prev2_ = FrameHistory{};
+      }
+    }
     if (!initialised_) {
       ff->status = FitStatus::kMissing;
       ff->pose = Pose3D{};
@@ -1324,12 +1490,23 @@ class PersonFitter {
                                            : *views[c];
     }
     int iterations = 0;
-    int seeing = -1;  // the one camera of a single-view frame
-    for (int c : inputs_)
-      if (views[c]) seeing = c;
-    const std::optional<Eigen::Vector3d> root_target =
-        num_views == 1 && !fresh ? AnchorTarget(frame_index, seeing, views[seeing]) : std::nullopt;
+    std::optional<Eigen::Vector3d> root_target;
+    if (num_views == 1 && monocular_)
+      root_target = MonocularTarget(seeing, *views[seeing], start);
+    else if (num_views == 1 && !fresh)
+      root_target = AnchorTarget(frame_index, seeing, views[seeing]);
     Hypothesis best = SolveHypothesis(start, std::move(used0), views, fresh, 0, root_target, &iterations);
+    // FitOptions::monocular_start: one camera cannot tell which way the person faces
+    // at the start; the four quarter turns about the neck compete on eq. 7's cost.
+    if (fresh && monocular_ && num_views == 1) {
+      for (int k = 1; k < 4; ++k) {
+        const SkeletonState start_k = TurnedAboutNeck(start, k * 0.5 * kPi);
+        std::vector<Pose2D> used_k(cams_.size());
+        used_k[seeing] = *views[seeing];
+        Hypothesis h = SolveHypothesis(start_k, std::move(used_k), views, fresh, 0, root_target, &iterations);
+        if (HypothesisCost(h) < HypothesisCost(best)) best = std::move(h);
+      }
+    }
     // Mirrored-skeleton hypothesis (FitOptions::mirror_skeleton): when the swap
     // check un-swapped a group in some camera, the skeleton may be the one that is
     // mirrored (a fast turn); solve again with the skeleton's groups mirrored and
@@ -1440,7 +1617,10 @@ class PersonFitter {
       }
     }
     if (fresh) two_view_roots_.clear();
-    if (num_views >= 2) {
+    // A monocular person's single-view roots stand in for the two-view ones: the
+    // coasting velocity (TwoViewVelocity) comes from them, over anchor_window frames,
+    // not from the last step, whose depth the floor's noise dominates.
+    if (num_views >= 2 || (monocular_ && num_views == 1)) {
       two_view_roots_.push_back({frame_index, solved.root});
       if (two_view_roots_.size() > 64) two_view_roots_.erase(two_view_roots_.begin());
     }
@@ -1509,6 +1689,7 @@ class PersonFitter {
   FitOptions opt_;
   const BonePopulationPrior* population_ = nullptr;  // not owned; null: the generic prior
   const std::optional<BoneDataOverride>* face_ = nullptr;  // not owned; null: Prepare solves the bundle
+  std::optional<double> scene_floor_;  // PeoplePriors::floor
   std::vector<CameraProjector> cams_;
   std::vector<int> inputs_;
   ResidualShaping shaping_;
@@ -1521,7 +1702,9 @@ class PersonFitter {
   Eigen::Vector3d velocity_ = Eigen::Vector3d::Zero();
   FrameHistory prev_, prev2_;
   std::vector<NaiveTriangulationResult> tri_;
-  std::optional<double> floor_height_;  // FloorHeight(tri_)
+  std::optional<double> floor_height_;  // FloorHeight(tri_), else the scene's (FitOptions::scene_floor)
+  bool monocular_ = false;              // FitOptions::monocular_start applies (no two-view start)
+  double height_scale_ = 1.0;           // its apparent-height scale of the bone lengths
   std::vector<std::pair<int, Eigen::Vector3d>> two_view_roots_;  // since the last (re)start
   std::vector<std::optional<SkeletonState>> solved_states_;  // two-view frames of this pass
   std::vector<std::vector<ProjectionEntry>> solved_cv_;       // their lambda_cv entries
@@ -1654,6 +1837,7 @@ std::string ResumeKey(const Rig& rig, const FitOptions& o) {
     << o.restart_distance_m << ' ' << o.single_view_root_weight << ' ' << o.single_view_velocity_decay << ' '
     << o.anchor_window << ' ' << o.single_view_floor_weight << ' ' << o.single_view_floor_depth_sd << ' '
     << o.single_view_velocity_sd << ' ' << o.bidirectional_gaps << ' ' << o.bidirectional_lead_in << ' '
+    << o.scene_floor << ' ' << o.monocular_start << ' '
     << o.swap_ratio << ' ' << o.mirror_skeleton << ' ' << o.mirror_min_views << ' ' << o.mirror_cost_ratio << ' '
     << o.turn_check << ' ' << o.turn_min_deg << ' ' << o.bidirectional << ' ' << o.branch_check << ' '
     << o.smoother_window << ' '
@@ -1717,11 +1901,12 @@ PersonFit RefitOne(const Rig& rig, const PersonObservations& person, const FitOp
                    const PersonFit* previous, int from_frame, const std::function<bool()>& tick,
                    const std::function<void(long)>& grow, RefitInfo* info,
                    const BonePopulationPrior* population = nullptr,
-                   const std::optional<BoneDataOverride>* face = nullptr) {
+                   const std::optional<BoneDataOverride>* face = nullptr,
+                   std::optional<double> scene_floor = std::nullopt) {
   RefitInfo local;
   RefitInfo& in = info ? *info : local;
   in = RefitInfo{};
-  PersonFitter fitter(rig, person, options, population, face);
+  PersonFitter fitter(rig, person, options, population, face, scene_floor);
   fitter.SetTick(tick);
   std::string why = "no previous fit";
   if (previous) {
@@ -1835,7 +2020,7 @@ RefitPeopleResult RefitPeople(const Rig& rig, const std::vector<PersonObservatio
       try {
         const PersonRefitRequest r = request(i);
         out.people[i] = RefitOne(rig, people[i], options, r.previous, r.from_frame, tick, grow, &out.info[i],
-                                 priors.Population(i), priors.Face(i));
+                                 priors.Population(i), priors.Face(i), priors.floor);
       } catch (const FitCancelled&) {
         cancelled = true;
       } catch (...) {
@@ -1864,7 +2049,7 @@ std::vector<PersonFit> FitPeople(const Rig& rig, const std::vector<PersonObserva
   std::mutex progress_mutex;
   ForEachPerson(
       people.size(), num_threads,
-      [&](size_t i) { out[i] = PersonFitter(rig, people[i], options, priors.Population(i), priors.Face(i)).Run(); },
+      [&](size_t i) { out[i] = PersonFitter(rig, people[i], options, priors.Population(i), priors.Face(i), priors.floor).Run(); },
       [&]() {
         const int d = ++done;
         if (progress) {

@@ -9,6 +9,7 @@
 
 #include <array>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -198,6 +199,20 @@ struct FitOptions {
   // (sd single_view_floor_depth_sd, metres). <= 0: off.
   double single_view_floor_depth_sd = 0.16;
   double single_view_velocity_sd = 0.004;
+  // Ours (docs/fitting.md "One camera only"): a person of FitPeople / RefitPeople
+  // with no floor height of their own (fewer than 5 triangulated ankles) takes the
+  // scene's, the median of the other people's.
+  bool scene_floor = true;
+  // Ours (docs/fitting.md "One camera only"): a person that no frame shows to two
+  // cameras well enough to start from (InitialState) is fitted from one camera: it
+  // starts where the ray to its neck stands over the point where the ray to its
+  // planted ankle meets the floor, facing the best of four directions (eq. 7's cost
+  // after the first solve); every frame's root target is that floor depth along the
+  // ray to the predicted root; the bone lengths (priors only) are scaled so that the
+  // neck's median height above the floor there is the skeleton's standing height.
+  // Needs a floor height (own or the scene's). Flagged in PersonFitSummary::monocular;
+  // every frame is single-view.
+  bool monocular_start = true;
   double swap_ratio = 0.5;
   // Mirrored-skeleton hypothesis (ours; docs/fitting.md): when the swap check
   // un-swaps a group in some camera, also solve with the skeleton's group mirrored
@@ -273,6 +288,12 @@ struct FitOptions {
 
 struct PersonFitSummary {
   int fitted = 0, single_view = 0, coasting = 0, missing = 0;
+  // FitOptions::monocular_start: fitted from one camera only, the depth from the floor
+  // and the bone lengths scaled by `height_scale` (the apparent height; 1 otherwise).
+  bool monocular = false;
+  double height_scale = 1.0;
+  // The floor height (world z, metres) the floor contact and depth used; NaN: none.
+  double floor_height_m = std::numeric_limits<double>::quiet_NaN();
   double mean_iterations = 0;
   double seconds = 0;  // wall time of this person's fit
 };

@@ -1,5 +1,6 @@
 #include "engine/export/skeleton_export.h"
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -110,9 +111,20 @@ TEST(FitResultsIo, RoundTrip) {
   r.people[0].bones.bones[BoneOfJoint(kLEar)].data_m = 0.11;
   r.people[0].bones.bones[BoneOfJoint(kLEar)].data_se_m = 0.004;
   r.people[0].bones.bones[BoneOfJoint(kLEar)].prior_weight = 0.25;
+  r.people[0].summary.monocular = true;
+  r.people[0].summary.height_scale = 0.93;
+  r.people[0].summary.floor_height_m = 0.07;
+  r.people.push_back(SmallFit(2));
+  r.people[1].summary.floor_height_m = std::nan("");  // no floor height: null in the file, NaN back
   SaveFitResults(r, dir / "res" / "skeletons.json");
   const FitResults back = LoadFitResults(dir / "res" / "skeletons.json");
-  ASSERT_EQ(back.people.size(), 1u);
+  ASSERT_EQ(back.people.size(), 2u);
+  EXPECT_TRUE(back.people[0].summary.monocular);
+  EXPECT_DOUBLE_EQ(back.people[0].summary.height_scale, 0.93);
+  EXPECT_DOUBLE_EQ(back.people[0].summary.floor_height_m, 0.07);
+  EXPECT_FALSE(back.people[1].summary.monocular);
+  EXPECT_DOUBLE_EQ(back.people[1].summary.height_scale, 1.0);
+  EXPECT_TRUE(std::isnan(back.people[1].summary.floor_height_m));
   const PersonFit &a = r.people[0], &b = back.people[0];
   EXPECT_EQ(b.person_id, 7);
   ASSERT_EQ(b.frames.size(), a.frames.size());

@@ -846,6 +846,52 @@ TEST(RefitPeople, MatchesFitPeopleResumesAndCancels) {
 // FitOptions::bone_population_prior: each person's face-bone prior comes from the
 // other people's trim-corrected estimates (leave-one-out), the body bones keep the
 // generic prior, and RefitPeople (the GUI) gives the same fit as FitPeople (the CLI).
+// FitOptions::monocular_start and scene_floor: a person camera b never sees has no
+// triangulation, no floor of their own and no two-view start. With the scene's
+// floor (the other person's) they are fitted from camera a alone, every frame
+// single-view and flagged; their bone lengths (priors) are scaled by the apparent
+// height. The person both cameras see fits as before.
+TEST(FitPeople, APersonOnlyOneCameraSeesIsFittedFromTheFloor) {
+  const Rig rig = StereoRig();
+  constexpr int kFrames = 60;
+  SyntheticSceneSpec spec = OneWalker(kFrames, Noise2DSpec::OpenPoseLike());
+  WalkerSpec short_walker;
+  short_walker.height_m = 1.60;
+  short_walker.centre = Eigen::Vector2d(1, -3);
+  spec.people.push_back(short_walker);
+  const SyntheticScene scene = MakeSyntheticScene(rig, spec);
+  std::vector<PersonObservations> obs = scene.observed;
+  for (MultiViewPose2D& views : obs[1].frames) views[1].reset();
+  FitOptions off;
+  off.monocular_start = false;
+  const auto fits = FitPeople(rig, obs, FitOptions{}, 1), without = FitPeople(rig, obs, off, 1);
+  const PersonFit& mono = fits[1];
+  ExpectFinite(mono);
+  EXPECT_FALSE(fits[0].summary.monocular);
+  ASSERT_TRUE(mono.summary.monocular);
+  EXPECT_EQ(mono.summary.fitted, 0);
+  EXPECT_GE(mono.summary.single_view, kFrames - 5);
+  EXPECT_EQ(mono.summary.floor_height_m, fits[0].summary.floor_height_m);  // the scene's: the other person's
+  EXPECT_EQ(without[1].summary.missing, kFrames);  // no start without it
+  ExpectSameFrames(fits[0], without[0], 0, kFrames, 0.0);
+  // 1.60 m against the generic 1.75 m: the apparent height scales the lengths.
+  EXPECT_NEAR(mono.summary.height_scale, 1.60 / 1.75, 0.04);
+  const double leg = mono.bones.Length(BoneOfJoint(kRKnee)) + mono.bones.Length(BoneOfJoint(kRAnkle));
+  const double leg_gt = scene.gt_bones[1][BoneOfJoint(kRKnee)] + scene.gt_bones[1][BoneOfJoint(kRAnkle)];
+  std::vector<double> neck;
+  for (int f = 0; f < kFrames; ++f)
+    if (mono.frames[f].status == FitStatus::kSingleView)
+      neck.push_back((mono.frames[f].pose.joints[kNeck] - scene.gt[1][f].joints[kNeck]).norm());
+  std::sort(neck.begin(), neck.end());
+  const double median_neck = neck[neck.size() / 2];
+  std::printf("one camera only: height scale %.3f (truth %.3f), leg %.3f / %.3f m, neck median %.3f m, worst %.3f m\n",
+              mono.summary.height_scale, 1.60 / 1.75, leg, leg_gt, median_neck, neck.back());
+  // Measured: scale 0.929, leg -4.4 %, neck median 0.177 m, worst 1.01 m (one frame
+  // whose ankle detection is an outlier).
+  EXPECT_NEAR(leg / leg_gt, 1.0, 0.06);
+  EXPECT_LT(median_neck, 0.25);
+}
+
 TEST(FitPeople, ThePopulationPriorPoolsTheOtherPeople) {
   const Rig rig = StereoRig();
   const SyntheticScene scene = ThreeWalkers(rig);
