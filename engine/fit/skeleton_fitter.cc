@@ -1073,12 +1073,23 @@ class PersonFitter {
   }
 
   // The point over the floor depth (FloorDepth) on camera `cam`'s ray through the
-  // view's neck keypoint; nullopt without a floor depth, a neck or a ray within 60
+  // view's neck keypoint (else the mean of the rays through both shoulders: COCO's
+  // neck is their midpoint); nullopt without a floor depth, a neck or a ray within 60
   // degrees of the horizontal.
   std::optional<Eigen::Vector3d> MonocularNeck(int cam, const Pose2D& view) const {
     const std::optional<double> d = FloorDepth(cam, view);
-    if (!d || !Usable(view.joints[kNeck], opt_.min_confidence)) return std::nullopt;
-    const std::optional<Ray> ray = rig_.cameras[static_cast<size_t>(cam)].PixelRay(view.joints[kNeck].px);
+    if (!d) return std::nullopt;
+    const RigCamera& camera = rig_.cameras[static_cast<size_t>(cam)];
+    std::optional<Ray> ray;
+    if (Usable(view.joints[kNeck], opt_.min_confidence)) {
+      ray = camera.PixelRay(view.joints[kNeck].px);
+    } else if (Usable(view.joints[kRShoulder], opt_.min_confidence) &&
+               Usable(view.joints[kLShoulder], opt_.min_confidence)) {
+      const std::optional<Ray> r = camera.PixelRay(view.joints[kRShoulder].px);
+      const std::optional<Ray> l = camera.PixelRay(view.joints[kLShoulder].px);
+      if (r && l && (r->direction + l->direction).norm() > 1e-6)
+        ray = Ray{r->origin, (r->direction + l->direction).normalized()};
+    }
     if (!ray) return std::nullopt;
     const double horizontal = ray->direction.head<2>().norm();
     if (horizontal < 0.5) return std::nullopt;

@@ -886,7 +886,7 @@ TEST(FitPeople, APersonOnlyOneCameraSeesIsFittedFromTheFloor) {
   const double median_neck = neck[neck.size() / 2];
   std::printf("one camera only: height scale %.3f (truth %.3f), leg %.3f / %.3f m, neck median %.3f m, worst %.3f m\n",
               mono.summary.height_scale, 1.60 / 1.75, leg, leg_gt, median_neck, neck.back());
-  // Measured: scale 0.929, leg -4.4 %, neck median 0.177 m, worst 1.01 m (one frame
+  // Measured: scale 0.929, leg -4.4 %, neck median 0.183 m, worst 1.00 m (one frame
   // whose ankle detection is an outlier).
   EXPECT_NEAR(leg / leg_gt, 1.0, 0.06);
   EXPECT_LT(median_neck, 0.25);
