@@ -61,8 +61,8 @@ struct BoneLengthOptions {
   // prior_relative_sd count as prior_relative_sd.
   double population_relative_sd = 0.06;
   // The same for the body bones (ours, session 24): > 0 pools them too, with this
-  // person-to-person spread; 0 keeps their generic prior (docs/fitting.md
-  // "Population prior": body-bone error 2.76 -> 2.45 % on the 75 preset people).
+  // person-to-person spread; 0 keeps their generic prior (docs/fitting.md "The body
+  // bones pooled too": body-bone error 2.76 -> 2.45 % on the 75 preset people).
   double population_body_relative_sd = 0.06;
 };
 
