@@ -843,9 +843,6 @@ TEST(RefitPeople, MatchesFitPeopleResumesAndCancels) {
   EXPECT_THROW(RefitPeople(rig, scene.observed, opt, {{nullptr, 0}}), Error);
 }
 
-// FitOptions::bone_population_prior: each person's face-bone prior comes from the
-// other people's trim-corrected estimates (leave-one-out), the body bones keep the
-// generic prior, and RefitPeople (the GUI) gives the same fit as FitPeople (the CLI).
 // FitOptions::monocular_start and scene_floor: a person camera b never sees has no
 // triangulation, no floor of their own and no two-view start. With the scene's
 // floor (the other person's) they are fitted from camera a alone, every frame
@@ -892,6 +889,9 @@ TEST(FitPeople, APersonOnlyOneCameraSeesIsFittedFromTheFloor) {
   EXPECT_LT(median_neck, 0.25);
 }
 
+// FitOptions::bone_population_prior: each person's bone priors (face and body) come
+// from the other people's trim-corrected estimates (leave-one-out), and RefitPeople
+// (the GUI) gives the same fit as FitPeople (the CLI).
 TEST(FitPeople, ThePopulationPriorPoolsTheOtherPeople) {
   const Rig rig = StereoRig();
   const SyntheticScene scene = ThreeWalkers(rig);

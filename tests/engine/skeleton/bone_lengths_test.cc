@@ -297,8 +297,11 @@ TEST(BonePopulationPrior, PoolsTheOtherPeoplesBodyProportions) {
   }
   // Measured 13.2 % -> 8.7 %: the person's own count-trimmed data is short.
   EXPECT_LT(err_pooled, 0.7 * err_generic) << err_pooled << " vs " << err_generic;
-  for (int b = 0; b < kNumBones; ++b)  // the face bones are pooled either way
-    if (IsFaceBone(b)) EXPECT_EQ(pooled.Length(b), generic.Length(b)) << "face bone " << b;
+  for (int b = 0; b < kNumBones; ++b) {  // the face bones are pooled either way
+    if (IsFaceBone(b)) {
+      EXPECT_EQ(pooled.Length(b), generic.Length(b)) << "face bone " << b;
+    }
+  }
 }
 
 TEST(Kinematics, TemplatedForwardKinematicsMatchesApplyIncrement) {
