@@ -279,12 +279,14 @@ class PersonFitter {
     lengths_ = out.bones.Lengths();
     floor_height_ = FloorHeight(tri);
     if (!floor_height_ && opt_.scene_floor) floor_height_ = scene_floor_;
-    // At least 10 frames with a floor depth: a track fragment of a few frames would
-    // otherwise start a skeleton that coasts for the rest of the clip.
-    monocular_ = opt_.monocular_start && floor_height_ && !AnyTwoViewStart() && MonocularNecks().size() >= 10;
     height_scale_ = 1.0;
-    if (monocular_) {
-      if (const std::optional<double> r = ApparentHeightScale()) {
+    monocular_ = false;
+    if (opt_.monocular_start && floor_height_ && !AnyTwoViewStart()) {
+      // At least 10 frames with a floor depth: a track fragment of a few frames would
+      // otherwise start a skeleton that coasts for the rest of the clip.
+      const std::vector<Eigen::Vector3d> necks = MonocularNecks();
+      monocular_ = necks.size() >= 10;
+      if (const std::optional<double> r = monocular_ ? ApparentHeightScale(necks) : std::nullopt) {
         // The lengths are priors only (nothing triangulated): the apparent height
         // scales them all.
         height_scale_ = *r;
@@ -1050,13 +1052,21 @@ class PersonFitter {
     const double rho_e = (target - c).norm();
     if (rho_e < 1e-6) return target;
     const Eigen::Vector3d u = (target - c) / rho_e;
-    const double horizontal = u.head<2>().norm();
-    const std::optional<double> d_floor = FloorDepth(cam, *view);
-    if (!d_floor || horizontal < 0.5) return target;
-    const double rho_f = *d_floor / horizontal;
+    const std::optional<double> rho_f = FloorRange(cam, *view, u);
+    if (!rho_f) return target;
     const double se = opt_.single_view_velocity_sd * (f - fa), sf = opt_.single_view_floor_depth_sd;
     const double wf = se * se / (se * se + sf * sf);
-    return Eigen::Vector3d(c + u * ((1 - wf) * rho_e + wf * rho_f));
+    return Eigen::Vector3d(c + u * ((1 - wf) * rho_e + wf * *rho_f));
+  }
+
+  // The distance along the unit direction `u` from camera `cam` to the point over the
+  // floor depth (FloorDepth / the horizontal part of u); nullopt without a floor depth
+  // or for a direction within 60 degrees of the vertical (horizontal part < 0.5).
+  std::optional<double> FloorRange(int cam, const Pose2D& view, const Eigen::Vector3d& u) const {
+    const double horizontal = u.head<2>().norm();
+    const std::optional<double> d = FloorDepth(cam, view);
+    if (!d || horizontal < 0.5) return std::nullopt;
+    return *d / horizontal;
   }
 
   // FitOptions::monocular_start: whether some frame shows the person to two or more
@@ -1077,8 +1087,6 @@ class PersonFitter {
   // neck is their midpoint); nullopt without a floor depth, a neck or a ray within 60
   // degrees of the horizontal.
   std::optional<Eigen::Vector3d> MonocularNeck(int cam, const Pose2D& view) const {
-    const std::optional<double> d = FloorDepth(cam, view);
-    if (!d) return std::nullopt;
     const RigCamera& camera = rig_.cameras[static_cast<size_t>(cam)];
     std::optional<Ray> ray;
     if (Usable(view.joints[kNeck], opt_.min_confidence)) {
@@ -1091,9 +1099,9 @@ class PersonFitter {
         ray = Ray{r->origin, (r->direction + l->direction).normalized()};
     }
     if (!ray) return std::nullopt;
-    const double horizontal = ray->direction.head<2>().norm();
-    if (horizontal < 0.5) return std::nullopt;
-    return Eigen::Vector3d(ray->origin + ray->direction * (*d / horizontal));
+    const std::optional<double> rho = FloorRange(cam, view, ray->direction);
+    if (!rho) return std::nullopt;
+    return Eigen::Vector3d(ray->origin + ray->direction * *rho);
   }
 
   // MonocularNeck of every single-view frame that has one.
@@ -1139,23 +1147,21 @@ class PersonFitter {
     const double rho = (start.root - c).norm();
     if (rho < 1e-6) return start.root;
     const Eigen::Vector3d u = (start.root - c) / rho;
-    const double horizontal = u.head<2>().norm();
-    const std::optional<double> d = FloorDepth(cam, view);
-    if (!d || horizontal < 0.5) return start.root;
-    return Eigen::Vector3d(c + u * (*d / horizontal));
+    const std::optional<double> rho_f = FloorRange(cam, view, u);
+    return rho_f ? Eigen::Vector3d(c + u * *rho_f) : start.root;
   }
 
-  // The apparent height (FitOptions::monocular_start): the median over single-view
-  // frames of MonocularNeck's height above the floor, over the skeleton's standing
-  // neck height above its ankles (NeutralDirection, both legs averaged); clamped to
-  // [0.75, 1.3]; nullopt from fewer than 5 frames. No allowance for the gait: on the
+  // The apparent height (FitOptions::monocular_start): the median of the `necks`'
+  // heights above the floor (MonocularNecks), over the skeleton's standing neck
+  // height above its ankles (NeutralDirection, both legs averaged); clamped to
+  // [0.75, 1.3]; nullopt without necks. No allowance for the gait: on the
   // people two cameras see (their lengths from the data) the same ratio is 0.96-1.06,
   // median 1.00 (docs/fitting.md "One camera only").
-  std::optional<double> ApparentHeightScale() const {
+  std::optional<double> ApparentHeightScale(const std::vector<Eigen::Vector3d>& necks) const {
     if (!floor_height_) return std::nullopt;
     std::vector<double> h;
-    for (const Eigen::Vector3d& p : MonocularNecks()) h.push_back(p.z() - *floor_height_);
-    if (h.size() < 5) return std::nullopt;
+    for (const Eigen::Vector3d& p : necks) h.push_back(p.z() - *floor_height_);
+    if (h.empty()) return std::nullopt;
     std::nth_element(h.begin(), h.begin() + h.size() / 2, h.end());
     double standing = 0;
     for (int j : {kRHip, kRKnee, kRAnkle, kLHip, kLKnee, kLAnkle}) {
