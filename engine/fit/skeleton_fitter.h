@@ -118,6 +118,11 @@ struct FitOptions {
   bool bone_population_prior = true;
   double bone_population_relative_sd = 0.06;
   double bone_population_body_relative_sd = 0.06;  // 0: the body bones keep the generic prior
+  // BoneLengthOptions::dispersion_se and ::shoulder_span (session 25; docs/fitting.md
+  // "Honest standard errors and the shoulder span"): together, shoulder bones within
+  // 3 % 77 -> 97 of 150 on the 75 preset people, body-bone error 2.33 -> 2.17 %.
+  bool bone_dispersion_se = true;
+  bool bone_shoulder_span = true;
   // The face bones' data estimates from the rigid-head bundle (EstimateFaceShape,
   // engine/fit/face_shape.h; docs/fitting.md "Rigid-head face bones") instead of the
   // distances between triangulated face keypoints; the prior is blended as before,

@@ -35,6 +35,21 @@ Eigen::Vector3d DirectionByChild(int child, bool t_pose) {
   return d.normalized();
 }
 
+// The variance of a standard normal with `trim` cut off each end (1 for no trim).
+double TrimmedNormalVariance(double trim) {
+  if (!(trim > 0)) return 1.0;
+  // The upper cut point by bisection on the normal's tail, then the truncated
+  // normal's variance 1 - 2 z phi(z) / (1 - 2 trim).
+  double lo = 0, hi = 10;
+  for (int i = 0; i < 100; ++i) {
+    const double z = 0.5 * (lo + hi);
+    (0.5 * std::erfc(z / std::sqrt(2.0)) > trim ? lo : hi) = z;
+  }
+  const double z = 0.5 * (lo + hi);
+  const double pdf = std::exp(-0.5 * z * z) / std::sqrt(2 * M_PI);
+  return std::max(1e-6, 1 - 2 * z * pdf / (1 - 2 * trim));
+}
+
 }  // namespace
 
 double TrimmedMean(std::vector<double> values, double trim_fraction) {
@@ -171,11 +186,9 @@ BoneLengths EstimateBoneLengthsDebiased(const std::vector<NaiveTriangulationResu
   }
 
   const auto generic = DefaultBoneLengths(options.default_height_m);
-  std::array<bool, kNumBones> have{};
-  for (int b = 0; b < kNumBones; ++b) {
-    BoneLengthStats& st = out.bones[b];
-    const int a = kBones[b].parent, c = kBones[b].child;
-    const double l0 = st.estimated ? st.trimmed_mean_m : generic[b];
+  // The de-biased distance between joints a and c over the frames (l0 its rough
+  // size): false with fewer than min_samples frames.
+  auto distance = [&](int a, int c, double l0, int salt, double* len, double* se) {
     struct Sample {
       double c, w, v;
     };
@@ -189,7 +202,7 @@ BoneLengths EstimateBoneLengthsDebiased(const std::vector<NaiveTriangulationResu
       const double var = 4 * l0 * l0 * v + 2 * v * v + 1e-12;
       samples.push_back({l2 - v, 1.0 / var, v});
     }
-    if (static_cast<int>(samples.size()) < options.min_samples) continue;
+    if (static_cast<int>(samples.size()) < options.min_samples) return false;
     std::sort(samples.begin(), samples.end(), [](const Sample& x, const Sample& y) { return x.c < y.c; });
     const size_t n = samples.size();
     size_t cut = static_cast<size_t>(std::floor(n * options.trim_fraction));
@@ -207,7 +220,7 @@ BoneLengths EstimateBoneLengthsDebiased(const std::vector<NaiveTriangulationResu
     if (options.trim_correction) {
       const double observed = mean_l2;
       const double floor2 = 0.0625 * l0 * l0;
-      std::mt19937 rng(1234567u + static_cast<unsigned>(b));
+      std::mt19937 rng(1234567u + static_cast<unsigned>(salt));
       std::normal_distribution<double> n01(0.0, 1.0);
       constexpr int kDraws = 16;
       std::vector<Sample> sim(n * kDraws);
@@ -232,14 +245,90 @@ BoneLengths EstimateBoneLengthsDebiased(const std::vector<NaiveTriangulationResu
       }
     }
     // Standard error of the weighted mean of c (1 / sum w), and of L by the delta method.
-    const double se_l2 = std::sqrt(1.0 / sw);
+    double se_l2 = std::sqrt(1.0 / sw);
+    // Overdispersion (dispersion_se, ours): when the kept samples scatter more about
+    // their mean than their model variances allow (the pooled per-joint noise misses
+    // self-occluded keypoints' larger noise, left/right swaps, ...), the standard
+    // error grows by sqrt(phi), phi = sum w (c - mean)^2 / (kept - 1) over the
+    // variance share a normal keeps after the trim (0.4377 for 10 % off each end).
+    // Never below the model's standard error.
+    if (options.dispersion_se && n - 2 * cut > 2) {
+      const double m0 = swc / sw;
+      double chi = 0;
+      for (size_t i = cut; i < n - cut; ++i) chi += samples[i].w * (samples[i].c - m0) * (samples[i].c - m0);
+      const double trim_var = TrimmedNormalVariance(options.trim_fraction);
+      const double phi = chi / (n - 2 * cut - 1) / trim_var;
+      if (phi > 1) se_l2 *= std::sqrt(phi);
+    }
     const double floor_l = 0.25 * l0;
     const double l = std::sqrt(std::max(mean_l2, floor_l * floor_l));
-    st.data_m = l;
-    st.data_se_m = mean_l2 > floor_l * floor_l ? se_l2 / (2 * l) : l;  // no usable signal: huge se
-    have[b] = true;
+    *len = l;
+    *se = mean_l2 > floor_l * floor_l ? se_l2 / (2 * l) : l;  // no usable signal: huge se
+    return true;
+  };
+  std::array<bool, kNumBones> have{};
+  for (int b = 0; b < kNumBones; ++b) {
+    BoneLengthStats& st = out.bones[b];
+    const double l0 = st.estimated ? st.trimmed_mean_m : generic[b];
+    have[b] = distance(kBones[b].parent, kBones[b].child, l0, b, &st.data_m, &st.data_se_m);
   }
-
+  // The shoulder span (shoulder_span, ours): the OpenPose / COCO neck keypoint is
+  // the midpoint of the shoulders (its training labels are made so), or a little
+  // above it, so each shoulder bone is sqrt(h^2 + d^2) with h half the
+  // shoulder-to-shoulder distance and d the neck's distance from the shoulders'
+  // midpoint. h is measured over the two shoulder keypoints alone: half of it has
+  // about half the bone's noise and a quarter of its bias. d^2 is small, so its
+  // noise barely reaches the bone (dL = d(d^2) / 2L): the trimmed mean over the
+  // frames of |neck - midpoint|^2 less its noise, v_neck + (v_r + v_l) / 4, at
+  // least 0. Noise-free it is exact. The result is combined with each shoulder
+  // bone's own estimate by inverse variance (the two share the shoulder keypoint's
+  // noise, so the combined standard error is somewhat optimistic).
+  if (options.shoulder_span) {
+    const int br = BoneOfJoint(kRShoulder), bl = BoneOfJoint(kLShoulder);
+    const double l0 = (have[br] ? out.bones[br].data_m : generic[br]) + (have[bl] ? out.bones[bl].data_m : generic[bl]);
+    double span = 0, span_se = 0;
+    std::vector<double> offset2;
+    for (int f = 0; f < nf; ++f) {
+      const Pose3D& p = frames[f].pose;
+      bool ok = true;
+      for (int j : {kNeck, kRShoulder, kLShoulder}) ok = ok && p.valid[j] && sigma2[f][j] >= 0;
+      if (!ok) continue;
+      const auto v = [&](int j) { return sigma2[f][j] * frames[f].noise_factor[j]; };
+      const double q = (p.joints[kNeck] - 0.5 * (p.joints[kRShoulder] + p.joints[kLShoulder])).squaredNorm() -
+                       v(kNeck) - 0.25 * (v(kRShoulder) + v(kLShoulder));
+      if (std::isfinite(q)) offset2.push_back(q);
+    }
+    if (static_cast<int>(offset2.size()) >= options.min_samples &&
+        distance(kRShoulder, kLShoulder, l0, kNumBones, &span, &span_se)) {
+      // d^2 shrunk towards 0 (the labels' convention) unless it stands clear of its
+      // own standard error: d^2 max(0, 1 - (2 se / d^2)^2), se from the kept samples'
+      // scatter.
+      double d2 = TrimmedMean(offset2, options.trim_fraction);
+      {
+        std::vector<double> q = offset2;
+        std::sort(q.begin(), q.end());
+        const size_t cut = std::min(static_cast<size_t>(std::floor(q.size() * options.trim_fraction)), (q.size() - 1) / 2);
+        double ss = 0;
+        for (size_t i = cut; i < q.size() - cut; ++i) ss += (q[i] - d2) * (q[i] - d2);
+        const size_t kept = q.size() - 2 * cut;
+        const double se2 = kept > 1 ? ss / (kept - 1) / TrimmedNormalVariance(options.trim_fraction) / kept : 0;
+        d2 = d2 > 0 ? d2 * std::max(0.0, 1 - 4 * se2 / (d2 * d2)) : 0;
+      }
+      const double h = std::sqrt(0.25 * span * span + d2), h_se = 0.25 * span * span_se / h;
+      for (int b : {br, bl}) {
+        BoneLengthStats& st = out.bones[b];
+        if (have[b]) {
+          const double w1 = 1 / (h_se * h_se + 1e-12), w2 = 1 / (st.data_se_m * st.data_se_m + 1e-12);
+          st.data_m = (w1 * h + w2 * st.data_m) / (w1 + w2);
+          st.data_se_m = std::sqrt(1 / (w1 + w2));
+        } else {
+          st.data_m = h;
+          st.data_se_m = h_se;
+        }
+        have[b] = true;
+      }
+    }
+  }
   if (data)
     for (int b = 0; b < kNumBones; ++b)
       if (data->use[b] && data->length_m[b] > 0 && data->se_m[b] > 0) {

@@ -64,6 +64,13 @@ struct BoneLengthOptions {
   // person-to-person spread; 0 keeps their generic prior (docs/fitting.md "The body
   // bones pooled too": body-bone error 2.76 -> 2.45 % on the 75 preset people).
   double population_body_relative_sd = 0.06;
+  // De-biased estimator only: grow each data estimate's standard error when its
+  // samples scatter more than their noise model says (ours, session 25; docs/fitting.md
+  // "Honest standard errors and the shoulder span").
+  bool dispersion_se = true;
+  // De-biased estimator only: the shoulder bones also from half the shoulder span,
+  // as the neck keypoint is the shoulders' midpoint (ours, session 25; same section).
+  bool shoulder_span = true;
 };
 
 // The proportions of the other people of a project, as a prior on one person's bone

@@ -120,8 +120,10 @@ TEST(TriangulatePose, NoiseFactorAndResidualsFollowTheRayGeometry) {
 
 // Noisy two-camera observations of a standing skeleton moving about the scene:
 // the plain trimmed mean (section 3.3) is biased long, the de-biased estimate is not.
+// `neck_sigma_px` >= 0: the neck keypoint's own noise.
 std::vector<NaiveTriangulationResult> NoisyTriangulations(const Rig& rig, const std::array<double, kNumBones>& l,
-                                                          double sigma_px, int frames, unsigned seed = 7) {
+                                                          double sigma_px, int frames, unsigned seed = 7,
+                                                          double neck_sigma_px = -1) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> n01(0, 1);
   std::array<Eigen::Vector3d, kNumBones> dirs;
@@ -140,7 +142,8 @@ std::vector<NaiveTriangulationResult> NoisyTriangulations(const Rig& rig, const 
       for (int j = 0; j < kNumJoints; ++j) {
         auto px = rig.cameras[c].ProjectWorld(pose.joints[j]);
         if (!px) continue;
-        p2.joints[j] = {*px + sigma_px * Eigen::Vector2d(n01(rng), n01(rng)), 0.9};
+        const double sd = j == kNeck && neck_sigma_px >= 0 ? neck_sigma_px : sigma_px;
+        p2.joints[j] = {*px + sd * Eigen::Vector2d(n01(rng), n01(rng)), 0.9};
       }
       views[c] = p2;
     }
@@ -207,6 +210,68 @@ TEST(EstimateBoneLengthsDebiased, TheTrimCorrectionRemovesTheTrimsBiasUnderHeavy
   }
   EXPECT_LT(ea, -0.01) << "the count trim's bias this option exists to remove";
   EXPECT_LT(std::fabs(eb), 0.5 * std::fabs(ea)) << ea << " vs " << eb;
+}
+
+// BoneLengthOptions::dispersion_se: where the noise model is right the standard
+// errors are unchanged; where it understates the noise (here every joint's
+// residuals scaled down 100x, as if the noise were a tenth of what it is) the
+// model's standard errors shrink 10x and the dispersion brings part of that back.
+// Only part: the model's variance of a sample, 4 L^2 v + 2 v^2, is the bound for
+// noise along the bone; isotropic noise scatters the samples a third as much, and
+// here (the bones mostly across the depth) about a fifth, so an honest model's
+// standard error is never raised.
+TEST(EstimateBoneLengthsDebiased, TheStandardErrorGrowsWhenTheSamplesScatterMoreThanTheModelSays) {
+  const Rig rig = NoiseTestRig();
+  const auto truth = DefaultBoneLengths(1.7);
+  const auto honest = NoisyTriangulations(rig, truth, 3.0, 300);
+  auto understated = honest;
+  for (auto& t : understated)
+    for (double& r : t.rss) r /= 100.0;
+  BoneLengthOptions model, dispersion;
+  model.prior_relative_sd = dispersion.prior_relative_sd = 0;
+  model.dispersion_se = false;
+  model.shoulder_span = dispersion.shoulder_span = false;
+  const BoneLengths a = EstimateBoneLengthsDebiased(honest, model), b = EstimateBoneLengthsDebiased(honest, dispersion);
+  const BoneLengths c = EstimateBoneLengthsDebiased(understated, model),
+                    d = EstimateBoneLengthsDebiased(understated, dispersion);
+  for (int j : {kRElbow, kLElbow, kRWrist, kLWrist, kRKnee, kLKnee, kRAnkle, kLAnkle}) {
+    const int k = BoneOfJoint(j);
+    ASSERT_GT(a.bones[k].data_se_m, 0) << "bone " << k;
+    EXPECT_EQ(b.bones[k].data_se_m, a.bones[k].data_se_m) << "bone " << k;
+    EXPECT_EQ(b.bones[k].data_m, a.bones[k].data_m) << "bone " << k;
+    EXPECT_LT(c.bones[k].data_se_m, 0.15 * a.bones[k].data_se_m) << "bone " << k;
+    EXPECT_GT(d.bones[k].data_se_m, 3.0 * c.bones[k].data_se_m) << "bone " << k;
+    EXPECT_GT(d.bones[k].data_se_m, 0.3 * a.bones[k].data_se_m) << "bone " << k;
+    EXPECT_LT(d.bones[k].data_se_m, a.bones[k].data_se_m) << "bone " << k;
+  }
+}
+
+// BoneLengthOptions::shoulder_span: with a noisy neck keypoint (12 px against 3 px
+// for the rest) the shoulder bones' own estimates scatter; half the shoulder span
+// does not depend on the neck.
+TEST(EstimateBoneLengthsDebiased, TheShoulderSpanIgnoresANoisyNeck) {
+  const Rig rig = NoiseTestRig();
+  const auto truth = DefaultBoneLengths(1.7);
+  BoneLengthOptions own, span;
+  own.prior_relative_sd = span.prior_relative_sd = 0;
+  own.shoulder_span = false;
+  double err_own = 0, err_span = 0;
+  int n = 0;
+  for (unsigned seed = 1; seed <= 6; ++seed) {
+    const auto tri = NoisyTriangulations(rig, truth, 3.0, 120, seed, 12.0);
+    const BoneLengths a = EstimateBoneLengthsDebiased(tri, own), b = EstimateBoneLengthsDebiased(tri, span);
+    for (int j : {kRShoulder, kLShoulder}) {
+      const int k = BoneOfJoint(j);
+      err_own += std::fabs(a.Length(k) / truth[k] - 1);
+      err_span += std::fabs(b.Length(k) / truth[k] - 1);
+      EXPECT_LT(b.bones[k].data_se_m, a.bones[k].data_se_m) << "seed " << seed;
+      ++n;
+    }
+  }
+  err_own /= n;
+  err_span /= n;
+  EXPECT_LT(err_span, 0.6 * err_own) << err_own << " vs " << err_span;
+  EXPECT_LT(err_span, 0.03);
 }
 
 // The standard error of the generic proportions as one observation of the pool.
