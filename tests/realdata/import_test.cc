@@ -78,6 +78,22 @@ TEST(RealImportOpenPose, Pose2SimBody25BSequences) {
   EXPECT_TRUE(first[0].joints[kRShoulder].present());
 }
 
+// The shoulder span (BoneLengthOptions::shoulder_span) rests on the detector's neck
+// being the shoulders' midpoint. Real OpenPose output, both body models with a neck:
+// the neck is 1.0 % (COCO-18) and 1.5 % (BODY_25) of the span from the midpoint.
+TEST(RealImportOpenPose, TheNeckIsTheShouldersMidpoint) {
+  PANOPOSE_REQUIRE_SHARED_DATA(data);
+  for (const char* f : {"openpose/im1010_openpose.json", "openpose/fashionMENDenimid0000056501_7additional_keypoints.json"}) {
+    const auto poses = ImportOpenPoseFile(data / f, {});
+    ASSERT_EQ(poses.size(), 1u) << f;
+    const Pose2D& p = poses[0];
+    ASSERT_TRUE(p.joints[kNeck].present() && p.joints[kRShoulder].present() && p.joints[kLShoulder].present()) << f;
+    const Eigen::Vector2d mid = 0.5 * (p.joints[kRShoulder].px + p.joints[kLShoulder].px);
+    const double span = (p.joints[kRShoulder].px - p.joints[kLShoulder].px).norm();
+    EXPECT_LT((p.joints[kNeck].px - mid).norm(), 0.03 * span) << f;
+  }
+}
+
 TEST(RealImportCoco, FourteenPeopleWithPolygonsAndKeypoints) {
   PANOPOSE_REQUIRE_SHARED_DATA(data);
   const CocoDataset d = ImportCocoFile(data / "coco/test_coco.json", {});
