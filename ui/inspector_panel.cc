@@ -227,11 +227,15 @@ void InspectorPanel::Draw(PanelContext& ctx) {
               ImGui::TableSetColumnIndex(0);
               ImGui::Text("%s-%s", JointName(kBones[b].parent), JointName(kBones[b].child));
               ImGui::TableSetColumnIndex(1);
-              ImGui::Text("%.1f%s%s", st.length_m * 100, st.estimated ? "" : " (fallback)",
-                          st.data_override ? " (head fit)" : "");
+              ImGui::Text("%.1f%s%s%s", st.length_m * 100, st.estimated ? "" : " (fallback)",
+                          st.data_override ? " (head fit)" : "", st.shoulder_span ? " (span)" : "");
               if (st.data_override && ImGui::IsItemHovered())
                 ImGui::SetTooltip("From the rigid-head fit of the 2D face keypoints (standard error %.1f cm),\n"
                                   "blended with the prior; std and frames are the triangulation's.",
+                                  st.data_se_m * 100);
+              else if (st.shoulder_span && ImGui::IsItemHovered())
+                ImGui::SetTooltip("Data: the bone's own triangulation and half the shoulder span (the neck is\n"
+                                  "the shoulders' midpoint), standard error %.1f cm, blended with the prior.",
                                   st.data_se_m * 100);
               ImGui::TableSetColumnIndex(2);
               ImGui::Text("%.1f", st.std_m * 100);

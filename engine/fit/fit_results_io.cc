@@ -57,7 +57,7 @@ Json FitResultsToJson(const FitResults& r) {
                        {"count", s.count}, {"estimated", s.estimated},
                        {"trimmed_mean_m", s.trimmed_mean_m}, {"refined", s.refined},
                        {"data_m", s.data_m}, {"data_se_m", s.data_se_m}, {"prior_weight", s.prior_weight},
-                       {"face_bundle", s.data_override}});
+                       {"face_bundle", s.data_override}, {"shoulder_span", s.shoulder_span}});
     }
     pj["bones"] = bones;
     pj["summary"] = {{"fitted", p.summary.fitted}, {"single_view", p.summary.single_view},
@@ -125,6 +125,7 @@ FitResults FitResultsFromJson(const JsonCursor& root) {
       s.data_se_m = bj.GetDouble("data_se_m", 0);
       s.prior_weight = bj.GetDouble("prior_weight", 0);
       s.data_override = bj.GetBool("face_bundle", false);
+      s.shoulder_span = bj.GetBool("shoulder_span", false);
     }
     if (pj.Has("summary")) {
       const JsonCursor sj = pj["summary"];

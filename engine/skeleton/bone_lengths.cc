@@ -279,8 +279,8 @@ BoneLengths EstimateBoneLengthsDebiased(const std::vector<NaiveTriangulationResu
   // midpoint. h is measured over the two shoulder keypoints alone: half of it has
   // about half the bone's noise and a quarter of its bias. d^2 is small, so its
   // noise barely reaches the bone (dL = d(d^2) / 2L): the trimmed mean over the
-  // frames of |neck - midpoint|^2 less its noise, v_neck + (v_r + v_l) / 4, at
-  // least 0. Noise-free it is exact. The result is combined with each shoulder
+  // frames of |neck - midpoint|^2 less its noise, v_neck + (v_r + v_l) / 4, shrunk
+  // towards 0 (below). Noise-free it is exact. The result is combined with each shoulder
   // bone's own estimate by inverse variance (the two share the shoulder keypoint's
   // noise, so the combined standard error is somewhat optimistic).
   if (options.shoulder_span) {
@@ -325,6 +325,7 @@ BoneLengths EstimateBoneLengthsDebiased(const std::vector<NaiveTriangulationResu
           st.data_m = h;
           st.data_se_m = h_se;
         }
+        st.shoulder_span = true;
         have[b] = true;
       }
     }

@@ -29,6 +29,7 @@ struct BoneLengthStats {
   // standard error before the prior is blended in, and the prior's weight (0..1).
   double data_m = 0, data_se_m = 0, prior_weight = 0;
   bool data_override = false;  // data_m / data_se_m came from a BoneDataOverride (the face bundle)
+  bool shoulder_span = false;  // data_m / data_se_m include half the shoulder span (BoneLengthOptions::shoulder_span)
 };
 
 struct BoneLengths {
@@ -110,8 +111,12 @@ BoneLengths EstimateBoneLengths(const std::vector<Pose3D>& frames,
 // generic x scale x population->ratio and its relative sd
 // sqrt(population_relative_sd^2 + ratio_se^2) (no other people: the generic prior
 // above, unchanged); the body bones the same with population_body_relative_sd, or
-// the generic prior when that is 0. With `data`, the bones it marks take its length
-// and standard error as their data estimate.
+// the generic prior when that is 0. With `dispersion_se` a data estimate's standard
+// error grows by sqrt(phi) when its kept samples scatter phi > 1 times more than
+// their variances say; with `shoulder_span` the shoulder bones' data also come from
+// half the shoulder-to-shoulder distance (the neck is the shoulders' midpoint). With
+// `data`, the bones it marks take its length and standard error as their data
+// estimate.
 BoneLengths EstimateBoneLengthsDebiased(const std::vector<NaiveTriangulationResult>& frames,
                                         const BoneLengthOptions& options = {},
                                         const BonePopulationPrior* population = nullptr,

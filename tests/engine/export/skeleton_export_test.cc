@@ -108,6 +108,8 @@ TEST(FitResultsIo, RoundTrip) {
   r.people[0].frames[1].mirrored_groups = 2;
   r.people[0].frames[2].swapped_groups = 1;
   r.people[0].bones.bones[BoneOfJoint(kLEar)].data_override = true;
+  for (auto& st : r.people[0].bones.bones) st.shoulder_span = false;
+  r.people[0].bones.bones[BoneOfJoint(kRShoulder)].shoulder_span = true;
   r.people[0].bones.bones[BoneOfJoint(kLEar)].data_m = 0.11;
   r.people[0].bones.bones[BoneOfJoint(kLEar)].data_se_m = 0.004;
   r.people[0].bones.bones[BoneOfJoint(kLEar)].prior_weight = 0.25;
@@ -146,6 +148,7 @@ TEST(FitResultsIo, RoundTrip) {
   for (int k = 0; k < kNumBones; ++k) {
     EXPECT_DOUBLE_EQ(b.bones.Length(k), a.bones.Length(k));
     EXPECT_EQ(b.bones.bones[k].data_override, k == BoneOfJoint(kLEar)) << k;
+    EXPECT_EQ(b.bones.bones[k].shoulder_span, k == BoneOfJoint(kRShoulder)) << k;
     EXPECT_DOUBLE_EQ(b.bones.bones[k].data_m, a.bones.bones[k].data_m);
     EXPECT_DOUBLE_EQ(b.bones.bones[k].data_se_m, a.bones.bones[k].data_se_m);
     EXPECT_DOUBLE_EQ(b.bones.bones[k].prior_weight, a.bones.bones[k].prior_weight);

@@ -265,6 +265,8 @@ TEST(EstimateBoneLengthsDebiased, TheShoulderSpanIgnoresANoisyNeck) {
       err_own += std::fabs(a.Length(k) / truth[k] - 1);
       err_span += std::fabs(b.Length(k) / truth[k] - 1);
       EXPECT_LT(b.bones[k].data_se_m, a.bones[k].data_se_m) << "seed " << seed;
+      EXPECT_TRUE(b.bones[k].shoulder_span);
+      EXPECT_FALSE(a.bones[k].shoulder_span);
       ++n;
     }
   }
