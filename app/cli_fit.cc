@@ -391,6 +391,7 @@ void ApplyFitOverride(const std::string& kv, FitOptions* o) {
   else if (k == "bone_population_body_relative_sd") o->bone_population_body_relative_sd = num();
   else if (k == "bone_dispersion_se") o->bone_dispersion_se = num() != 0;
   else if (k == "bone_shoulder_span") o->bone_shoulder_span = num() != 0;
+  else if (k == "bone_symmetric_data") o->bone_symmetric_data = num() != 0;
   else if (k == "restart_residual_px") o->restart_residual_px = num();
   else if (k == "restart_distance_m") o->restart_distance_m = num();
   else if (k == "single_view_root_weight") o->single_view_root_weight = num();

@@ -124,6 +124,7 @@ BoneLengthOptions BoneOptions(const FitOptions& o) {
   bl.population_body_relative_sd = o.bone_population_body_relative_sd;
   bl.dispersion_se = o.bone_dispersion_se;
   bl.shoulder_span = o.bone_shoulder_span;
+  bl.symmetric_data = o.bone_symmetric_data;
   return bl;
 }
 
@@ -1845,7 +1846,7 @@ std::string ResumeKey(const Rig& rig, const FitOptions& o) {
     << ' ' << o.trim_fraction << ' ' << o.symmetric_bones << ' ' << o.debias_bone_lengths << ' '
     << o.bone_prior_relative_sd << ' ' << o.bone_trim_correction << ' ' << o.bone_population_prior << ' '
     << o.face_shape_bundle << ' ' << o.face_shape_bias_replicates << ' '
-    << o.bone_population_relative_sd << ' ' << o.bone_population_body_relative_sd << ' ' << o.bone_dispersion_se << ' ' << o.bone_shoulder_span << ' ' << o.refine_bone_lengths << ' ' << o.refine_frames << ' '
+    << o.bone_population_relative_sd << ' ' << o.bone_population_body_relative_sd << ' ' << o.bone_dispersion_se << ' ' << o.bone_shoulder_span << ' ' << o.bone_symmetric_data << ' ' << o.refine_bone_lengths << ' ' << o.refine_frames << ' '
     << o.refine_min_frames << ' ' << o.damping_translation << ' ' << o.damping_rotation << ' '
     << o.damping_reference_px << ' ' << o.smoother_damping_scale << ' ' << o.damping_reference_px_per_rad << ' '
     << o.damping_reference_distance_m << ' ' << o.damping_distance_exponent << ' '

@@ -123,6 +123,8 @@ struct FitOptions {
   // 3 % 77 -> 97 of 150 on the 75 preset people, body-bone error 2.33 -> 2.17 %.
   bool bone_dispersion_se = true;
   bool bone_shoulder_span = true;
+  // BoneLengthOptions::symmetric_data (session 25; docs/fitting.md "Symmetric data").
+  bool bone_symmetric_data = true;
   // The face bones' data estimates from the rigid-head bundle (EstimateFaceShape,
   // engine/fit/face_shape.h; docs/fitting.md "Rigid-head face bones") instead of the
   // distances between triangulated face keypoints; the prior is blended as before,

@@ -272,6 +272,24 @@ BoneLengths EstimateBoneLengthsDebiased(const std::vector<NaiveTriangulationResu
     const double l0 = st.estimated ? st.trimmed_mean_m : generic[b];
     have[b] = distance(kBones[b].parent, kBones[b].child, l0, b, &st.data_m, &st.data_se_m);
   }
+  // Symmetric data (symmetric_data, ours): a left bone and its mirror are one length,
+  // so each pair's data estimates are combined by inverse variance and both sides take
+  // the result. People's left and right limbs differ by about 1 %, under the 3 %
+  // this estimate aims at. (Before the span, which ties the shoulders anyway: the
+  // span is then counted once.)
+  if (options.symmetric_data) {
+    std::array<double, kNumBones> m{}, se{};
+    for (int b = 0; b < kNumBones; ++b) {
+      m[b] = out.bones[b].data_m, se[b] = out.bones[b].data_se_m;
+      const int k = BoneOfJoint(kJointMirror[kBones[b].child]);
+      if (k == b || !have[b] || !have[k]) continue;
+      const double w1 = 1 / (out.bones[b].data_se_m * out.bones[b].data_se_m + 1e-12),
+                   w2 = 1 / (out.bones[k].data_se_m * out.bones[k].data_se_m + 1e-12);
+      m[b] = (w1 * out.bones[b].data_m + w2 * out.bones[k].data_m) / (w1 + w2);
+      se[b] = std::sqrt(1 / (w1 + w2));
+    }
+    for (int b = 0; b < kNumBones; ++b) out.bones[b].data_m = m[b], out.bones[b].data_se_m = se[b];
+  }
   // The shoulder span (shoulder_span, ours): the OpenPose / COCO neck keypoint is
   // the midpoint of the shoulders (its training labels are made so), or a little
   // above it, so each shoulder bone is sqrt(h^2 + d^2) with h half the
@@ -408,7 +426,10 @@ BonePopulationPrior EstimateBonePopulationPrior(const std::vector<const BoneLeng
         const double w = 1.0 / (se * se + tau * tau);
         sw += w;
         swr += w * r;
-        if (m == b) break;  // an unpaired bone counts once
+        // An unpaired bone counts once, and so does a pair symmetric_data made one.
+        // (The rigid-head bundle's symmetric template still counts as two: counting
+        // it once measured worse, docs/fitting.md "Symmetric data".)
+        if (m == b || (options.symmetric_data && !st.data_override)) break;
       }
     }
     out.ratio[b] = swr / sw;

@@ -72,6 +72,10 @@ struct BoneLengthOptions {
   // De-biased estimator only: the shoulder bones also from half the shoulder span,
   // as the neck keypoint is the shoulders' midpoint (ours, session 25; same section).
   bool shoulder_span = true;
+  // De-biased estimator only: each left / right pair's data estimates combined into
+  // one (ours, session 25; docs/fitting.md "Symmetric data"). `symmetric` above is the
+  // paper's trimmed mean's count-weighted version.
+  bool symmetric_data = true;
 };
 
 // The proportions of the other people of a project, as a prior on one person's bone

@@ -305,32 +305,73 @@ TEST(BonePopulationPrior, PoolsTheOtherPeoplesFaceProportions) {
   auto truth = DefaultBoneLengths(1.7);
   for (int b = 0; b < kNumBones; ++b)
     if (IsFaceBone(b) && kBones[b].child != kNose) truth[b] *= 1.25;
-  BoneLengthOptions data_opt;
-  data_opt.trim_correction = true;  // as FitPeople makes the others' estimates
-  std::vector<BoneLengths> others;
-  for (unsigned seed : {11u, 12u, 13u})
-    others.push_back(EstimateBoneLengthsDebiased(NoisyTriangulations(rig, truth, 3.0, 300, seed), data_opt));
-  const BonePopulationPrior pop = EstimateBonePopulationPrior({&others[0], &others[1], &others[2]}, data_opt);
-  EXPECT_EQ(pop.people, 3);
-  const auto tri = NoisyTriangulations(rig, truth, 3.0, 300, 14);
-  BoneLengthOptions o;
-  o.population_body_relative_sd = 0;  // the body bones keep the generic prior
-  const BoneLengths generic = EstimateBoneLengthsDebiased(tri, o), pooled = EstimateBoneLengthsDebiased(tri, o, &pop);
-  double err_generic = 0, err_pooled = 0;
-  for (int j : {kREye, kLEye, kREar, kLEar}) {
-    const int b = BoneOfJoint(j);
-    EXPECT_GT(pop.ratio[b], 1.1) << "bone " << b << ": the others' heads are 25 % larger";
-    EXPECT_LT(pop.ratio_se[b], GenericRatioSe(o)) << b;
-    err_generic += std::fabs(generic.Length(b) / truth[b] - 1) / 4;
-    err_pooled += std::fabs(pooled.Length(b) / truth[b] - 1) / 4;
-  }
-  // 18 % -> 9.5 %: the pool shrinks towards the generic proportions, and the
-  // person's own (count-trimmed, short) data still has some weight.
-  EXPECT_LT(err_pooled, 0.6 * err_generic) << err_pooled << " vs " << err_generic;
-  for (int b = 0; b < kNumBones; ++b) {
-    if (!IsFaceBone(b)) {
-      EXPECT_EQ(pooled.Length(b), generic.Length(b)) << "body bone " << b;
+  // symmetric_data off and on (the default): on, each other person's left and right
+  // face bones are one estimate and count once in the pool, so it pulls less.
+  for (bool symmetric : {false, true}) {
+    SCOPED_TRACE(symmetric ? "symmetric data" : "left and right apart");
+    BoneLengthOptions data_opt;
+    data_opt.trim_correction = true;  // as FitPeople makes the others' estimates
+    data_opt.symmetric_data = symmetric;
+    std::vector<BoneLengths> others;
+    for (unsigned seed : {11u, 12u, 13u})
+      others.push_back(EstimateBoneLengthsDebiased(NoisyTriangulations(rig, truth, 3.0, 300, seed), data_opt));
+    const BonePopulationPrior pop = EstimateBonePopulationPrior({&others[0], &others[1], &others[2]}, data_opt);
+    EXPECT_EQ(pop.people, 3);
+    const auto tri = NoisyTriangulations(rig, truth, 3.0, 300, 14);
+    BoneLengthOptions o;
+    o.population_body_relative_sd = 0;  // the body bones keep the generic prior
+    o.symmetric_data = symmetric;
+    const BoneLengths generic = EstimateBoneLengthsDebiased(tri, o), pooled = EstimateBoneLengthsDebiased(tri, o, &pop);
+    double err_generic = 0, err_pooled = 0;
+    for (int j : {kREye, kLEye, kREar, kLEar}) {
+      const int b = BoneOfJoint(j);
+      EXPECT_GT(pop.ratio[b], 1.1) << "bone " << b << ": the others' heads are 25 % larger";
+      EXPECT_LT(pop.ratio_se[b], GenericRatioSe(o)) << b;
+      err_generic += std::fabs(generic.Length(b) / truth[b] - 1) / 4;
+      err_pooled += std::fabs(pooled.Length(b) / truth[b] - 1) / 4;
     }
+    // Apart 18 % -> 9.5 %, symmetric 17.6 % -> 10.7 %: the pool shrinks towards the
+    // generic proportions, and the person's own (count-trimmed, short) data still has
+    // some weight.
+    EXPECT_LT(err_pooled, (symmetric ? 0.7 : 0.6) * err_generic) << err_pooled << " vs " << err_generic;
+    for (int b = 0; b < kNumBones; ++b) {
+      if (!IsFaceBone(b)) {
+        EXPECT_EQ(pooled.Length(b), generic.Length(b)) << "body bone " << b;
+      }
+    }
+  }
+}
+
+// BoneLengthOptions::symmetric_data: left and right are one length. Under 6 px noise
+// each pair's two data estimates become one (with a smaller standard error), and the
+// limbs' mean error falls (6 seeds: 3.67 -> 2.84 %); noise-free the lengths are exact.
+TEST(EstimateBoneLengthsDebiased, SymmetricDataMakesEachPairOneEstimate) {
+  const Rig rig = NoiseTestRig();
+  const auto truth = DefaultBoneLengths(1.7);
+  BoneLengthOptions apart, sym;
+  apart.prior_relative_sd = sym.prior_relative_sd = 0;
+  apart.symmetric_data = false;
+  const std::vector<int> limbs = {kRElbow, kRWrist, kRHip, kRKnee, kRAnkle};
+  double err_apart = 0, err_sym = 0;
+  int n = 0;
+  for (unsigned seed = 1; seed <= 6; ++seed) {
+    const auto tri = NoisyTriangulations(rig, truth, 6.0, 90, seed);
+    const BoneLengths a = EstimateBoneLengthsDebiased(tri, apart), b = EstimateBoneLengthsDebiased(tri, sym);
+    for (int j : limbs) {
+      const int r = BoneOfJoint(j), l = BoneOfJoint(kJointMirror[j]);
+      EXPECT_EQ(b.bones[r].data_m, b.bones[l].data_m) << "seed " << seed << " bone " << r;
+      EXPECT_LT(b.bones[r].data_se_m, std::min(a.bones[r].data_se_m, a.bones[l].data_se_m));
+      for (int k : {r, l}) {
+        err_apart += std::fabs(a.Length(k) / truth[k] - 1);
+        err_sym += std::fabs(b.Length(k) / truth[k] - 1);
+        ++n;
+      }
+    }
+  }
+  EXPECT_LT(err_sym, 0.85 * err_apart) << err_apart / n << " vs " << err_sym / n;
+  const BoneLengths clean = EstimateBoneLengthsDebiased(NoisyTriangulations(rig, truth, 0.0, 30), sym);
+  for (int j : limbs) {
+    EXPECT_NEAR(clean.Length(BoneOfJoint(j)), truth[BoneOfJoint(j)], 1e-6) << JointName(j);
   }
 }
 
