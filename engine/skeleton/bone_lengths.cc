@@ -395,6 +395,16 @@ BoneLengths EstimateBoneLengthsDebiased(const std::vector<NaiveTriangulationResu
     st.prior_weight = options.prior_relative_sd > 0 ? wp / (wd + wp) : 0.0;
     st.length_m = options.prior_relative_sd > 0 ? (wd * st.data_m + wp * prior) / (wd + wp) : st.data_m;
   }
+  // With symmetric data a bone without data of its own is its mirror, prior and all
+  // (above it took the mirror's raw data).
+  if (options.symmetric_data)
+    for (int b = 0; b < kNumBones; ++b) {
+      const int m = BoneOfJoint(kJointMirror[kBones[b].child]);
+      if (!have[b] && have[m]) {
+        out.bones[b].length_m = out.bones[m].length_m;
+        out.bones[b].prior_weight = out.bones[m].prior_weight;
+      }
+    }
   return out;
 }
 

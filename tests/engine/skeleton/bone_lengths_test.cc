@@ -369,6 +369,16 @@ TEST(EstimateBoneLengthsDebiased, SymmetricDataMakesEachPairOneEstimate) {
     }
   }
   EXPECT_LT(err_sym, 0.85 * err_apart) << err_apart / n << " vs " << err_sym / n;
+  // A side without data of its own takes its mirror's length, prior blend and all.
+  auto one_sided = NoisyTriangulations(rig, truth, 6.0, 90, 1);
+  for (auto& t : one_sided) t.pose.valid[kLWrist] = false;
+  BoneLengthOptions with_prior;
+  const BoneLengths o = EstimateBoneLengthsDebiased(one_sided, with_prior);
+  const int rw = BoneOfJoint(kRWrist), lw = BoneOfJoint(kLWrist);
+  EXPECT_EQ(o.bones[lw].count, 0);
+  EXPECT_EQ(o.Length(lw), o.Length(rw));
+  EXPECT_EQ(o.bones[lw].prior_weight, o.bones[rw].prior_weight);
+  EXPECT_GT(o.bones[rw].prior_weight, 0.0);
   const BoneLengths clean = EstimateBoneLengthsDebiased(NoisyTriangulations(rig, truth, 0.0, 30), sym);
   for (int j : limbs) {
     EXPECT_NEAR(clean.Length(BoneOfJoint(j)), truth[BoneOfJoint(j)], 1e-6) << JointName(j);
