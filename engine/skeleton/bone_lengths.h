@@ -118,9 +118,10 @@ BoneLengths EstimateBoneLengths(const std::vector<Pose3D>& frames,
 // the generic prior when that is 0. With `dispersion_se` a data estimate's standard
 // error grows by sqrt(phi) when its kept samples scatter phi > 1 times more than
 // their variances say; with `shoulder_span` the shoulder bones' data also come from
-// half the shoulder-to-shoulder distance (the neck is the shoulders' midpoint). With
-// `data`, the bones it marks take its length and standard error as their data
-// estimate.
+// half the shoulder-to-shoulder distance (the neck is the shoulders' midpoint); with
+// `symmetric_data` each left / right pair's data are combined into one, and a bone
+// with no data of its own takes its mirror's final length. With `data`, the bones it
+// marks take its length and standard error as their data estimate.
 BoneLengths EstimateBoneLengthsDebiased(const std::vector<NaiveTriangulationResult>& frames,
                                         const BoneLengthOptions& options = {},
                                         const BonePopulationPrior* population = nullptr,
@@ -136,9 +137,11 @@ bool IsFaceBone(int bone);
 // face bones, population_body_relative_sd for the others); the generic
 // proportions enter as one more observation, r = 1 with variance
 // prior_relative_sd^2 - tau^2; the pool is their inverse-variance
-// mean over the bone and its mirror. `others` should come from estimates with
-// trim_correction on: under heavy noise (the face bones) the count trim biases
-// data_m short, and pooling would keep that bias.
+// mean over the bone and its mirror (with symmetric_data a pair counts once, unless
+// its data came from a BoneDataOverride: the head bundle's two sides count twice).
+// `others` should come from estimates with trim_correction on: under heavy noise
+// (the face bones) the count trim biases data_m short, and pooling would keep that
+// bias.
 BonePopulationPrior EstimateBonePopulationPrior(const std::vector<const BoneLengths*>& others,
                                                 const BoneLengthOptions& options = {});
 
