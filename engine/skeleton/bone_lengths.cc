@@ -274,8 +274,8 @@ BoneLengths EstimateBoneLengthsDebiased(const std::vector<NaiveTriangulationResu
   }
   // Symmetric data (symmetric_data, ours): a left bone and its mirror are one length,
   // so each pair's data estimates are combined by inverse variance and both sides take
-  // the result. People's left and right limbs differ by about 1 %, under the 3 %
-  // this estimate aims at. (Before the span, which ties the shoulders anyway: the
+  // the result. People's left and right limbs typically differ by 1-2 %, under the
+  // 3 % this estimate aims at. (Before the span, which ties the shoulders anyway: the
   // span is then counted once.)
   if (options.symmetric_data) {
     std::array<double, kNumBones> m{}, se{};
