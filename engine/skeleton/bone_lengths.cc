@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <tuple>
+#include <utility>
 
 namespace panopose {
 namespace {
@@ -48,6 +50,13 @@ double TrimmedNormalVariance(double trim) {
   const double z = 0.5 * (lo + hi);
   const double pdf = std::exp(-0.5 * z * z) / std::sqrt(2 * M_PI);
   return std::max(1e-6, 1 - 2 * z * pdf / (1 - 2 * trim));
+}
+
+// Two estimates of one quantity combined by inverse variance: the mean and its
+// standard error.
+std::pair<double, double> InverseVarianceMean(double m1, double se1, double m2, double se2) {
+  const double w1 = 1 / (se1 * se1 + 1e-12), w2 = 1 / (se2 * se2 + 1e-12);
+  return {(w1 * m1 + w2 * m2) / (w1 + w2), std::sqrt(1 / (w1 + w2))};
 }
 
 }  // namespace
@@ -186,6 +195,7 @@ BoneLengths EstimateBoneLengthsDebiased(const std::vector<NaiveTriangulationResu
   }
 
   const auto generic = DefaultBoneLengths(options.default_height_m);
+  const double trim_var = TrimmedNormalVariance(options.trim_fraction);
   // The de-biased distance between joints a and c over the frames (l0 its rough
   // size): false with fewer than min_samples frames.
   auto distance = [&](int a, int c, double l0, int salt, double* len, double* se) {
@@ -256,7 +266,6 @@ BoneLengths EstimateBoneLengthsDebiased(const std::vector<NaiveTriangulationResu
       const double m0 = swc / sw;
       double chi = 0;
       for (size_t i = cut; i < n - cut; ++i) chi += samples[i].w * (samples[i].c - m0) * (samples[i].c - m0);
-      const double trim_var = TrimmedNormalVariance(options.trim_fraction);
       const double phi = chi / (n - 2 * cut - 1) / trim_var;
       if (phi > 1) se_l2 *= std::sqrt(phi);
     }
@@ -283,10 +292,8 @@ BoneLengths EstimateBoneLengthsDebiased(const std::vector<NaiveTriangulationResu
       m[b] = out.bones[b].data_m, se[b] = out.bones[b].data_se_m;
       const int k = BoneOfJoint(kJointMirror[kBones[b].child]);
       if (k == b || !have[b] || !have[k]) continue;
-      const double w1 = 1 / (out.bones[b].data_se_m * out.bones[b].data_se_m + 1e-12),
-                   w2 = 1 / (out.bones[k].data_se_m * out.bones[k].data_se_m + 1e-12);
-      m[b] = (w1 * out.bones[b].data_m + w2 * out.bones[k].data_m) / (w1 + w2);
-      se[b] = std::sqrt(1 / (w1 + w2));
+      std::tie(m[b], se[b]) =
+          InverseVarianceMean(out.bones[b].data_m, out.bones[b].data_se_m, out.bones[k].data_m, out.bones[k].data_se_m);
     }
     for (int b = 0; b < kNumBones; ++b) out.bones[b].data_m = m[b], out.bones[b].data_se_m = se[b];
   }
@@ -321,24 +328,20 @@ BoneLengths EstimateBoneLengthsDebiased(const std::vector<NaiveTriangulationResu
       // d^2 shrunk towards 0 (the labels' convention) unless it stands clear of its
       // own standard error: d^2 max(0, 1 - (2 se / d^2)^2), se from the kept samples'
       // scatter.
-      double d2 = TrimmedMean(offset2, options.trim_fraction);
-      {
-        std::vector<double> q = offset2;
-        std::sort(q.begin(), q.end());
-        const size_t cut = std::min(static_cast<size_t>(std::floor(q.size() * options.trim_fraction)), (q.size() - 1) / 2);
-        double ss = 0;
-        for (size_t i = cut; i < q.size() - cut; ++i) ss += (q[i] - d2) * (q[i] - d2);
-        const size_t kept = q.size() - 2 * cut;
-        const double se2 = kept > 1 ? ss / (kept - 1) / TrimmedNormalVariance(options.trim_fraction) / kept : 0;
-        d2 = d2 > 0 ? d2 * std::max(0.0, 1 - 4 * se2 / (d2 * d2)) : 0;
-      }
+      std::vector<double>& q = offset2;
+      std::sort(q.begin(), q.end());
+      double d2 = TrimmedMean(q, options.trim_fraction);
+      const size_t cut = std::min(static_cast<size_t>(std::floor(q.size() * options.trim_fraction)), (q.size() - 1) / 2);
+      double ss = 0;
+      for (size_t i = cut; i < q.size() - cut; ++i) ss += (q[i] - d2) * (q[i] - d2);
+      const size_t kept = q.size() - 2 * cut;
+      const double se2 = kept > 1 ? ss / (kept - 1) / trim_var / kept : 0;
+      d2 = d2 > 0 ? d2 * std::max(0.0, 1 - 4 * se2 / (d2 * d2)) : 0;
       const double h = std::sqrt(0.25 * span * span + d2), h_se = 0.25 * span * span_se / h;
       for (int b : {br, bl}) {
         BoneLengthStats& st = out.bones[b];
         if (have[b]) {
-          const double w1 = 1 / (h_se * h_se + 1e-12), w2 = 1 / (st.data_se_m * st.data_se_m + 1e-12);
-          st.data_m = (w1 * h + w2 * st.data_m) / (w1 + w2);
-          st.data_se_m = std::sqrt(1 / (w1 + w2));
+          std::tie(st.data_m, st.data_se_m) = InverseVarianceMean(h, h_se, st.data_m, st.data_se_m);
         } else {
           st.data_m = h;
           st.data_se_m = h_se;
