@@ -1,6 +1,9 @@
 // panopose: with no subcommand, the GUI; with one, the headless CLI.
 #include <filesystem>
 #include <iostream>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include "app/cli.h"
 #include "engine/core/error.h"
@@ -9,6 +12,14 @@
 #endif
 
 int main(int argc, char** argv) {
+#if defined(__GLIBC__)
+  // The fitter's solvers allocate and free their block matrices thousands of times
+  // per clip. With glibc's defaults (a 128 KB trim threshold) each free of the heap's
+  // top hands the pages back to the kernel and the next solve faults them in again:
+  // measured as 10-20 % of `bench fit` (docs/fitting.md "Speed"). Keep up to 64 MB.
+  mallopt(M_TRIM_THRESHOLD, 64 << 20);
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+#endif
   CLI::App app{"panopose: track people and fit 3D skeletons from a pair of 360 cameras.\n"
                "Without a subcommand it opens the GUI (on the built-in demo scene when no\n"
                "project is given)."};

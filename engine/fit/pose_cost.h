@@ -166,6 +166,74 @@ class FloorContactCost {
   double height_, sqrt_w_;
 };
 
+// Facing (ours, FitOptions::facing_weight): the nose in front of the shoulder line.
+// With f = (l_shoulder - r_shoulder) x up, the floor normal of the shoulder line
+// pointing to the front, scaled by the two shoulder bones' lengths (so it is the unit
+// normal for a level shoulder line and fades as the line turns vertical, where the
+// facing is undefined), the residual is one-sided:
+//   sqrt(w) max(0, m - (nose - neck) . f / (l_rs + l_ls)).
+// Only the root and the three bones leaving the neck to the nose and the shoulders
+// are evaluated (the other bones do not move these joints).
+class FacingCost : public ceres::SizedCostFunction<1, kNumPoseParams> {
+ public:
+  FacingCost(std::shared_ptr<const PoseFitModel> model, double margin, double weight)
+      : model_(std::move(model)), margin_(margin), sqrt_w_(std::sqrt(weight)) {}
+
+  // How far the nose is short of the margin (metres; <= 0: the term is inactive).
+  template <typename T>
+  T ShortBy(const T* x) const {
+    std::array<T, 9> root_rot, inc, tmp, g;
+    ceres::AngleAxisToRotationMatrix(x + 3, ceres::RowMajorAdapter3x3(inc.data()));
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c)
+        root_rot[3 * r + c] = model_->base_root_rotation(r, 0) * inc[c] +
+                              model_->base_root_rotation(r, 1) * inc[3 + c] +
+                              model_->base_root_rotation(r, 2) * inc[6 + c];
+    // Each bone's direction from the neck, times its length (the root translation
+    // cancels in the differences below).
+    auto offset = [&](int joint, std::array<T, 3>* out) {
+      const int b = BoneOfJoint(joint);
+      Mat3MulConst(root_rot.data(), model_->base_local[b], tmp.data());
+      ceres::AngleAxisToRotationMatrix(x + 6 + 3 * b, ceres::RowMajorAdapter3x3(inc.data()));
+      Mat3Mul(tmp.data(), inc.data(), g.data());
+      for (int k = 0; k < 3; ++k) (*out)[k] = model_->lengths[b] * g[3 * k];
+    };
+    std::array<T, 3> nose, rs, ls;
+    offset(kNose, &nose);
+    offset(kRShoulder, &rs);
+    offset(kLShoulder, &ls);
+    const T dx = ls[0] - rs[0], dy = ls[1] - rs[1];  // (dx, dy, .) x (0, 0, 1) = (dy, -dx, 0)
+    const double width = model_->lengths[BoneOfJoint(kRShoulder)] + model_->lengths[BoneOfJoint(kLShoulder)];
+    const T ahead = (nose[0] * dy - nose[1] * dx) / T(std::max(width, 1e-6));
+    return T(margin_) - ahead;
+  }
+
+  // Almost every frame's nose is well in front, so the residual is evaluated in
+  // doubles first; the Jacobian (autodiff) is computed only where the term is active.
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const double* x = parameters[0];
+    const double short_by = ShortBy(x);
+    residuals[0] = short_by > 0 ? sqrt_w_ * short_by : 0.0;
+    if (!jacobians || !jacobians[0]) return true;
+    std::fill(jacobians[0], jacobians[0] + kNumPoseParams, 0.0);
+    if (short_by <= 0) return true;
+    using J = ceres::Jet<double, kNumPoseParams>;
+    std::array<J, kNumPoseParams> xj;
+    for (int i = 0; i < kNumPoseParams; ++i) xj[i] = J(x[i], i);
+    const J r = ShortBy(xj.data());
+    for (int i = 0; i < kNumPoseParams; ++i) jacobians[0][i] = sqrt_w_ * r.v[i];
+    return true;
+  }
+
+  static ceres::CostFunction* Create(std::shared_ptr<const PoseFitModel> model, double margin, double weight) {
+    return new FacingCost(std::move(model), margin, weight);
+  }
+
+ private:
+  std::shared_ptr<const PoseFitModel> model_;
+  double margin_, sqrt_w_;
+};
+
 // Eq. 7's temporal terms for the windowed smoother (FitOptions::smoother_window,
 // ours: the paper solves each frame given the previous ones) with the previous
 // frames' projections unknowns too: for frame n and every (camera, joint) entry,

@@ -771,6 +771,8 @@ class PersonFitter {
                            std::vector<int>{i});
         if (auto floor = FloorCost(m, *pass_states_[f])) terms.emplace_back(std::move(floor), std::vector<int>{i});
       }
+      if (auto facing = FacingTerm(m, pass_root_target_[f].has_value()))
+        terms.emplace_back(std::move(facing), std::vector<int>{i});
     }
     const double scale = opt_.smoother_temporal_scale;
     for (int i = 0; i < n; ++i) {
@@ -982,6 +984,7 @@ class PersonFitter {
       costs.emplace_back(new RootPriorCost(*root_target - start.root, opt_.single_view_root_weight));
       if (auto floor = FloorCost(model, start)) costs.push_back(std::move(floor));
     }
+    if (auto facing = FacingTerm(model, root_target.has_value())) costs.push_back(std::move(facing));
     std::vector<double> x(kNumPoseParams, 0.0);
     if (opt_.per_frame_banded) {
       BandedProblem problem(1, kNumPoseParams);
@@ -1035,6 +1038,15 @@ class PersonFitter {
     const int joint = pose.joints[kRAnkle].z() <= pose.joints[kLAnkle].z() ? kRAnkle : kLAnkle;
     return std::unique_ptr<ceres::CostFunction>(
         FloorContactCost::Create(model, joint, *floor_height_, opt_.single_view_floor_weight));
+  }
+
+  // FitOptions::facing_weight: the nose held in front of the shoulder line, in a
+  // single-view frame (`single_view`) or, with facing_all_frames, in every frame;
+  // null when off.
+  std::unique_ptr<ceres::CostFunction> FacingTerm(const std::shared_ptr<PoseFitModel>& model,
+                                                  bool single_view) const {
+    if (opt_.facing_weight <= 0 || !(single_view || opt_.facing_all_frames)) return nullptr;
+    return std::unique_ptr<ceres::CostFunction>(FacingCost::Create(model, opt_.facing_margin_m, opt_.facing_weight));
   }
 
   // Root target of a single-view frame: the last two-view root moved on by the
@@ -1823,6 +1835,8 @@ void FitOptions::Check() const {
   need(face_shape_bias_replicates >= 0 && face_shape_bias_replicates <= 64,
        "face_shape_bias_replicates must be in 0..64");
   need(std::isfinite(single_view_floor_weight), "single_view_floor_weight must be finite");
+  need(std::isfinite(facing_weight) && std::isfinite(facing_margin_m),
+       "facing_weight and facing_margin_m must be finite");
   need(std::isfinite(single_view_floor_depth_sd), "single_view_floor_depth_sd must be finite");
   need(std::isfinite(single_view_velocity_sd) && single_view_velocity_sd >= 0, "single_view_velocity_sd must be >= 0");
   need(std::isfinite(turn_min_deg) && turn_min_deg >= 0 && turn_min_deg <= 180, "turn_min_deg must be in [0, 180]");
@@ -1856,7 +1870,8 @@ std::string ResumeKey(const Rig& rig, const FitOptions& o) {
     << ' ' << o.constant_velocity_init << ' ' << o.swap_check << ' ' << o.restart_residual_px << ' '
     << o.restart_distance_m << ' ' << o.single_view_root_weight << ' ' << o.single_view_velocity_decay << ' '
     << o.anchor_window << ' ' << o.single_view_floor_weight << ' ' << o.single_view_floor_depth_sd << ' '
-    << o.single_view_velocity_sd << ' ' << o.bidirectional_gaps << ' ' << o.bidirectional_lead_in << ' '
+    << o.single_view_velocity_sd << ' ' << o.facing_weight << ' ' << o.facing_margin_m << ' '
+    << o.facing_all_frames << ' ' << o.bidirectional_gaps << ' ' << o.bidirectional_lead_in << ' '
     << o.scene_floor << ' ' << o.monocular_start << ' '
     << o.swap_ratio << ' ' << o.mirror_skeleton << ' ' << o.mirror_min_views << ' ' << o.mirror_cost_ratio << ' '
     << o.turn_check << ' ' << o.turn_min_deg << ' ' << o.bidirectional << ' ' << o.branch_check << ' '

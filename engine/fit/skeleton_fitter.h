@@ -206,6 +206,16 @@ struct FitOptions {
   // (sd single_view_floor_depth_sd, metres). <= 0: off.
   double single_view_floor_depth_sd = 0.16;
   double single_view_velocity_sd = 0.004;
+  // Facing (ours, docs/fitting.md "Facing"): the nose in front of the shoulder line.
+  // One camera seeing a person side-on cannot tell the near shoulder from the far
+  // one, and the fit can take the upper body turned by 180 degrees under a head that
+  // faces the right way. A one-sided residual sqrt(w) max(0, m - (nose - neck) . f),
+  // f the floor normal of the shoulder line (pose_cost.h FacingCost); weight per m^2
+  // (<= 0: off), margin m in metres; in single-view frames only, or in every frame
+  // with facing_all_frames.
+  double facing_weight = 1e3;
+  double facing_margin_m = 0.03;
+  bool facing_all_frames = true;
   // Ours (docs/fitting.md "One camera only"): a person of FitPeople / RefitPeople
   // with no floor height of their own (fewer than 5 triangulated ankles) takes the
   // scene's, the median of the other people's.

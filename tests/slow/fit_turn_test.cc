@@ -54,5 +54,59 @@ TEST(FitTurnHypothesis, Outdoor4FarPersonFacesTheRightWay) {
   std::printf("outdoor-4 person 1: turn hypothesis off %.1f mm, on %.1f mm (%d frames turned)\n", off, on, turned_on);
 }
 
+// Facing (FitOptions::facing_weight, docs/fitting.md "Facing"), end to end on the
+// synth occluded-crate preset, seed 3 (90 frames, openpose-like noise): the walker
+// passes behind the crates side-on to the camera that still sees them, and without
+// the facing term the fit takes the upper body turned by 180 degrees under the head
+// (the near and the far shoulder exchanged) for many of those frames. The synthetic
+// walker's nose is 11-14 cm in front of its shoulder line in every frame.
+TEST(FitFacing, OccludedCrateWalkerKeepsItsShouldersUnderItsHead) {
+  test::TempDir dir;
+  Json j = synth::PresetJson("occluded-crate");
+  synth::SpecOverrides o;
+  o.frames = 90;
+  o.seed = 3;
+  synth::ApplyOverrides(o, &j);
+  const synth::SceneSpec spec = synth::SceneSpecFromJson(JsonCursor(j, "preset occluded-crate"), {});
+  synth::SynthOptions so;
+  so.write_videos = false;
+  so.write_masks = false;
+  const synth::SynthSummary s = synth::GenerateScene(spec, j, dir.path(), so);
+  const Project project = LoadProject(s.project_file);
+  const GroundTruth gt = LoadGroundTruth(project);
+  const LoadedObservations obs = LoadProjectObservations(project, &gt);
+  ASSERT_EQ(obs.people.size(), 1u);
+  const PersonObservations& person = obs.people[0];
+
+  struct Result {
+    double mpjpe = 0;
+    int behind = 0;  // frames whose fitted nose is behind the fitted shoulder line
+  };
+  auto fit = [&](double weight) {
+    FitOptions opt = FitOptions::FromSettings(project.settings);
+    opt.facing_weight = weight;
+    const PersonFit f = FitPerson(project.rig, person, opt);
+    Result r;
+    for (const FitFrame& fr : f.frames) {
+      const Pose3D& p = fr.pose;
+      if (!p.valid[kNose] || !p.valid[kRShoulder] || !p.valid[kLShoulder]) continue;
+      const Eigen::Vector3d left = p.joints[kLShoulder] - p.joints[kRShoulder];
+      const Eigen::Vector3d front(left.y(), -left.x(), 0.0);
+      r.behind += (p.joints[kNose] - p.joints[kNeck]).dot(front) < 0;
+    }
+    r.mpjpe = ComputePoseErrors(FittedPoses(f), gt.joints3d[0]).mpjpe_mm;
+    return r;
+  };
+  const Result off = fit(0.0), on = fit(FitOptions().facing_weight);
+  // Measured (Dec 24 2026): off 90.6 mm with 18 frames behind, on 71.1 mm with 0.
+  EXPECT_GT(FitOptions().facing_weight, 0);
+  EXPECT_GE(off.behind, 8);
+  EXPECT_LE(on.behind, 1);
+  EXPECT_LT(on.mpjpe, 0.9 * off.mpjpe) << on.mpjpe << " vs " << off.mpjpe;
+  EXPECT_LT(on.mpjpe, 80) << on.mpjpe;
+  std::printf("occluded-crate seed 3: facing off %.1f mm (%d frames behind), on %.1f mm (%d)\n", off.mpjpe,
+              off.behind, on.mpjpe, on.behind);
+}
+
 }  // namespace
 }  // namespace panopose

@@ -240,6 +240,51 @@ TEST(FloorContactCost, ResidualByHandAndGradient) {
   }
 }
 
+// Facing: the residual by hand from the full forward kinematics, one-sided, and its
+// gradient where it is active.
+TEST(FacingCost, ResidualByHandOneSidedAndGradient) {
+  auto m = TestModel();
+  auto ahead_of = [&](const PoseFitModel& model, const std::array<double, kNumPoseParams>& x) {
+    std::array<std::array<double, 3>, kNumJoints> j;
+    ForwardKinematics(model.base_root, model.base_root_rotation, model.base_local, model.lengths.data(), x.data(),
+                      &j);
+    const Eigen::Vector3d left(j[kLShoulder][0] - j[kRShoulder][0], j[kLShoulder][1] - j[kRShoulder][1], 0.0);
+    const Eigen::Vector3d front = left.cross(Eigen::Vector3d::UnitZ()) /
+                                  (model.lengths[BoneOfJoint(kRShoulder)] + model.lengths[BoneOfJoint(kLShoulder)]);
+    const Eigen::Vector3d nose(j[kNose][0] - j[kNeck][0], j[kNose][1] - j[kNeck][1], j[kNose][2] - j[kNeck][2]);
+    return nose.dot(front);
+  };
+  std::array<double, kNumPoseParams> x{};
+  for (int i = 0; i < kNumPoseParams; ++i) x[i] = 0.03 * std::sin(0.9 * i + 0.2);
+  const double* params[] = {x.data()};
+  const double ahead = ahead_of(*m, x);
+  ASSERT_GT(ahead, 0.04);  // the neutral skeleton's nose is in front
+  for (double margin : {0.0, 0.03, 0.5}) {
+    std::unique_ptr<ceres::CostFunction> cost(FacingCost::Create(m, margin, 1e4));
+    double r = -1;
+    ASSERT_TRUE(cost->Evaluate(params, &r, nullptr));
+    EXPECT_NEAR(r, 100.0 * std::max(0.0, margin - ahead), 1e-9) << margin;
+  }
+  CheckGradient(FacingCost::Create(m, 0.5, 1e4), 0.03);
+
+  // The shoulders exchanged (the upper body turned under the head): the nose is
+  // behind the shoulder line and the residual is active at margin 0.
+  // (TestModel's skeleton: neutral directions turned by 0.4 rad about the vertical.)
+  auto turned = std::make_shared<PoseFitModel>(*m);
+  const Eigen::Matrix3d body = Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  std::array<Eigen::Vector3d, kNumBones> dirs;
+  for (int b = 0; b < kNumBones; ++b) dirs[b] = body * NeutralDirection(b);
+  std::swap(dirs[BoneOfJoint(kRShoulder)], dirs[BoneOfJoint(kLShoulder)]);
+  turned->SetBase(StateFromDirections(m->base_root, body, dirs));
+  const double behind = ahead_of(*turned, x);
+  ASSERT_LT(behind, -0.04);
+  std::unique_ptr<ceres::CostFunction> cost(FacingCost::Create(turned, 0.0, 1e4));
+  double r = -1;
+  ASSERT_TRUE(cost->Evaluate(params, &r, nullptr));
+  EXPECT_NEAR(r, -100.0 * behind, 1e-9);
+  CheckGradient(FacingCost::Create(turned, 0.0, 1e4), 0.03);
+}
+
 TEST(TemporalSmoothingCost, ResidualsByHandAndJacobianMatchesCentralDifferences) {
   auto base = TestModel();
   std::vector<std::shared_ptr<PoseFitModel>> models;
