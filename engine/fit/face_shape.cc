@@ -5,6 +5,8 @@
 #include <memory>
 #include <random>
 
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
 
@@ -288,6 +290,40 @@ ceres::Solver::Summary SolveBundle(const std::vector<CameraProjector>& cams, con
   return summary;
 }
 
+// The last parameter block's (`size` values, no manifold) block of (J^T J)^-1 at
+// the problem's state, J the Jacobian over `blocks` in that order (tangent spaces,
+// robust loss applied, as ceres::Covariance). Ours rather than ceres::Covariance:
+// its SuiteSparseQR result depended on the heap's layout in the last bits (BLAS
+// kernels take other paths at other alignments), so two identical fits could
+// differ; Eigen's simplicial LDL^T of the sparse normal equations does not
+// (docs/fitting.md "Rigid-head face bones", determinism). False when singular.
+template <int kN>
+bool TemplateCovariance(ceres::Problem* problem, const std::vector<double*>& blocks, int size,
+                        Eigen::Matrix<double, kN, kN>* cov) {
+  ceres::Problem::EvaluateOptions eo;
+  eo.parameter_blocks = blocks;
+  ceres::CRSMatrix crs;
+  if (!problem->Evaluate(eo, nullptr, nullptr, nullptr, &crs)) return false;
+  std::vector<Eigen::Triplet<double>> t;
+  t.reserve(crs.values.size());
+  for (int r = 0; r < crs.num_rows; ++r)
+    for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k) t.emplace_back(r, crs.cols[k], crs.values[k]);
+  Eigen::SparseMatrix<double> jac(crs.num_rows, crs.num_cols);
+  jac.setFromTriplets(t.begin(), t.end());
+  const Eigen::SparseMatrix<double> h = Eigen::SparseMatrix<double>(jac.transpose()) * jac;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(h);
+  if (ldlt.info() != Eigen::Success) return false;
+  const Eigen::VectorXd d = ldlt.vectorD();
+  if (!(d.minCoeff() > 1e-12 * d.cwiseAbs().maxCoeff())) return false;
+  const int n = crs.num_cols;
+  Eigen::MatrixXd e = Eigen::MatrixXd::Zero(n, size);
+  for (int i = 0; i < size; ++i) e(n - size + i, i) = 1.0;
+  const Eigen::MatrixXd x = ldlt.solve(e);
+  *cov = x.bottomRows(size);
+  *cov = 0.5 * (*cov + cov->transpose()).eval();
+  return cov->allFinite();
+}
+
 // The four bone lengths of a template (FaceShapeBones' order) and their gradients.
 template <bool kSymmetric>
 std::array<double, 4> TemplateLengths(const std::array<double, FaceBundle<kSymmetric>::kN>& tmpl,
@@ -400,16 +436,16 @@ FaceShapeEstimate SolveFaceShape(const std::vector<CameraProjector>& cams, const
   out.rms_px = std::sqrt(2 * raw_cost / std::max(m, 1));
   const double sigma2 = 2 * summary.final_cost / std::max(m - n, 1);
 
-  ceres::Covariance::Options co;
-  co.num_threads = 1;
-  ceres::Covariance covariance(co);
-  std::vector<std::pair<const double*, const double*>> blocks = {{bundle.tmpl.data(), bundle.tmpl.data()}};
-  if (!covariance.Compute(blocks, &problem)) {
-    out.why = "the head template's covariance is singular";
-    return out;
+  Eigen::Matrix<double, kN, kN> cov;
+  {
+    std::vector<double*> blocks;
+    for (auto& p : bundle.pose) blocks.push_back(p.data());
+    blocks.push_back(bundle.tmpl.data());
+    if (!TemplateCovariance(&problem, blocks, kN, &cov)) {
+      out.why = "the head template's covariance is singular";
+      return out;
+    }
   }
-  Eigen::Matrix<double, kN, kN, Eigen::RowMajor> cov;
-  covariance.GetCovarianceBlock(bundle.tmpl.data(), bundle.tmpl.data(), cov.data());
   cov *= sigma2;
   std::array<Eigen::Matrix<double, kN, 1>, 4> grad;
   const std::array<double, 4> lengths = TemplateLengths<kSymmetric>(bundle.tmpl, &grad);

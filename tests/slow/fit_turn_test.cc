@@ -55,19 +55,20 @@ TEST(FitTurnHypothesis, Outdoor4FarPersonFacesTheRightWay) {
 }
 
 // Facing (FitOptions::facing_weight, docs/fitting.md "Facing"), end to end on the
-// synth occluded-crate preset, seed 3 (90 frames, openpose-like noise): the walker
-// passes behind the crates side-on to the camera that still sees them, and without
-// the facing term the fit takes the upper body turned by 180 degrees under the head
-// (the near and the far shoulder exchanged) for many of those frames. The synthetic
-// walker's nose is 11-14 cm in front of its shoulder line in every frame.
-TEST(FitFacing, OccludedCrateWalkerKeepsItsShouldersUnderItsHead) {
+// synth seminar-room preset, seed 2 (90 frames, openpose-like noise, FitPeople as
+// `panopose fit`): person 0 is seen by one camera only (behind the panel from the
+// other), fitted from that camera and the floor. From one camera the near and the
+// far shoulder look alike, and without the facing term its upper body is turned by
+// 180 degrees under the head for most of the clip. The synthetic people's noses are
+// 11-14 cm in front of their shoulder lines in every frame.
+TEST(FitFacing, AOneCameraPersonKeepsItsShouldersUnderItsHead) {
   test::TempDir dir;
-  Json j = synth::PresetJson("occluded-crate");
+  Json j = synth::PresetJson("seminar-room");
   synth::SpecOverrides o;
   o.frames = 90;
-  o.seed = 3;
+  o.seed = 2;
   synth::ApplyOverrides(o, &j);
-  const synth::SceneSpec spec = synth::SceneSpecFromJson(JsonCursor(j, "preset occluded-crate"), {});
+  const synth::SceneSpec spec = synth::SceneSpecFromJson(JsonCursor(j, "preset seminar-room"), {});
   synth::SynthOptions so;
   so.write_videos = false;
   so.write_masks = false;
@@ -75,37 +76,50 @@ TEST(FitFacing, OccludedCrateWalkerKeepsItsShouldersUnderItsHead) {
   const Project project = LoadProject(s.project_file);
   const GroundTruth gt = LoadGroundTruth(project);
   const LoadedObservations obs = LoadProjectObservations(project, &gt);
-  ASSERT_EQ(obs.people.size(), 1u);
-  const PersonObservations& person = obs.people[0];
+  ASSERT_GE(obs.people.size(), 2u);
 
   struct Result {
-    double mpjpe = 0;
-    int behind = 0;  // frames whose fitted nose is behind the fitted shoulder line
+    double mpjpe = 0;   // person 0
+    int behind = 0;     // person 0's frames whose fitted nose is behind its shoulder line
+    int behind_all = 0; // the same over everyone
+    bool monocular = false;
   };
   auto fit = [&](double weight) {
     FitOptions opt = FitOptions::FromSettings(project.settings);
     opt.facing_weight = weight;
-    const PersonFit f = FitPerson(project.rig, person, opt);
+    const std::vector<PersonFit> fits = FitPeople(project.rig, obs.people, opt, 2);
     Result r;
-    for (const FitFrame& fr : f.frames) {
-      const Pose3D& p = fr.pose;
-      if (!p.valid[kNose] || !p.valid[kRShoulder] || !p.valid[kLShoulder]) continue;
-      const Eigen::Vector3d left = p.joints[kLShoulder] - p.joints[kRShoulder];
-      const Eigen::Vector3d front(left.y(), -left.x(), 0.0);
-      r.behind += (p.joints[kNose] - p.joints[kNeck]).dot(front) < 0;
+    for (const PersonFit& f : fits) {
+      int behind = 0;
+      for (const FitFrame& fr : f.frames) {
+        const Pose3D& p = fr.pose;
+        if (fr.status == FitStatus::kMissing || !p.valid[kNose] || !p.valid[kRShoulder] || !p.valid[kLShoulder])
+          continue;
+        const Eigen::Vector3d left = p.joints[kLShoulder] - p.joints[kRShoulder];
+        const Eigen::Vector3d front(left.y(), -left.x(), 0.0);
+        behind += (p.joints[kNose] - p.joints[kNeck]).dot(front) < 0;
+      }
+      r.behind_all += behind;
+      if (f.person_id == 0) {
+        r.behind = behind;
+        r.monocular = f.summary.monocular;
+        r.mpjpe = ComputePoseErrors(FittedPoses(f), gt.joints3d[0]).mpjpe_mm;
+      }
     }
-    r.mpjpe = ComputePoseErrors(FittedPoses(f), gt.joints3d[0]).mpjpe_mm;
     return r;
   };
   const Result off = fit(0.0), on = fit(FitOptions().facing_weight);
-  // Measured (Dec 24 2026): off 90.6 mm with 18 frames behind, on 71.1 mm with 0.
+  // Measured (Dec 24 2026): person 0 off 289.8 mm with 65 frames behind, on 219.8 mm
+  // with 0; everyone 73 -> 4 frames behind.
   EXPECT_GT(FitOptions().facing_weight, 0);
-  EXPECT_GE(off.behind, 8);
-  EXPECT_LE(on.behind, 1);
-  EXPECT_LT(on.mpjpe, 0.9 * off.mpjpe) << on.mpjpe << " vs " << off.mpjpe;
-  EXPECT_LT(on.mpjpe, 80) << on.mpjpe;
-  std::printf("occluded-crate seed 3: facing off %.1f mm (%d frames behind), on %.1f mm (%d)\n", off.mpjpe,
-              off.behind, on.mpjpe, on.behind);
+  EXPECT_TRUE(off.monocular && on.monocular);
+  EXPECT_GE(off.behind, 30);
+  EXPECT_LE(on.behind, 2);
+  EXPECT_LT(on.behind_all, 0.2 * off.behind_all);
+  EXPECT_LT(on.mpjpe, 0.85 * off.mpjpe) << on.mpjpe << " vs " << off.mpjpe;
+  std::printf("seminar-room seed 2 person 0 (one camera): facing off %.1f mm (%d frames behind), on %.1f mm (%d); "
+              "everyone %d -> %d frames behind\n",
+              off.mpjpe, off.behind, on.mpjpe, on.behind, off.behind_all, on.behind_all);
 }
 
 }  // namespace

@@ -4,6 +4,8 @@
 
 #include <ceres/ceres.h>
 
+#include <thread>
+
 #include "engine/camera/rig.h"
 #include "engine/fit/synthetic_walker.h"
 #include "engine/skeleton/bone_lengths.h"
@@ -122,6 +124,33 @@ TEST(EstimateFaceShape, TheBootstrapRemovesMostOfTheNoiseInflation) {
               100 * without[1], 100 * with[0], 100 * with[1]);
   EXPECT_GT(without[1], 0.10);  // the inflation is there
   for (int k = 0; k < 2; ++k) EXPECT_LT(std::fabs(with[k]), 0.5 * std::fabs(without[k]));
+}
+
+// Two estimates at once give the bits one alone gives (docs/fitting.md "Rigid-head
+// face bones", determinism): the covariance behind the standard errors used
+// SuiteSparseQR, whose TBB threads summed in another order when two ran together.
+TEST(EstimateFaceShape, ConcurrentEstimatesGiveTheSameBits) {
+  const Bed b = CircleWalker(Noise2DSpec::OpenPoseLike(), 150, 3);
+  const auto cams = MakeProjectors(b.rig);
+  auto estimate = [&] {
+    return EstimateFaceShape(cams, b.rig.InputCameras(), b.scene.observed[0].frames, b.tri, DefaultBoneLengths(1.5));
+  };
+  const FaceShapeEstimate alone = estimate();
+  ASSERT_TRUE(alone.ok) << alone.why;
+  constexpr int kThreads = 4, kRounds = 3;
+  std::vector<std::vector<FaceShapeEstimate>> got(kThreads);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t)
+    threads.emplace_back([&, t] {
+      for (int r = 0; r < kRounds; ++r) got[t].push_back(estimate());
+    });
+  for (auto& th : threads) th.join();
+  for (const auto& per_thread : got)
+    for (const FaceShapeEstimate& e : per_thread)
+      for (int bone : FaceShapeBones()) {
+        EXPECT_EQ(e.length_m[bone], alone.length_m[bone]) << "bone " << bone;
+        EXPECT_EQ(e.se_m[bone], alone.se_m[bone]) << "bone " << bone;
+      }
 }
 
 TEST(EstimateFaceShape, TooFewFramesIsNoEstimate) {
