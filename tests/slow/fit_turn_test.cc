@@ -6,6 +6,9 @@
 // frames whose naive shoulders disagree are solved again from the turned skeleton.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <string>
+
 #include "engine/eval/pose_metrics.h"
 #include "engine/fit/fit_inputs.h"
 #include "engine/fit/skeleton_fitter.h"
@@ -17,20 +20,37 @@
 namespace panopose {
 namespace {
 
-TEST(FitTurnHypothesis, Outdoor4FarPersonFacesTheRightWay) {
-  test::TempDir dir;
-  Json j = synth::PresetJson("outdoor-4");
+// A `panopose synth` preset, 90 frames without videos or masks, written under `dir`
+// and loaded as `panopose fit` loads it (ground-truth association).
+struct SynthFitBed {
+  Project project;
+  GroundTruth gt;
+  LoadedObservations obs;
+};
+SynthFitBed MakeSynthFitBed(const std::string& preset, int seed, const std::filesystem::path& dir) {
+  Json j = synth::PresetJson(preset);
   synth::SpecOverrides o;
   o.frames = 90;
+  o.seed = seed;
   synth::ApplyOverrides(o, &j);
-  const synth::SceneSpec spec = synth::SceneSpecFromJson(JsonCursor(j, "preset outdoor-4"), {});
+  const synth::SceneSpec spec = synth::SceneSpecFromJson(JsonCursor(j, "preset " + preset), {});
   synth::SynthOptions so;
   so.write_videos = false;
   so.write_masks = false;
-  const synth::SynthSummary s = synth::GenerateScene(spec, j, dir.path(), so);
-  const Project project = LoadProject(s.project_file);
-  const GroundTruth gt = LoadGroundTruth(project);
-  const LoadedObservations obs = LoadProjectObservations(project, &gt);
+  const synth::SynthSummary s = synth::GenerateScene(spec, j, dir, so);
+  SynthFitBed b;
+  b.project = LoadProject(s.project_file);
+  b.gt = LoadGroundTruth(b.project);
+  b.obs = LoadProjectObservations(b.project, &b.gt);
+  return b;
+}
+
+TEST(FitTurnHypothesis, Outdoor4FarPersonFacesTheRightWay) {
+  test::TempDir dir;
+  const SynthFitBed bed = MakeSynthFitBed("outdoor-4", -1, dir.path());
+  const Project& project = bed.project;
+  const GroundTruth& gt = bed.gt;
+  const LoadedObservations& obs = bed.obs;
   ASSERT_GE(obs.people.size(), 2u);
   const PersonObservations& person = obs.people[1];
   ASSERT_EQ(person.person_id, 1);
@@ -46,7 +66,8 @@ TEST(FitTurnHypothesis, Outdoor4FarPersonFacesTheRightWay) {
   };
   int turned_off = 0, turned_on = 0;
   const double off = mpjpe(false, &turned_off), on = mpjpe(true, &turned_on);
-  // Measured (Dec 22 2026): off 80.4 mm, on 50.4 mm (naive 109.7 mm).
+  // Measured (Dec 22 2026): off 80.4 mm, on 50.4 mm (naive 109.7 mm); Dec 24 2026, with
+  // the facing term and the face bundle's own covariance: off 84.4 mm, on 48.5 mm.
   EXPECT_EQ(turned_off, 0);
   EXPECT_GE(turned_on, 1);
   EXPECT_LT(on, 0.8 * off) << on << " vs " << off;
@@ -63,19 +84,10 @@ TEST(FitTurnHypothesis, Outdoor4FarPersonFacesTheRightWay) {
 // 11-14 cm in front of their shoulder lines in every frame.
 TEST(FitFacing, AOneCameraPersonKeepsItsShouldersUnderItsHead) {
   test::TempDir dir;
-  Json j = synth::PresetJson("seminar-room");
-  synth::SpecOverrides o;
-  o.frames = 90;
-  o.seed = 2;
-  synth::ApplyOverrides(o, &j);
-  const synth::SceneSpec spec = synth::SceneSpecFromJson(JsonCursor(j, "preset seminar-room"), {});
-  synth::SynthOptions so;
-  so.write_videos = false;
-  so.write_masks = false;
-  const synth::SynthSummary s = synth::GenerateScene(spec, j, dir.path(), so);
-  const Project project = LoadProject(s.project_file);
-  const GroundTruth gt = LoadGroundTruth(project);
-  const LoadedObservations obs = LoadProjectObservations(project, &gt);
+  const SynthFitBed bed = MakeSynthFitBed("seminar-room", 2, dir.path());
+  const Project& project = bed.project;
+  const GroundTruth& gt = bed.gt;
+  const LoadedObservations& obs = bed.obs;
   ASSERT_GE(obs.people.size(), 2u);
 
   struct Result {
