@@ -290,7 +290,7 @@ ceres::Solver::Summary SolveBundle(const std::vector<CameraProjector>& cams, con
   return summary;
 }
 
-// The last parameter block's (`size` values, no manifold) block of (J^T J)^-1 at
+// The last parameter block's (kN values, no manifold) block of (J^T J)^-1 at
 // the problem's state, J the Jacobian over `blocks` in that order (tangent spaces,
 // robust loss applied, as ceres::Covariance). Ours rather than ceres::Covariance:
 // its SuiteSparseQR result depended on the heap's layout in the last bits (BLAS
@@ -298,7 +298,7 @@ ceres::Solver::Summary SolveBundle(const std::vector<CameraProjector>& cams, con
 // differ; Eigen's simplicial LDL^T of the sparse normal equations does not
 // (docs/fitting.md "Rigid-head face bones", determinism). False when singular.
 template <int kN>
-bool TemplateCovariance(ceres::Problem* problem, const std::vector<double*>& blocks, int size,
+bool TemplateCovariance(ceres::Problem* problem, const std::vector<double*>& blocks,
                         Eigen::Matrix<double, kN, kN>* cov) {
   ceres::Problem::EvaluateOptions eo;
   eo.parameter_blocks = blocks;
@@ -316,10 +316,11 @@ bool TemplateCovariance(ceres::Problem* problem, const std::vector<double*>& blo
   const Eigen::VectorXd d = ldlt.vectorD();
   if (!(d.minCoeff() > 1e-12 * d.cwiseAbs().maxCoeff())) return false;
   const int n = crs.num_cols;
-  Eigen::MatrixXd e = Eigen::MatrixXd::Zero(n, size);
-  for (int i = 0; i < size; ++i) e(n - size + i, i) = 1.0;
+  if (n < kN) return false;
+  Eigen::MatrixXd e = Eigen::MatrixXd::Zero(n, kN);
+  for (int i = 0; i < kN; ++i) e(n - kN + i, i) = 1.0;
   const Eigen::MatrixXd x = ldlt.solve(e);
-  *cov = x.bottomRows(size);
+  *cov = x.bottomRows(kN);
   *cov = 0.5 * (*cov + cov->transpose()).eval();
   return cov->allFinite();
 }
@@ -441,7 +442,7 @@ FaceShapeEstimate SolveFaceShape(const std::vector<CameraProjector>& cams, const
     std::vector<double*> blocks;
     for (auto& p : bundle.pose) blocks.push_back(p.data());
     blocks.push_back(bundle.tmpl.data());
-    if (!TemplateCovariance(&problem, blocks, kN, &cov)) {
+    if (!TemplateCovariance(&problem, blocks, &cov)) {
       out.why = "the head template's covariance is singular";
       return out;
     }
