@@ -293,9 +293,9 @@ ceres::Solver::Summary SolveBundle(const std::vector<CameraProjector>& cams, con
 // The last parameter block's (kN values, no manifold) block of (J^T J)^-1 at
 // the problem's state, J the Jacobian over `blocks` in that order (tangent spaces,
 // robust loss applied, as ceres::Covariance). Ours rather than ceres::Covariance:
-// its SuiteSparseQR result depended on the heap's layout in the last bits (BLAS
-// kernels take other paths at other alignments), so two identical fits could
-// differ; Eigen's simplicial LDL^T of the sparse normal equations does not
+// its SuiteSparseQR result depended on the heap's layout in the last bits (most
+// likely BLAS kernels taking other paths at other alignments), so two identical
+// fits could differ; Eigen's simplicial LDL^T of the sparse normal equations does not
 // (docs/fitting.md "Rigid-head face bones", determinism). False when singular.
 template <int kN>
 bool TemplateCovariance(ceres::Problem* problem, const std::vector<double*>& blocks,
