@@ -16,7 +16,7 @@ int main(int argc, char** argv) {
   // The fitter's solvers allocate and free their block matrices thousands of times
   // per clip. With glibc's defaults (a 128 KB trim threshold) each free of the heap's
   // top hands the pages back to the kernel and the next solve faults them in again:
-  // measured as 10-20 % of `bench fit` (docs/fitting.md "Speed"). Keep up to 64 MB.
+  // measured as 7-13 % of `bench fit` (docs/fitting.md "Speed"). Keep up to 64 MB.
   mallopt(M_TRIM_THRESHOLD, 64 << 20);
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
 #endif
