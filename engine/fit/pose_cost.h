@@ -182,20 +182,13 @@ class FacingCost : public ceres::SizedCostFunction<1, kNumPoseParams> {
   // How far the nose is short of the margin (metres; <= 0: the term is inactive).
   template <typename T>
   T ShortBy(const T* x) const {
-    std::array<T, 9> root_rot, inc, tmp, g;
-    ceres::AngleAxisToRotationMatrix(x + 3, ceres::RowMajorAdapter3x3(inc.data()));
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c)
-        root_rot[3 * r + c] = model_->base_root_rotation(r, 0) * inc[c] +
-                              model_->base_root_rotation(r, 1) * inc[3 + c] +
-                              model_->base_root_rotation(r, 2) * inc[6 + c];
+    std::array<T, 9> root_rot, g;
+    IncrementedRootRotation(model_->base_root_rotation, x, root_rot.data());
     // Each bone's direction from the neck, times its length (the root translation
     // cancels in the differences below).
     auto offset = [&](int joint, std::array<T, 3>* out) {
       const int b = BoneOfJoint(joint);
-      Mat3MulConst(root_rot.data(), model_->base_local[b], tmp.data());
-      ceres::AngleAxisToRotationMatrix(x + 6 + 3 * b, ceres::RowMajorAdapter3x3(inc.data()));
-      Mat3Mul(tmp.data(), inc.data(), g.data());
+      IncrementedBoneRotation(root_rot.data(), model_->base_local[b], x + 6 + 3 * b, g.data());
       for (int k = 0; k < 3; ++k) (*out)[k] = model_->lengths[b] * g[3 * k];
     };
     std::array<T, 3> nose, rs, ls;

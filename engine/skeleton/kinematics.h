@@ -73,6 +73,27 @@ void Mat3MulConst(const T* a, const Eigen::Matrix3d& b, T* out) {
       out[3 * r + c] = a[3 * r] * b(0, c) + a[3 * r + 1] * b(1, c) + a[3 * r + 2] * b(2, c);
 }
 
+// The root rotation at the increments x: base_root_rotation Exp(x[3..5]) (row-major).
+template <typename T>
+void IncrementedRootRotation(const Eigen::Matrix3d& base_root_rotation, const T* x, T* out) {
+  T inc[9];
+  ceres::AngleAxisToRotationMatrix(x + 3, ceres::RowMajorAdapter3x3(inc));
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
+      out[3 * r + c] = base_root_rotation(r, 0) * inc[c] + base_root_rotation(r, 1) * inc[3 + c] +
+                       base_root_rotation(r, 2) * inc[6 + c];
+}
+
+// A bone's global rotation at its increment w (3 values): G_parent L_b Exp(w)
+// (row-major; parent_rot at the increments too).
+template <typename T>
+void IncrementedBoneRotation(const T* parent_rot, const Eigen::Matrix3d& base_local, const T* w, T* out) {
+  T tmp[9], inc[9];
+  Mat3MulConst(parent_rot, base_local, tmp);
+  ceres::AngleAxisToRotationMatrix(w, ceres::RowMajorAdapter3x3(inc));
+  Mat3Mul(tmp, inc, out);
+}
+
 // Forward kinematics of the increments `x` on a base skeleton given by its root,
 // root rotation and local rotations. `lengths` (kNumBones values) may be constants
 // (L = double) or unknowns (L = T). Writes 18 joints (3 each).
@@ -81,20 +102,13 @@ void ForwardKinematics(const Eigen::Vector3d& base_root, const Eigen::Matrix3d& 
                        const std::array<Eigen::Matrix3d, kNumBones>& base_local, const L* lengths, const T* x,
                        std::array<std::array<T, 3>, kNumJoints>* joints) {
   std::array<std::array<T, 9>, kNumBones> global;
-  std::array<T, 9> root_rot, inc, tmp;
-  ceres::AngleAxisToRotationMatrix(x + 3, ceres::RowMajorAdapter3x3(inc.data()));
-  // root_rot = base_root_rotation * inc (constant times T).
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c)
-      root_rot[3 * r + c] = base_root_rotation(r, 0) * inc[c] + base_root_rotation(r, 1) * inc[3 + c] +
-                            base_root_rotation(r, 2) * inc[6 + c];
+  std::array<T, 9> root_rot;
+  IncrementedRootRotation(base_root_rotation, x, root_rot.data());
   for (int k = 0; k < 3; ++k) (*joints)[kNeck][k] = T(base_root[k]) + x[k];
   for (int b = 0; b < kNumBones; ++b) {
     const int p = kBones[b].parent, c = kBones[b].child;
     const T* parent_rot = p == kNeck ? root_rot.data() : global[BoneOfJoint(p)].data();
-    Mat3MulConst(parent_rot, base_local[b], tmp.data());
-    ceres::AngleAxisToRotationMatrix(x + 6 + 3 * b, ceres::RowMajorAdapter3x3(inc.data()));
-    Mat3Mul(tmp.data(), inc.data(), global[b].data());
+    IncrementedBoneRotation(parent_rot, base_local[b], x + 6 + 3 * b, global[b].data());
     for (int k = 0; k < 3; ++k) (*joints)[c][k] = (*joints)[p][k] + lengths[b] * global[b][3 * k];
   }
 }
