@@ -166,6 +166,62 @@ class FloorContactCost {
   double height_, sqrt_w_;
 };
 
+// A one-sided residual sqrt(w) max(0, Derived::ShortBy(x)) over the pose increments
+// (ShortBy in metres, <= 0 where the pose is acceptable). Almost every frame's pose
+// is well inside, so the residual is evaluated in doubles first; the Jacobian
+// (autodiff) is computed only where the term is active.
+template <class Derived>
+class OneSidedPoseCost : public ceres::SizedCostFunction<1, kNumPoseParams> {
+ public:
+  explicit OneSidedPoseCost(double weight) : sqrt_w_(std::sqrt(weight)) {}
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const Derived& self = static_cast<const Derived&>(*this);
+    const double* x = parameters[0];
+    const double short_by = self.ShortBy(x);
+    residuals[0] = short_by > 0 ? sqrt_w_ * short_by : 0.0;
+    if (!jacobians || !jacobians[0]) return true;
+    std::fill(jacobians[0], jacobians[0] + kNumPoseParams, 0.0);
+    if (short_by <= 0) return true;
+    using J = ceres::Jet<double, kNumPoseParams>;
+    std::array<J, kNumPoseParams> xj;
+    for (int i = 0; i < kNumPoseParams; ++i) xj[i] = J(x[i], i);
+    const J r = self.ShortBy(xj.data());
+    for (int i = 0; i < kNumPoseParams; ++i) jacobians[0][i] = sqrt_w_ * r.v[i];
+    return true;
+  }
+
+ private:
+  double sqrt_w_;
+};
+
+// The offsets from the neck of joints whose bones leave the neck (nose, shoulders,
+// hips): each bone's global direction times its length. The root translation cancels
+// in their differences, so only the root rotation and these bones are evaluated.
+template <typename T>
+class NeckOffsets {
+ public:
+  NeckOffsets(const PoseFitModel& model, const T* x) : model_(model), x_(x) {
+    IncrementedRootRotation(model.base_root_rotation, x, root_rot_.data());
+  }
+  std::array<T, 3> operator()(int joint) const {
+    const int b = BoneOfJoint(joint);
+    std::array<T, 9> g;
+    IncrementedBoneRotation(root_rot_.data(), model_.base_local[b], x_ + 6 + 3 * b, g.data());
+    return {model_.lengths[b] * g[0], model_.lengths[b] * g[3], model_.lengths[b] * g[6]};
+  }
+
+ private:
+  const PoseFitModel& model_;
+  const T* x_;
+  std::array<T, 9> root_rot_;
+};
+
+// The two shoulder bones' lengths (the span of a neck at the shoulders' midpoint).
+inline double ShoulderWidth(const PoseFitModel& model) {
+  return std::max(model.lengths[BoneOfJoint(kRShoulder)] + model.lengths[BoneOfJoint(kLShoulder)], 1e-6);
+}
+
 // Facing (ours, FitOptions::facing_weight): the nose in front of the shoulder line.
 // With f = (l_shoulder - r_shoulder) x up, the floor normal of the shoulder line
 // pointing to the front, scaled by the two shoulder bones' lengths (so it is the unit
@@ -174,48 +230,19 @@ class FloorContactCost {
 //   sqrt(w) max(0, m - (nose - neck) . f / (l_rs + l_ls)).
 // Only the root and the three bones leaving the neck to the nose and the shoulders
 // are evaluated (the other bones do not move these joints).
-class FacingCost : public ceres::SizedCostFunction<1, kNumPoseParams> {
+class FacingCost : public OneSidedPoseCost<FacingCost> {
  public:
   FacingCost(std::shared_ptr<const PoseFitModel> model, double margin, double weight)
-      : model_(std::move(model)), margin_(margin), sqrt_w_(std::sqrt(weight)) {}
+      : OneSidedPoseCost(weight), model_(std::move(model)), margin_(margin) {}
 
   // How far the nose is short of the margin (metres; <= 0: the term is inactive).
   template <typename T>
   T ShortBy(const T* x) const {
-    std::array<T, 9> root_rot, g;
-    IncrementedRootRotation(model_->base_root_rotation, x, root_rot.data());
-    // Each bone's direction from the neck, times its length (the root translation
-    // cancels in the differences below).
-    auto offset = [&](int joint, std::array<T, 3>* out) {
-      const int b = BoneOfJoint(joint);
-      IncrementedBoneRotation(root_rot.data(), model_->base_local[b], x + 6 + 3 * b, g.data());
-      for (int k = 0; k < 3; ++k) (*out)[k] = model_->lengths[b] * g[3 * k];
-    };
-    std::array<T, 3> nose, rs, ls;
-    offset(kNose, &nose);
-    offset(kRShoulder, &rs);
-    offset(kLShoulder, &ls);
+    const NeckOffsets<T> offset(*model_, x);
+    const std::array<T, 3> nose = offset(kNose), rs = offset(kRShoulder), ls = offset(kLShoulder);
     const T dx = ls[0] - rs[0], dy = ls[1] - rs[1];  // (dx, dy, .) x (0, 0, 1) = (dy, -dx, 0)
-    const double width = model_->lengths[BoneOfJoint(kRShoulder)] + model_->lengths[BoneOfJoint(kLShoulder)];
-    const T ahead = (nose[0] * dy - nose[1] * dx) / T(std::max(width, 1e-6));
+    const T ahead = (nose[0] * dy - nose[1] * dx) / T(ShoulderWidth(*model_));
     return T(margin_) - ahead;
-  }
-
-  // Almost every frame's nose is well in front, so the residual is evaluated in
-  // doubles first; the Jacobian (autodiff) is computed only where the term is active.
-  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
-    const double* x = parameters[0];
-    const double short_by = ShortBy(x);
-    residuals[0] = short_by > 0 ? sqrt_w_ * short_by : 0.0;
-    if (!jacobians || !jacobians[0]) return true;
-    std::fill(jacobians[0], jacobians[0] + kNumPoseParams, 0.0);
-    if (short_by <= 0) return true;
-    using J = ceres::Jet<double, kNumPoseParams>;
-    std::array<J, kNumPoseParams> xj;
-    for (int i = 0; i < kNumPoseParams; ++i) xj[i] = J(x[i], i);
-    const J r = ShortBy(xj.data());
-    for (int i = 0; i < kNumPoseParams; ++i) jacobians[0][i] = sqrt_w_ * r.v[i];
-    return true;
   }
 
   static ceres::CostFunction* Create(std::shared_ptr<const PoseFitModel> model, double margin, double weight) {
@@ -224,7 +251,40 @@ class FacingCost : public ceres::SizedCostFunction<1, kNumPoseParams> {
 
  private:
   std::shared_ptr<const PoseFitModel> model_;
-  double margin_, sqrt_w_;
+  double margin_;
+};
+
+// Hip side (ours, FitOptions::hip_side_weight): the left hip on the left of the right
+// hip, along the shoulder line. The skeleton has no pelvis (each hip hangs from the
+// neck on its own bone), so one camera's ray can take a hip across to the other side,
+// a twist of the pelvis against the shoulders that the spine cannot make. One-sided:
+//   sqrt(w) max(0, m - (l_hip - r_hip) . (l_shoulder - r_shoulder) / (l_rs + l_ls)).
+// The shoulder line's direction in 3D (not on the floor), so it measures the twist in
+// any posture. Only the root and the four bones leaving the neck to the hips and
+// shoulders are evaluated.
+class HipSideCost : public OneSidedPoseCost<HipSideCost> {
+ public:
+  HipSideCost(std::shared_ptr<const PoseFitModel> model, double margin, double weight)
+      : OneSidedPoseCost(weight), model_(std::move(model)), margin_(margin) {}
+
+  // How far the hips are short of the margin along the shoulder line (metres).
+  template <typename T>
+  T ShortBy(const T* x) const {
+    const NeckOffsets<T> offset(*model_, x);
+    const std::array<T, 3> rs = offset(kRShoulder), ls = offset(kLShoulder), rh = offset(kRHip),
+                           lh = offset(kLHip);
+    T along(0.0);
+    for (int k = 0; k < 3; ++k) along += (lh[k] - rh[k]) * (ls[k] - rs[k]);
+    return T(margin_) - along / T(ShoulderWidth(*model_));
+  }
+
+  static ceres::CostFunction* Create(std::shared_ptr<const PoseFitModel> model, double margin, double weight) {
+    return new HipSideCost(std::move(model), margin, weight);
+  }
+
+ private:
+  std::shared_ptr<const PoseFitModel> model_;
+  double margin_;
 };
 
 // Eq. 7's temporal terms for the windowed smoother (FitOptions::smoother_window,

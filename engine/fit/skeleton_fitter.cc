@@ -773,6 +773,7 @@ class PersonFitter {
       }
       if (auto facing = FacingTerm(m, pass_root_target_[f].has_value()))
         terms.emplace_back(std::move(facing), std::vector<int>{i});
+      if (auto hips = HipSideTerm(m)) terms.emplace_back(std::move(hips), std::vector<int>{i});
     }
     const double scale = opt_.smoother_temporal_scale;
     for (int i = 0; i < n; ++i) {
@@ -985,6 +986,7 @@ class PersonFitter {
       if (auto floor = FloorCost(model, start)) costs.push_back(std::move(floor));
     }
     if (auto facing = FacingTerm(model, root_target.has_value())) costs.push_back(std::move(facing));
+    if (auto hips = HipSideTerm(model)) costs.push_back(std::move(hips));
     std::vector<double> x(kNumPoseParams, 0.0);
     if (opt_.per_frame_banded) {
       BandedProblem problem(1, kNumPoseParams);
@@ -1047,6 +1049,14 @@ class PersonFitter {
                                                   bool single_view) const {
     if (opt_.facing_weight <= 0 || !(single_view || opt_.facing_all_frames)) return nullptr;
     return std::unique_ptr<ceres::CostFunction>(FacingCost::Create(model, opt_.facing_margin_m, opt_.facing_weight));
+  }
+
+  // FitOptions::hip_side_weight: the hips on their own sides of the shoulder line, in
+  // every frame; null when off.
+  std::unique_ptr<ceres::CostFunction> HipSideTerm(const std::shared_ptr<PoseFitModel>& model) const {
+    if (opt_.hip_side_weight <= 0) return nullptr;
+    return std::unique_ptr<ceres::CostFunction>(
+        HipSideCost::Create(model, opt_.hip_side_margin_m, opt_.hip_side_weight));
   }
 
   // Root target of a single-view frame: the last two-view root moved on by the
@@ -1837,6 +1847,8 @@ void FitOptions::Check() const {
   need(std::isfinite(single_view_floor_weight), "single_view_floor_weight must be finite");
   need(std::isfinite(facing_weight) && std::isfinite(facing_margin_m),
        "facing_weight and facing_margin_m must be finite");
+  need(std::isfinite(hip_side_weight) && std::isfinite(hip_side_margin_m),
+       "hip_side_weight and hip_side_margin_m must be finite");
   need(std::isfinite(single_view_floor_depth_sd), "single_view_floor_depth_sd must be finite");
   need(std::isfinite(single_view_velocity_sd) && single_view_velocity_sd >= 0, "single_view_velocity_sd must be >= 0");
   need(std::isfinite(turn_min_deg) && turn_min_deg >= 0 && turn_min_deg <= 180, "turn_min_deg must be in [0, 180]");
@@ -1871,7 +1883,8 @@ std::string ResumeKey(const Rig& rig, const FitOptions& o) {
     << o.restart_distance_m << ' ' << o.single_view_root_weight << ' ' << o.single_view_velocity_decay << ' '
     << o.anchor_window << ' ' << o.single_view_floor_weight << ' ' << o.single_view_floor_depth_sd << ' '
     << o.single_view_velocity_sd << ' ' << o.facing_weight << ' ' << o.facing_margin_m << ' '
-    << o.facing_all_frames << ' ' << o.bidirectional_gaps << ' ' << o.bidirectional_lead_in << ' '
+    << o.facing_all_frames << ' ' << o.hip_side_weight << ' ' << o.hip_side_margin_m << ' '
+    << o.bidirectional_gaps << ' ' << o.bidirectional_lead_in << ' '
     << o.scene_floor << ' ' << o.monocular_start << ' '
     << o.swap_ratio << ' ' << o.mirror_skeleton << ' ' << o.mirror_min_views << ' ' << o.mirror_cost_ratio << ' '
     << o.turn_check << ' ' << o.turn_min_deg << ' ' << o.bidirectional << ' ' << o.branch_check << ' '

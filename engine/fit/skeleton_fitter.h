@@ -216,6 +216,13 @@ struct FitOptions {
   double facing_weight = 1e3;
   double facing_margin_m = 0.03;
   bool facing_all_frames = true;
+  // Hip side (ours, docs/fitting.md "Hip side"): the left hip on the left of the
+  // right hip along the shoulder line, in every frame. The skeleton has no pelvis, so
+  // one camera's ray can carry a hip across to the other side. One-sided residual
+  // sqrt(w) max(0, m - (l_hip - r_hip) . s), s the shoulder line over its two bones
+  // (pose_cost.h HipSideCost); weight per m^2 (<= 0: off), margin m in metres.
+  double hip_side_weight = 1e3;
+  double hip_side_margin_m = 0.05;
   // Ours (docs/fitting.md "One camera only"): a person of FitPeople / RefitPeople
   // with no floor height of their own (fewer than 5 triangulated ankles) takes the
   // scene's, the median of the other people's.

@@ -134,5 +134,55 @@ TEST(FitFacing, AOneCameraPersonKeepsItsShouldersUnderItsHead) {
               off.mpjpe, off.behind, on.mpjpe, on.behind, off.behind_all, on.behind_all);
 }
 
+// The hip-side term (FitOptions::hip_side_weight, docs/fitting.md "Hip side") on
+// the synth seminar-room preset, seed 2 (90 frames, openpose-like noise, ground-truth
+// association): person 4 spends long stretches seen by one camera, whose rays let
+// the fit carry one hip across to the other side (the skeleton has no pelvis; each
+// hip hangs from the neck on its own bone). The synthetic hips are 17-19 cm apart
+// along the shoulder line in every frame.
+TEST(FitHipSide, APersonOneCameraSeesKeepsItsHipsOnTheirSides) {
+  test::TempDir dir;
+  const SynthFitBed bed = MakeSynthFitBed("seminar-room", 2, dir.path());
+  ASSERT_GE(bed.obs.people.size(), 5u);
+  struct Result {
+    double mpjpe = 0;    // person 4
+    int crossed = 0;     // person 4's frames with the left hip right of the right hip
+    int crossed_all = 0; // the same over everyone
+  };
+  auto fit = [&](double weight) {
+    FitOptions opt = FitOptions::FromSettings(bed.project.settings);
+    opt.hip_side_weight = weight;
+    const std::vector<PersonFit> fits = FitPeople(bed.project.rig, bed.obs.people, opt, 2);
+    Result r;
+    for (const PersonFit& f : fits) {
+      int crossed = 0;
+      for (const FitFrame& fr : f.frames) {
+        const Pose3D& p = fr.pose;
+        if (fr.status == FitStatus::kMissing || !p.valid[kRHip] || !p.valid[kLHip] || !p.valid[kRShoulder] ||
+            !p.valid[kLShoulder])
+          continue;
+        crossed += (p.joints[kLHip] - p.joints[kRHip]).dot(p.joints[kLShoulder] - p.joints[kRShoulder]) < 0;
+      }
+      r.crossed_all += crossed;
+      if (f.person_id == 4) {
+        r.crossed = crossed;
+        r.mpjpe = ComputePoseErrors(FittedPoses(f), bed.gt.joints3d[4]).mpjpe_mm;
+      }
+    }
+    return r;
+  };
+  const Result off = fit(0.0), on = fit(FitOptions().hip_side_weight);
+  // Measured (Dec 25 2026): person 4 off 155.3 mm with 35 frames crossed, on 148.3 mm
+  // with 0; everyone 37 -> 1.
+  EXPECT_GT(FitOptions().hip_side_weight, 0);
+  EXPECT_GE(off.crossed, 20);
+  EXPECT_LE(on.crossed, 1);
+  EXPECT_LT(on.crossed_all, 0.2 * off.crossed_all);
+  EXPECT_LT(on.mpjpe, off.mpjpe) << on.mpjpe << " vs " << off.mpjpe;
+  std::printf("seminar-room seed 2 person 4: hip side off %.1f mm (%d frames crossed), on %.1f mm (%d); "
+              "everyone %d -> %d frames crossed\n",
+              off.mpjpe, off.crossed, on.mpjpe, on.crossed, off.crossed_all, on.crossed_all);
+}
+
 }  // namespace
 }  // namespace panopose

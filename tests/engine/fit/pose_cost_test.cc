@@ -285,6 +285,85 @@ TEST(FacingCost, ResidualByHandOneSidedAndGradient) {
   CheckGradient(FacingCost::Create(turned, 0.0, 1e4), 0.03);
 }
 
+// Hip side: the residual by hand from the full forward kinematics, one-sided, and its
+// gradient where it is active; a hip carried across to the other side activates it.
+// Central differences of a one-residual cost against its Jacobian, to an absolute
+// tolerance. For terms with exactly invariant directions (the hip side does not change
+// when the whole body turns), GradientChecker's relative error compares rounding
+// noise with rounding noise in those columns.
+void CheckCentralDifferences(ceres::CostFunction* cost, const std::array<double, kNumPoseParams>& x) {
+  std::unique_ptr<ceres::CostFunction> owned(cost);
+  std::array<double, kNumPoseParams> jac{};
+  double r = 0;
+  const double* params[] = {x.data()};
+  double* jacs[] = {jac.data()};
+  ASSERT_TRUE(owned->Evaluate(params, &r, jacs));
+  for (int i = 0; i < kNumPoseParams; ++i) {
+    const double h = 1e-6;
+    std::array<double, kNumPoseParams> lo = x, hi = x;
+    lo[i] -= h;
+    hi[i] += h;
+    double r_lo = 0, r_hi = 0;
+    const double* p_lo[] = {lo.data()};
+    const double* p_hi[] = {hi.data()};
+    ASSERT_TRUE(owned->Evaluate(p_lo, &r_lo, nullptr));
+    ASSERT_TRUE(owned->Evaluate(p_hi, &r_hi, nullptr));
+    EXPECT_NEAR(jac[i], (r_hi - r_lo) / (2 * h), 1e-5 * std::max(1.0, std::abs(jac[i]))) << "parameter " << i;
+  }
+}
+
+TEST(HipSideCost, ResidualByHandOneSidedAndGradient) {
+  auto m = TestModel();
+  auto along_of = [&](const PoseFitModel& model, const std::array<double, kNumPoseParams>& x) {
+    std::array<std::array<double, 3>, kNumJoints> j;
+    ForwardKinematics(model.base_root, model.base_root_rotation, model.base_local, model.lengths.data(), x.data(),
+                      &j);
+    auto v = [&](int a, int b) { return Eigen::Vector3d(j[a][0] - j[b][0], j[a][1] - j[b][1], j[a][2] - j[b][2]); };
+    return v(kLHip, kRHip).dot(v(kLShoulder, kRShoulder)) /
+           (model.lengths[BoneOfJoint(kRShoulder)] + model.lengths[BoneOfJoint(kLShoulder)]);
+  };
+  std::array<double, kNumPoseParams> x{};
+  for (int i = 0; i < kNumPoseParams; ++i) x[i] = 0.03 * std::sin(0.9 * i + 0.2);
+  const double* params[] = {x.data()};
+  const double along = along_of(*m, x);
+  ASSERT_GT(along, 0.1);  // the neutral skeleton's left hip is on its left
+  for (double margin : {0.0, 0.05, 0.5}) {
+    std::unique_ptr<ceres::CostFunction> cost(HipSideCost::Create(m, margin, 1e4));
+    double r = -1;
+    ASSERT_TRUE(cost->Evaluate(params, &r, nullptr));
+    EXPECT_NEAR(r, 100.0 * std::max(0.0, margin - along), 1e-9) << margin;
+  }
+  CheckCentralDifferences(HipSideCost::Create(m, 0.5, 1e4), x);
+
+  // The left hip bone swung across past the right hip (what one camera's ray allowed
+  // on occluded-crate): the residual is active at margin 0 and the shoulders alone
+  // cannot make it inactive by turning, so both the hips and the shoulders move.
+  auto crossed = std::make_shared<PoseFitModel>(*m);
+  const Eigen::Matrix3d body = Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  std::array<Eigen::Vector3d, kNumBones> dirs;
+  for (int b = 0; b < kNumBones; ++b) dirs[b] = body * NeutralDirection(b);
+  std::swap(dirs[BoneOfJoint(kRHip)], dirs[BoneOfJoint(kLHip)]);
+  crossed->SetBase(StateFromDirections(m->base_root, body, dirs));
+  const double across = along_of(*crossed, x);
+  ASSERT_LT(across, -0.1);
+  std::unique_ptr<ceres::CostFunction> cost(HipSideCost::Create(crossed, 0.0, 1e4));
+  double r = -1;
+  ASSERT_TRUE(cost->Evaluate(params, &r, nullptr));
+  EXPECT_NEAR(r, -100.0 * across, 1e-9);
+  std::array<double, kNumPoseParams> jac{};
+  double* jacs[] = {jac.data()};
+  ASSERT_TRUE(cost->Evaluate(params, &r, jacs));
+  auto moves = [&](int joint) {
+    const int b = BoneOfJoint(joint);
+    return Eigen::Vector3d(jac[6 + 3 * b], jac[7 + 3 * b], jac[8 + 3 * b]).norm() > 1e-3;
+  };
+  EXPECT_TRUE(moves(kRHip) && moves(kLHip) && moves(kRShoulder) && moves(kLShoulder));
+  EXPECT_FALSE(moves(kNose) || moves(kRKnee) || moves(kLElbow));
+  // A turn of the whole body (the root rotation, parameters 3..5) leaves it unchanged.
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(jac[i], 0.0, 1e-9) << i;
+  CheckCentralDifferences(HipSideCost::Create(crossed, 0.0, 1e4), x);
+}
+
 TEST(TemporalSmoothingCost, ResidualsByHandAndJacobianMatchesCentralDifferences) {
   auto base = TestModel();
   std::vector<std::shared_ptr<PoseFitModel>> models;
