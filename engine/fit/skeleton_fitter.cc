@@ -378,6 +378,11 @@ class PersonFitter {
     out.frames.assign(previous.frames.begin(), previous.frames.begin() + from);
     auto states = std::make_shared<std::vector<FitLoopState>>(previous.loop_states->begin(),
                                                               previous.loop_states->begin() + from);
+    // The coasting frames before `from` as the coast left them (the loop state after a
+    // coasting frame is its skeleton), not as the coast bridge moved them: the bridge
+    // is redone over the whole sequence, as in a full fit.
+    for (int f = 0; f < from; ++f)
+      if (out.frames[f].status == FitStatus::kCoasting) out.frames[f].pose = StatePose((*states)[f].state, lengths_);
     Restore((*states)[from - 1]);
     out.loop_states = states;
     resume_memo_ = previous.smoother_memo.get();
@@ -503,6 +508,42 @@ class PersonFitter {
         out->smoother_memo = memo;
       }
       Smooth(frames, static_cast<int>(from), pass_frames);
+    }
+    if (opt_.coast_bridge && !backward_) BridgeCoasts(frames);
+  }
+
+  // FitOptions::coast_bridge: each run of coasting frames [f, g) with a seen frame
+  // (two-view or single-view) at a = f - 1 and at e = g is moved rigidly, frame by
+  // frame, so that its root is on the line from a's root to e's: at frame k,
+  // root(a) + (k - a) / (e - a) (root(e) - root(a)). Each frame keeps its pose
+  // relative to its root. (Resume puts the coast's own poses back first.)
+  static void BridgeCoasts(std::vector<FitFrame>* frames) {
+    const int nf = static_cast<int>(frames->size());
+    const auto seen = [&](int f) {
+      const FitFrame& ff = (*frames)[f];
+      if (ff.status != FitStatus::kFitted && ff.status != FitStatus::kSingleView) return false;
+      for (bool v : ff.pose.valid)
+        if (!v) return false;
+      return true;
+    };
+    for (int f = 0; f < nf;) {
+      if ((*frames)[f].status != FitStatus::kCoasting) {
+        ++f;
+        continue;
+      }
+      int g = f;
+      while (g < nf && (*frames)[g].status == FitStatus::kCoasting) ++g;
+      const int a = f - 1, e = g;
+      if (a >= 0 && e < nf && seen(a) && seen(e)) {
+        const Eigen::Vector3d ra = (*frames)[a].pose.joints[kNeck], re = (*frames)[e].pose.joints[kNeck];
+        for (int k = f; k < g; ++k) {
+          const Eigen::Vector3d target = ra + (static_cast<double>(k - a) / (e - a)) * (re - ra);
+          Pose3D& p = (*frames)[k].pose;
+          const Eigen::Vector3d neck = p.joints[kNeck];
+          for (int j = 0; j < kNumJoints; ++j) p.joints[j] = target + (p.joints[j] - neck);
+        }
+      }
+      f = g;
     }
   }
 
@@ -1878,7 +1919,7 @@ std::string ResumeKey(const Rig& rig, const FitOptions& o) {
     << o.damping_reference_distance_m << ' ' << o.damping_distance_exponent << ' '
     << o.damping_distance_exponent_near << ' '
     << o.min_joints_per_view << ' ' << o.min_init_joints << ' ' << o.reinit_after_frames << ' ' << o.coast_decay
-    << ' ' << o.coast_windowed_velocity
+    << ' ' << o.coast_windowed_velocity << ' ' << o.coast_bridge
     << ' ' << o.constant_velocity_init << ' ' << o.swap_check << ' ' << o.restart_residual_px << ' '
     << o.restart_distance_m << ' ' << o.single_view_root_weight << ' ' << o.single_view_velocity_decay << ' '
     << o.anchor_window << ' ' << o.single_view_floor_weight << ' ' << o.single_view_floor_depth_sd << ' '

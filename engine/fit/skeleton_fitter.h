@@ -173,6 +173,12 @@ struct FitOptions {
   // (ours; else the last frame's step). docs/fitting.md "Coasting".
   double coast_decay = 0.98;
   bool coast_windowed_velocity = true;
+  // Coast bridge (ours, docs/fitting.md "Coast bridge"): a run of coasting frames
+  // with a seen frame on both sides (the person hidden and back) has its roots on
+  // the straight line from the last seen root before it to the first after it, each
+  // frame's pose as the coast left it (a rigid shift). Runs at either end of the
+  // sequence keep the coast.
+  bool coast_bridge = true;
   bool constant_velocity_init = true;  // start each solve at previous root + velocity
   // Left/right swaps: per camera and limb group, use the mirrored joints when their
   // error against the predicted skeleton is below this fraction of the direct one.

@@ -164,9 +164,12 @@ TEST(FitPerson, AHiddenWalkerWalksOn) {
   spec.people[0].radius_m = 0;  // a straight line at 1.2 m/s
   spec.hide_person = 0, spec.hide_from = 40, spec.hide_to = 70;
   const SyntheticScene scene = MakeSyntheticScene(rig, spec);
-  // The coast alone: without the gap blend, which would bring in the backward pass.
+  // The coast alone: without the gap blend, which would bring in the backward pass,
+  // and without the coast bridge, which would draw the gap from where the walker
+  // reappears (FitPerson.AHiddenWalkerIsBridgedToWhereItReappears).
   FitOptions now_rule;
   now_rule.bidirectional_gaps = false;
+  now_rule.coast_bridge = false;
   FitOptions old_rule = now_rule;
   old_rule.coast_decay = 0.8;
   old_rule.coast_windowed_velocity = false;
@@ -183,6 +186,40 @@ TEST(FitPerson, AHiddenWalkerWalksOn) {
               e_now, e_before);
   EXPECT_LT(e_now, 0.5 * e_before);
   EXPECT_LT(e_now, 0.25);
+}
+
+// The coast bridge (FitOptions::coast_bridge): a walker on its circle hidden from
+// both cameras for a second. Its coasting frames' roots lie on the straight line
+// between the frames seen before and after, and the gap is nearer the truth than
+// the coast (with the default gap blend) leaves it.
+TEST(FitPerson, AHiddenWalkerIsBridgedToWhereItReappears) {
+  const Rig rig = StereoRig();
+  SyntheticSceneSpec spec = OneWalker(90, Noise2DSpec::OpenPoseLike());
+  spec.hide_person = 0, spec.hide_from = 30, spec.hide_to = 60;
+  const SyntheticScene scene = MakeSyntheticScene(rig, spec);
+  FitOptions off;
+  off.coast_bridge = false;
+  const PersonFit on = FitPerson(rig, scene.observed[0], FitOptions{});
+  const PersonFit coast = FitPerson(rig, scene.observed[0], off);
+  ExpectFinite(on);
+  ASSERT_NE(on.frames[29].status, FitStatus::kCoasting);
+  ASSERT_NE(on.frames[60].status, FitStatus::kCoasting);
+  const Eigen::Vector3d ra = on.frames[29].pose.joints[kNeck], re = on.frames[60].pose.joints[kNeck];
+  double e_on = 0, e_off = 0;
+  for (int f = 30; f < 60; ++f) {
+    ASSERT_EQ(on.frames[f].status, FitStatus::kCoasting) << f;
+    EXPECT_LT((on.frames[f].pose.joints[kNeck] - (ra + (f - 29) / 31.0 * (re - ra))).norm(), 1e-12) << f;
+    // A rigid move of the coast's own skeleton: the bones keep their lengths.
+    EXPECT_NEAR((on.frames[f].pose.joints[kLAnkle] - on.frames[f].pose.joints[kLKnee]).norm(),
+                (coast.frames[f].pose.joints[kLAnkle] - coast.frames[f].pose.joints[kLKnee]).norm(), 1e-12);
+    e_on += (on.frames[f].pose.joints[kNeck] - scene.gt[0][f].joints[kNeck]).norm() / 30;
+    e_off += (coast.frames[f].pose.joints[kNeck] - scene.gt[0][f].joints[kNeck]).norm() / 30;
+  }
+  // The seen frames are the same fit.
+  for (int f : {0, 29, 60, 89}) EXPECT_EQ(on.frames[f].pose.joints[kNeck], coast.frames[f].pose.joints[kNeck]);
+  std::printf("walker hidden for 30 frames, mean neck error over the gap: bridge %.3f m, coast %.3f m\n", e_on,
+              e_off);
+  EXPECT_LT(e_on, 0.7 * e_off);
 }
 
 // The unit walker (OpenPose-like noise) that camera b does not see over frames
@@ -375,9 +412,13 @@ TEST(FitPersonBidirectional, GapsTakeTheNearerEndOfBothPasses) {
   const SyntheticScene scene = MakeSyntheticScene(rig, spec);
   PersonObservations obs = scene.observed[0];
   for (int f = 120; f < 160; ++f) obs.frames[f][1].reset();
-  FitOptions off;
+  // The gap blend alone: the coast bridge (on by default) redraws the coasting gap
+  // from its two ends whichever pass the blend took.
+  FitOptions on;
+  on.coast_bridge = false;
+  FitOptions off = on;
   off.bidirectional_gaps = false;
-  const PersonFit with = FitPerson(rig, obs, FitOptions{});
+  const PersonFit with = FitPerson(rig, obs, on);
   const PersonFit without = FitPerson(rig, obs, off);
   ExpectFinite(with);
   for (const auto& [from, to, status] : {std::tuple{30, 70, FitStatus::kCoasting}, {120, 160, FitStatus::kSingleView}}) {
