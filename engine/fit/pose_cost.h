@@ -173,7 +173,12 @@ class FloorContactCost {
 template <class Derived>
 class OneSidedPoseCost : public ceres::SizedCostFunction<1, kNumPoseParams> {
  public:
-  explicit OneSidedPoseCost(double weight) : sqrt_w_(std::sqrt(weight)) {}
+  OneSidedPoseCost(std::shared_ptr<const PoseFitModel> model, double margin, double weight)
+      : model_(std::move(model)), margin_(margin), sqrt_w_(std::sqrt(weight)) {}
+
+  static ceres::CostFunction* Create(std::shared_ptr<const PoseFitModel> model, double margin, double weight) {
+    return new Derived(std::move(model), margin, weight);
+  }
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
     const Derived& self = static_cast<const Derived&>(*this);
@@ -190,6 +195,10 @@ class OneSidedPoseCost : public ceres::SizedCostFunction<1, kNumPoseParams> {
     for (int i = 0; i < kNumPoseParams; ++i) jacobians[0][i] = sqrt_w_ * r.v[i];
     return true;
   }
+
+ protected:
+  std::shared_ptr<const PoseFitModel> model_;
+  double margin_;  // metres
 
  private:
   double sqrt_w_;
@@ -232,8 +241,7 @@ inline double ShoulderWidth(const PoseFitModel& model) {
 // are evaluated (the other bones do not move these joints).
 class FacingCost : public OneSidedPoseCost<FacingCost> {
  public:
-  FacingCost(std::shared_ptr<const PoseFitModel> model, double margin, double weight)
-      : OneSidedPoseCost(weight), model_(std::move(model)), margin_(margin) {}
+  using OneSidedPoseCost::OneSidedPoseCost;
 
   // How far the nose is short of the margin (metres; <= 0: the term is inactive).
   template <typename T>
@@ -244,14 +252,6 @@ class FacingCost : public OneSidedPoseCost<FacingCost> {
     const T ahead = (nose[0] * dy - nose[1] * dx) / T(ShoulderWidth(*model_));
     return T(margin_) - ahead;
   }
-
-  static ceres::CostFunction* Create(std::shared_ptr<const PoseFitModel> model, double margin, double weight) {
-    return new FacingCost(std::move(model), margin, weight);
-  }
-
- private:
-  std::shared_ptr<const PoseFitModel> model_;
-  double margin_;
 };
 
 // Hip side (ours, FitOptions::hip_side_weight): the left hip on the left of the right
@@ -264,8 +264,7 @@ class FacingCost : public OneSidedPoseCost<FacingCost> {
 // shoulders are evaluated.
 class HipSideCost : public OneSidedPoseCost<HipSideCost> {
  public:
-  HipSideCost(std::shared_ptr<const PoseFitModel> model, double margin, double weight)
-      : OneSidedPoseCost(weight), model_(std::move(model)), margin_(margin) {}
+  using OneSidedPoseCost::OneSidedPoseCost;
 
   // How far the hips are short of the margin along the shoulder line (metres).
   template <typename T>
@@ -277,14 +276,6 @@ class HipSideCost : public OneSidedPoseCost<HipSideCost> {
     for (int k = 0; k < 3; ++k) along += (lh[k] - rh[k]) * (ls[k] - rs[k]);
     return T(margin_) - along / T(ShoulderWidth(*model_));
   }
-
-  static ceres::CostFunction* Create(std::shared_ptr<const PoseFitModel> model, double margin, double weight) {
-    return new HipSideCost(std::move(model), margin, weight);
-  }
-
- private:
-  std::shared_ptr<const PoseFitModel> model_;
-  double margin_;
 };
 
 // Eq. 7's temporal terms for the windowed smoother (FitOptions::smoother_window,

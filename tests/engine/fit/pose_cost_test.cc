@@ -35,6 +35,18 @@ std::shared_ptr<PoseFitModel> TestModel() {
   return m;
 }
 
+// TestModel's skeleton (neutral directions turned by 0.4 rad about the vertical) with
+// the bones to joints a and b exchanged.
+std::shared_ptr<PoseFitModel> SwappedBones(const PoseFitModel& m, int a, int b) {
+  auto out = std::make_shared<PoseFitModel>(m);
+  const Eigen::Matrix3d body = Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  std::array<Eigen::Vector3d, kNumBones> dirs;
+  for (int k = 0; k < kNumBones; ++k) dirs[k] = body * NeutralDirection(k);
+  std::swap(dirs[BoneOfJoint(a)], dirs[BoneOfJoint(b)]);
+  out->SetBase(StateFromDirections(m.base_root, body, dirs));
+  return out;
+}
+
 std::vector<ProjectionEntry> TestEntries(const PoseFitModel& m) {
   std::vector<ProjectionEntry> e;
   std::array<double, kNumPoseParams> zero{};
@@ -269,13 +281,7 @@ TEST(FacingCost, ResidualByHandOneSidedAndGradient) {
 
   // The shoulders exchanged (the upper body turned under the head): the nose is
   // behind the shoulder line and the residual is active at margin 0.
-  // (TestModel's skeleton: neutral directions turned by 0.4 rad about the vertical.)
-  auto turned = std::make_shared<PoseFitModel>(*m);
-  const Eigen::Matrix3d body = Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  std::array<Eigen::Vector3d, kNumBones> dirs;
-  for (int b = 0; b < kNumBones; ++b) dirs[b] = body * NeutralDirection(b);
-  std::swap(dirs[BoneOfJoint(kRShoulder)], dirs[BoneOfJoint(kLShoulder)]);
-  turned->SetBase(StateFromDirections(m->base_root, body, dirs));
+  const auto turned = SwappedBones(*m, kRShoulder, kLShoulder);
   const double behind = ahead_of(*turned, x);
   ASSERT_LT(behind, -0.04);
   std::unique_ptr<ceres::CostFunction> cost(FacingCost::Create(turned, 0.0, 1e4));
@@ -285,8 +291,6 @@ TEST(FacingCost, ResidualByHandOneSidedAndGradient) {
   CheckGradient(FacingCost::Create(turned, 0.0, 1e4), 0.03);
 }
 
-// Hip side: the residual by hand from the full forward kinematics, one-sided, and its
-// gradient where it is active; a hip carried across to the other side activates it.
 // Central differences of a one-residual cost against its Jacobian, to an absolute
 // tolerance. For terms with exactly invariant directions (the hip side does not change
 // when the whole body turns), GradientChecker's relative error compares rounding
@@ -312,6 +316,8 @@ void CheckCentralDifferences(ceres::CostFunction* cost, const std::array<double,
   }
 }
 
+// Hip side: the residual by hand from the full forward kinematics, one-sided, and its
+// gradient where it is active; a hip carried across to the other side activates it.
 TEST(HipSideCost, ResidualByHandOneSidedAndGradient) {
   auto m = TestModel();
   auto along_of = [&](const PoseFitModel& model, const std::array<double, kNumPoseParams>& x) {
@@ -335,15 +341,10 @@ TEST(HipSideCost, ResidualByHandOneSidedAndGradient) {
   }
   CheckCentralDifferences(HipSideCost::Create(m, 0.5, 1e4), x);
 
-  // The left hip bone swung across past the right hip (what one camera's ray allowed
-  // on occluded-crate): the residual is active at margin 0 and the shoulders alone
-  // cannot make it inactive by turning, so both the hips and the shoulders move.
-  auto crossed = std::make_shared<PoseFitModel>(*m);
-  const Eigen::Matrix3d body = Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  std::array<Eigen::Vector3d, kNumBones> dirs;
-  for (int b = 0; b < kNumBones; ++b) dirs[b] = body * NeutralDirection(b);
-  std::swap(dirs[BoneOfJoint(kRHip)], dirs[BoneOfJoint(kLHip)]);
-  crossed->SetBase(StateFromDirections(m->base_root, body, dirs));
+  // The hip bones exchanged (a hip carried across to the other side, as one camera's
+  // ray allowed on occluded-crate): the residual is active at margin 0, and its
+  // gradient moves the hip and shoulder bones only.
+  const auto crossed = SwappedBones(*m, kRHip, kLHip);
   const double across = along_of(*crossed, x);
   ASSERT_LT(across, -0.1);
   std::unique_ptr<ceres::CostFunction> cost(HipSideCost::Create(crossed, 0.0, 1e4));
