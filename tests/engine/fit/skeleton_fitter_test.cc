@@ -272,10 +272,11 @@ TEST(FitPerson, FloorContactKeepsTheFeetOfAWalkerOneCameraLoses) {
   // later half) would confound the legs' part; measured with both: 91.9 / 96.3 mm.
   on.single_view_floor_depth_sd = 0;
   on.bidirectional_gaps = false;
-  // The facing term moves this walker's shoulders in both fits (with / without the
-  // floor 121.6 / 130.9 mm with it, 117.4 / 137.5 without); off, the test measures
-  // the floor alone.
+  // The facing and hip-side terms move this walker's shoulders and hips in both fits
+  // (with / without the floor: facing on 121.6 / 130.9 mm, both off 117.4 / 137.5,
+  // hip side on 118.0 / 135.1); off, the test measures the floor alone.
   on.facing_weight = 0;
+  on.hip_side_weight = 0;
   off = on;
   off.single_view_floor_weight = 0;
   const PersonFit with = FitPerson(rig, seen_by_a, on);
