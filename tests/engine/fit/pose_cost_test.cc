@@ -149,6 +149,32 @@ TEST(SkeletonProjectionAnalyticCost, MatchesAutodiff) {
     }
 }
 
+// Central differences of a one-block cost's residuals against its Jacobian at x, to
+// 1e-5 x max(1, |J|) per entry (h = 1e-6). Unlike GradientChecker's relative error
+// this also judges columns that are zero to rounding (a term invariant to a
+// whole-body turn).
+void CheckCentralDifferences(const ceres::CostFunction& cost, const std::array<double, kNumPoseParams>& x) {
+  const int n = cost.num_residuals();
+  std::vector<double> r(n), jac(static_cast<size_t>(n) * kNumPoseParams), rp(n), rm(n);
+  const double* params[] = {x.data()};
+  double* jacs[] = {jac.data()};
+  ASSERT_TRUE(cost.Evaluate(params, r.data(), jacs));
+  const double h = 1e-6;
+  for (int col = 0; col < kNumPoseParams; ++col) {
+    auto xp = x, xm = x;
+    xp[col] += h;
+    xm[col] -= h;
+    const double* pp[] = {xp.data()};
+    const double* pm[] = {xm.data()};
+    ASSERT_TRUE(cost.Evaluate(pp, rp.data(), nullptr));
+    ASSERT_TRUE(cost.Evaluate(pm, rm.data(), nullptr));
+    for (int row = 0; row < n; ++row) {
+      const double a = jac[static_cast<size_t>(row) * kNumPoseParams + col], num = (rp[row] - rm[row]) / (2 * h);
+      ASSERT_NEAR(a, num, 1e-5 * std::max(1.0, std::fabs(a))) << "row " << row << " col " << col;
+    }
+  }
+}
+
 // Shaped residuals against our own central differences at GradientChecker's probe
 // point: they agree for every shaping, including the (row, column) pairs the checker
 // flags (docs/fitting.md: its numeric side is what disagrees).
@@ -162,25 +188,8 @@ TEST(SkeletonProjectionCost, ShapedJacobianMatchesCentralDifferences) {
     std::unique_ptr<ceres::CostFunction> cost(SkeletonProjectionCost::Create(m, entries, sh));
     std::array<double, kNumPoseParams> x;
     for (int i = 0; i < kNumPoseParams; ++i) x[i] = 0.03 * std::sin(0.9 * i + 0.2);
-    const int n = cost->num_residuals();
-    std::vector<double> r(n), jac(n * kNumPoseParams), rp(n), rm(n);
-    const double* params[] = {x.data()};
-    double* jacs[] = {jac.data()};
-    ASSERT_TRUE(cost->Evaluate(params, r.data(), jacs));
-    const double h = 1e-6;
-    for (int col = 0; col < kNumPoseParams; ++col) {
-      auto xp = x, xm = x;
-      xp[col] += h;
-      xm[col] -= h;
-      const double* pp[] = {xp.data()};
-      const double* pm[] = {xm.data()};
-      ASSERT_TRUE(cost->Evaluate(pp, rp.data(), nullptr));
-      ASSERT_TRUE(cost->Evaluate(pm, rm.data(), nullptr));
-      for (int row = 0; row < n; ++row) {
-        const double a = jac[row * kNumPoseParams + col], num = (rp[row] - rm[row]) / (2 * h);
-        ASSERT_NEAR(a, num, 1e-5 * (1 + std::fabs(a))) << "s " << s << " row " << row << " col " << col;
-      }
-    }
+    SCOPED_TRACE("s " + std::to_string(s));
+    CheckCentralDifferences(*cost, x);
   }
 }
 
@@ -291,31 +300,6 @@ TEST(FacingCost, ResidualByHandOneSidedAndGradient) {
   CheckGradient(FacingCost::Create(turned, 0.0, 1e4), 0.03);
 }
 
-// Central differences of a one-residual cost against its Jacobian, to an absolute
-// tolerance. For terms with exactly invariant directions (the hip side does not change
-// when the whole body turns), GradientChecker's relative error compares rounding
-// noise with rounding noise in those columns.
-void CheckCentralDifferences(ceres::CostFunction* cost, const std::array<double, kNumPoseParams>& x) {
-  std::unique_ptr<ceres::CostFunction> owned(cost);
-  std::array<double, kNumPoseParams> jac{};
-  double r = 0;
-  const double* params[] = {x.data()};
-  double* jacs[] = {jac.data()};
-  ASSERT_TRUE(owned->Evaluate(params, &r, jacs));
-  for (int i = 0; i < kNumPoseParams; ++i) {
-    const double h = 1e-6;
-    std::array<double, kNumPoseParams> lo = x, hi = x;
-    lo[i] -= h;
-    hi[i] += h;
-    double r_lo = 0, r_hi = 0;
-    const double* p_lo[] = {lo.data()};
-    const double* p_hi[] = {hi.data()};
-    ASSERT_TRUE(owned->Evaluate(p_lo, &r_lo, nullptr));
-    ASSERT_TRUE(owned->Evaluate(p_hi, &r_hi, nullptr));
-    EXPECT_NEAR(jac[i], (r_hi - r_lo) / (2 * h), 1e-5 * std::max(1.0, std::abs(jac[i]))) << "parameter " << i;
-  }
-}
-
 // Hip side: the residual by hand from the full forward kinematics, one-sided, and its
 // gradient where it is active; a hip carried across to the other side activates it.
 TEST(HipSideCost, ResidualByHandOneSidedAndGradient) {
@@ -339,7 +323,7 @@ TEST(HipSideCost, ResidualByHandOneSidedAndGradient) {
     ASSERT_TRUE(cost->Evaluate(params, &r, nullptr));
     EXPECT_NEAR(r, 100.0 * std::max(0.0, margin - along), 1e-9) << margin;
   }
-  CheckCentralDifferences(HipSideCost::Create(m, 0.5, 1e4), x);
+  CheckCentralDifferences(*std::unique_ptr<ceres::CostFunction>(HipSideCost::Create(m, 0.5, 1e4)), x);
 
   // The hip bones exchanged (a hip carried across to the other side, as one camera's
   // ray allowed on occluded-crate): the residual is active at margin 0, and its
@@ -362,7 +346,7 @@ TEST(HipSideCost, ResidualByHandOneSidedAndGradient) {
   EXPECT_FALSE(moves(kNose) || moves(kRKnee) || moves(kLElbow));
   // A turn of the whole body (the root rotation, parameters 3..5) leaves it unchanged.
   for (int i = 0; i < 6; ++i) EXPECT_NEAR(jac[i], 0.0, 1e-9) << i;
-  CheckCentralDifferences(HipSideCost::Create(crossed, 0.0, 1e4), x);
+  CheckCentralDifferences(*cost, x);
 }
 
 TEST(TemporalSmoothingCost, ResidualsByHandAndJacobianMatchesCentralDifferences) {
