@@ -16,21 +16,19 @@ std::vector<std::string> TrackerVariantNames() {
           "occlusion-aware-height", "no-reid", "single-camera-births", "no-consolidation",
           "no-partial-floor", "no-merged-segments", "no-floor-filter", "no-backward-fill",
           "no-swap-repair", "no-swap-transfer", "no-height-agreement", "no-velocity-restart", "no-readopt",
-          "no-merged-noise-floor", "no-duplicate-merge", "no-app-prev-guard"};
+          "no-merged-noise-floor", "no-duplicate-merge"};
 }
 
 void ApplyTrackerVariant(const std::string& v, TrackerOptions* o) {
   if (v == "ours") return;
   // Weight sweeps: phi_d=<x> sets eq. 6's Phi_D, reid_gate=<x> the re-identification gate,
-  // swap_decay=<x> / swap_threshold=<x> the swap repair's vote, app_prev_margin=<x> the
-  // previous appearance guard's margin.
+  // swap_decay=<x> / swap_threshold=<x> the swap repair's vote.
   for (const auto& [key, target] : {std::pair<std::string, double*>{"phi_d=", &o->track.phi_d},
                                     std::pair<std::string, double*>{"reid_gate=", &o->track.reid_gate},
                                     std::pair<std::string, double*>{"reid_margin=", &o->track.reid_margin},
                                     std::pair<std::string, double*>{"phi_height=", &o->match.phi_height},
                                     std::pair<std::string, double*>{"swap_decay=", &o->swap_repair_decay},
-                                    std::pair<std::string, double*>{"swap_threshold=", &o->swap_repair_threshold},
-                                    std::pair<std::string, double*>{"app_prev_margin=", &o->app_prev_margin}}) {
+                                    std::pair<std::string, double*>{"swap_threshold=", &o->swap_repair_threshold}}) {
     if (v.rfind(key, 0) != 0) continue;
     try {
       size_t used = 0;
@@ -78,11 +76,10 @@ void ApplyTrackerVariant(const std::string& v, TrackerOptions* o) {
   else if (v == "no-readopt") o->readopt_partner = false;
   else if (v == "no-merged-noise-floor") o->merged_noise_floor = false;
   else if (v == "no-duplicate-merge") o->merge_duplicates = false;
-  else if (v == "no-app-prev-guard") o->app_prev_margin = -1;
   else {
     std::string known;
     for (const auto& n : TrackerVariantNames()) known += (known.empty() ? "" : ", ") + n;
-    throw Error("unknown tracker variant '" + v + "' (known: " + known + ", phi_d=<x>, reid_gate=<x>, reid_margin=<x>, phi_height=<x>, swap_decay=<x>, swap_threshold=<x>, app_prev_margin=<x>; with edits only: no-seed-partner)");
+    throw Error("unknown tracker variant '" + v + "' (known: " + known + ", phi_d=<x>, reid_gate=<x>, reid_margin=<x>, phi_height=<x>, swap_decay=<x>, swap_threshold=<x>; with edits only: no-seed-partner)");
   }
 }
 

@@ -66,25 +66,6 @@ std::optional<double> AzimuthOfFloorPoint(const RigCamera& cam, const Eigen::Vec
 
 }  // namespace
 
-bool SightingLooksLikeItsTrack(const std::vector<TrackState>& tracks, int t, int c, const Appearance& a,
-                               double margin) {
-  auto first_of = [c](const TrackState& tr) -> const BandModel& {
-    return tr.cam[c].first.empty() ? tr.cam[1 - c].first : tr.cam[c].first;
-  };
-  auto reg = [&a](const BandModel& m) {
-    return ColRegCost(a.band_hue, a.band_sat, a.band_valid, m.hue, m.sat, m.valid);
-  };
-  const BandModel& own = first_of(tracks[t]);
-  if (own.empty() || a.empty()) return true;
-  const double own_cost = reg(own);
-  for (int u = 0; u < static_cast<int>(tracks.size()); ++u) {
-    if (u == t) continue;
-    const BandModel& f = first_of(tracks[u]);
-    if (!f.empty() && reg(f) + margin < own_cost) return false;
-  }
-  return true;
-}
-
 struct Tracker::FrameConstraints {
   std::vector<Forced> forced;
   std::vector<std::pair<int, int>> occluded;  // (person, camera)
@@ -1241,14 +1222,9 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
         cs.full2 = cs.full1;
       }
       if (!sf.app.empty()) {
-        // Phi_P's reference s_{n-1} (eq. 6): this sighting, unless it looks more like
-        // another track's first appearance than like this track's own
-        // (TrackerOptions::app_prev_margin).
-        if (cs.last.empty() || reset_first_any || options_.app_prev_margin < 0 ||
-            SightingLooksLikeItsTrack(tracks, t, c, sf.app, options_.app_prev_margin))
-          cs.last = BandModel::From(sf.app);
+        cs.last = BandModel::From(sf.app);
         if (cs.first.empty() || reset_first_any) {
-          cs.first = BandModel::From(sf.app);
+          cs.first = cs.last;
           cs.first_app = std::make_shared<const Appearance>(sf.app);
         }
       }

@@ -147,13 +147,6 @@ struct TrackerOptions {
   // track seen now carries on under the older track's identity (the one a user edit
   // named, where one did; never two such); the other is retired.
   bool merge_duplicates = true;
-  // Previous appearance guard (ours, docs/tracking.md "Previous appearance guard"):
-  // eq. 6's Phi_P compares a candidate with the track's last sighting s_{n-1}. A
-  // sighting becomes that reference only when no other track's first appearance s_0
-  // is closer to it (col_reg) than the track's own by more than this margin; else the
-  // reference stays the previous one. Negative: every sighting is the reference (the
-  // paper).
-  double app_prev_margin = 0.1;
   // Baseline (a): nearest centroid per camera, no appearance, no wraparound
   // (what a perspective tracker does at the seam).
   bool nearest_centroid_baseline = false;
@@ -255,15 +248,6 @@ struct TrackState {
   // born (TrackerOptions::merge_duplicates): those are other people.
   std::vector<int> seen_with;
 };
-
-// TrackerOptions::app_prev_margin: may track t's sighting `a` in camera c become
-// eq. 6's Phi_P reference s_{n-1}? Not when another track's first appearance s_0
-// (its camera-c bands, else the other camera's) is closer to `a` by col_reg than
-// track t's own by more than `margin`: the sighting is then more likely the other
-// person's, and as the reference it would hold the track on them. True when track t
-// has no first appearance yet or `a` is empty.
-bool SightingLooksLikeItsTrack(const std::vector<TrackState>& tracks, int t, int c, const Appearance& a,
-                               double margin);
 
 // TrackerOptions::swap_repair's evidence for one pair of tracks: an exchange of
 // both tracks' segments in one camera (camera -1; ids a < b), or a transfer of

@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include "engine/core/angles.h"
-#include "engine/track/track_variants.h"
 
 #include "track_test_util.h"
 
@@ -134,58 +133,6 @@ TEST(Tracker, ADuplicateTrackOnOnePersonIsMergedIntoTheOlderOne) {
   }
   EXPECT_EQ(ids.size(), 2u);
   EXPECT_GT(merges, 0);
-}
-
-// The previous appearance guard (TrackerOptions::app_prev_margin), by hand: four
-// bands of one hue and saturation each, so col_reg is |dhue| / 180 + |dsat| / 255.
-Appearance Bands(float hue, float sat) {
-  Appearance a;
-  a.band_hue.assign(4, hue);
-  a.band_sat.assign(4, sat);
-  a.band_valid.assign(4, 1);
-  a.pixels = 100;
-  return a;
-}
-
-TEST(PreviousAppearanceGuard, ASightingLikeAnotherPersonsFirstAppearanceIsNotTheReference) {
-  std::vector<TrackState> tracks(3);
-  tracks[0].cam[0].first = BandModel::From(Bands(0, 200));    // red
-  tracks[1].cam[1].first = BandModel::From(Bands(120, 200));  // green, camera b only
-  // tracks[2] has no first appearance yet
-  const double margin = 0.1;
-  const Appearance red = Bands(10, 200), green = Bands(115, 200), between = Bands(62, 200);
-  EXPECT_TRUE(SightingLooksLikeItsTrack(tracks, 0, 0, red, margin));
-  // Camera a of track 1 has no bands of its own: its first appearance is camera b's.
-  EXPECT_TRUE(SightingLooksLikeItsTrack(tracks, 1, 0, green, margin));
-  EXPECT_FALSE(SightingLooksLikeItsTrack(tracks, 0, 0, green, margin));
-  EXPECT_FALSE(SightingLooksLikeItsTrack(tracks, 1, 0, red, margin));
-  // 62 is 62/180 from red and 58/180 from green: closer to green by 0.022, within
-  // the margin, so both tracks may keep it; a margin of 0 refuses it to track 0 only.
-  EXPECT_TRUE(SightingLooksLikeItsTrack(tracks, 0, 0, between, margin));
-  EXPECT_TRUE(SightingLooksLikeItsTrack(tracks, 1, 0, between, margin));
-  EXPECT_FALSE(SightingLooksLikeItsTrack(tracks, 0, 0, between, 0.0));
-  EXPECT_TRUE(SightingLooksLikeItsTrack(tracks, 1, 0, between, 0.0));
-  // Hue is circular: 350 is 10 degrees from red, not 350.
-  EXPECT_TRUE(SightingLooksLikeItsTrack(tracks, 0, 0, Bands(350, 200), margin));
-  // No first appearance of its own, or no colour: nothing to judge by.
-  EXPECT_TRUE(SightingLooksLikeItsTrack(tracks, 2, 0, green, margin));
-  EXPECT_TRUE(SightingLooksLikeItsTrack(tracks, 0, 0, Appearance{}, margin));
-}
-
-// On the bed: outdoor-6, seed 2, at 960 columns, six people in dark look-alike
-// coats. Without the guard, a track that takes another person's segment while two
-// cross keeps that person's colours as its previous appearance, and Phi_P then holds
-// it there (docs/tracking.md "Previous appearance guard": 67.6 % without, 75.3 % with).
-TEST(PreviousAppearanceGuard, KeepsTracksOnTheirPeopleInALookAlikeCrowd) {
-  const BedSequence seq = RenderBed(Small(MakeBedPreset("outdoor-6", 2), 300));
-  TrackerOptions off;
-  ApplyTrackerVariant("no-app-prev-guard", &off);
-  EXPECT_LT(off.app_prev_margin, 0);
-  Tracker with = MakeBedTracker(seq), without = MakeBedTracker(seq, off);
-  const TrackEvalReport a = EvaluateTracking(BedEvalInput(seq, with.Run({})));
-  const TrackEvalReport b = EvaluateTracking(BedEvalInput(seq, without.Run({})));
-  EXPECT_GT(a.combined.accuracy, b.combined.accuracy + 0.04) << FormatTrackEvalTable(a) << FormatTrackEvalTable(b);
-  EXPECT_GE(a.combined.idf1, b.combined.idf1);
 }
 
 // The backward fill (TrackerOptions::backward_fill): a person camera b cannot see
