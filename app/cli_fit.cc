@@ -444,6 +444,7 @@ void ApplyFitOverride(const std::string& kv, FitOptions* o) {
   else if (k == "coast_decay") o->coast_decay = num();
   else if (k == "coast_windowed_velocity") o->coast_windowed_velocity = num() != 0;
   else if (k == "coast_bridge") o->coast_bridge = num() != 0;
+  else if (k == "coast_bridge_ends") o->coast_bridge_ends = static_cast<int>(num());
   else if (k == "reinit_after_frames") o->reinit_after_frames = static_cast<int>(num());
   else throw Error("--set: unknown fit option '" + k + "'");
 }

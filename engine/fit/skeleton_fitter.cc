@@ -509,15 +509,17 @@ class PersonFitter {
       }
       Smooth(frames, static_cast<int>(from), pass_frames);
     }
-    if (opt_.coast_bridge && !backward_) BridgeCoasts(frames);
+    if (opt_.coast_bridge && !backward_) BridgeCoasts(opt_.coast_bridge_ends, frames);
   }
 
   // FitOptions::coast_bridge: each run of coasting frames [f, g) with a seen frame
   // (two-view or single-view) at a = f - 1 and at e = g is moved rigidly, frame by
   // frame, so that its root is on the line from a's root to e's: at frame k,
   // root(a) + (k - a) / (e - a) (root(e) - root(a)). Each frame keeps its pose
-  // relative to its root. (Resume puts the coast's own poses back first.)
-  static void BridgeCoasts(std::vector<FitFrame>* frames) {
+  // relative to its root. With coast_bridge_ends > 1, a and e and their roots are
+  // the medians of the seen frames next to the gap. (Resume puts the coast's own
+  // poses back first.)
+  static void BridgeCoasts(int ends, std::vector<FitFrame>* frames) {
     const int nf = static_cast<int>(frames->size());
     const auto seen = [&](int f) {
       const FitFrame& ff = (*frames)[f];
@@ -533,9 +535,32 @@ class PersonFitter {
       }
       int g = f;
       while (g < nf && (*frames)[g].status == FitStatus::kCoasting) ++g;
-      const int a = f - 1, e = g;
+      int a = f - 1, e = g;
       if (a >= 0 && e < nf && seen(a) && seen(e)) {
-        const Eigen::Vector3d ra = (*frames)[a].pose.joints[kNeck], re = (*frames)[e].pose.joints[kNeck];
+        Eigen::Vector3d ra = (*frames)[a].pose.joints[kNeck], re = (*frames)[e].pose.joints[kNeck];
+        if (ends > 1) {
+          // FitOptions::coast_bridge_ends: each end is the median frame and the
+          // component-wise median root of the seen frames in a row next to the gap.
+          auto end = [&](int from, int step, int* at, Eigen::Vector3d* root) {
+            std::vector<int> idx;
+            for (int k = from; k >= 0 && k < nf && static_cast<int>(idx.size()) < ends && seen(k); k += step)
+              idx.push_back(k);
+            if (idx.size() < 3) return;
+            if (idx.size() % 2 == 0) idx.pop_back();
+            const size_t m = idx.size() / 2;
+            Eigen::Vector3d r;
+            for (int d = 0; d < 3; ++d) {
+              std::vector<double> v;
+              for (int k : idx) v.push_back((*frames)[k].pose.joints[kNeck][d]);
+              std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+              r[d] = v[v.size() / 2];
+            }
+            *at = idx[m];
+            *root = r;
+          };
+          end(a, -1, &a, &ra);
+          end(e, +1, &e, &re);
+        }
         for (int k = f; k < g; ++k) {
           const Eigen::Vector3d target = ra + (static_cast<double>(k - a) / (e - a)) * (re - ra);
           Pose3D& p = (*frames)[k].pose;
@@ -1892,6 +1917,7 @@ void FitOptions::Check() const {
        "hip_side_weight and hip_side_margin_m must be finite");
   need(std::isfinite(single_view_floor_depth_sd), "single_view_floor_depth_sd must be finite");
   need(std::isfinite(single_view_velocity_sd) && single_view_velocity_sd >= 0, "single_view_velocity_sd must be >= 0");
+  need(coast_bridge_ends >= 1, "coast_bridge_ends must be at least 1");
   need(std::isfinite(turn_min_deg) && turn_min_deg >= 0 && turn_min_deg <= 180, "turn_min_deg must be in [0, 180]");
 }
 
@@ -1919,7 +1945,7 @@ std::string ResumeKey(const Rig& rig, const FitOptions& o) {
     << o.damping_reference_distance_m << ' ' << o.damping_distance_exponent << ' '
     << o.damping_distance_exponent_near << ' '
     << o.min_joints_per_view << ' ' << o.min_init_joints << ' ' << o.reinit_after_frames << ' ' << o.coast_decay
-    << ' ' << o.coast_windowed_velocity << ' ' << o.coast_bridge
+    << ' ' << o.coast_windowed_velocity << ' ' << o.coast_bridge << ' ' << o.coast_bridge_ends
     << ' ' << o.constant_velocity_init << ' ' << o.swap_check << ' ' << o.restart_residual_px << ' '
     << o.restart_distance_m << ' ' << o.single_view_root_weight << ' ' << o.single_view_velocity_decay << ' '
     << o.anchor_window << ' ' << o.single_view_floor_weight << ' ' << o.single_view_floor_depth_sd << ' '

@@ -179,6 +179,13 @@ struct FitOptions {
   // frame's pose as the coast left it (a rigid shift). Runs at either end of the
   // sequence keep the coast.
   bool coast_bridge = true;
+  // The bridge's two ends (ours, same section): each is the median of the seen
+  // frames in the run of up to coast_bridge_ends next to the gap (the median frame,
+  // and the component-wise median root), so that one bad frame where the person
+  // reappears (a single-view frame without an ankle, hence without a floor depth)
+  // does not set the line; fewer than 3 seen frames in a row: the frame next to the
+  // gap. 1: always the frame next to the gap (session 27).
+  int coast_bridge_ends = 5;
   bool constant_velocity_init = true;  // start each solve at previous root + velocity
   // Left/right swaps: per camera and limb group, use the mirrored joints when their
   // error against the predicted skeleton is below this fraction of the direct one.

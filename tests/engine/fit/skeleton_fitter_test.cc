@@ -190,16 +190,19 @@ TEST(FitPerson, AHiddenWalkerWalksOn) {
 
 // The coast bridge (FitOptions::coast_bridge): a walker on its circle hidden from
 // both cameras for a second. Its coasting frames' roots lie on the straight line
-// between the frames seen before and after, and the gap is nearer the truth than
-// the coast (with the default gap blend) leaves it.
+// between the frames seen before and after (here with the ends taken from those
+// frames alone, coast_bridge_ends = 1), and the gap is nearer the truth than the
+// coast (with the default gap blend) leaves it.
 TEST(FitPerson, AHiddenWalkerIsBridgedToWhereItReappears) {
   const Rig rig = StereoRig();
   SyntheticSceneSpec spec = OneWalker(90, Noise2DSpec::OpenPoseLike());
   spec.hide_person = 0, spec.hide_from = 30, spec.hide_to = 60;
   const SyntheticScene scene = MakeSyntheticScene(rig, spec);
-  FitOptions off;
+  FitOptions adjacent;
+  adjacent.coast_bridge_ends = 1;
+  FitOptions off = adjacent;
   off.coast_bridge = false;
-  const PersonFit on = FitPerson(rig, scene.observed[0], FitOptions{});
+  const PersonFit on = FitPerson(rig, scene.observed[0], adjacent);
   const PersonFit coast = FitPerson(rig, scene.observed[0], off);
   ExpectFinite(on);
   ASSERT_NE(on.frames[29].status, FitStatus::kCoasting);
@@ -240,6 +243,56 @@ double MeanNeckError(const PersonFit& fit, const std::vector<Pose3D>& gt, int fr
   double sum = 0;
   for (int f = from; f < to; ++f) sum += (fit.frames[f].pose.joints[kNeck] - gt[f].joints[kNeck]).norm();
   return sum / (to - from);
+}
+
+// The bridge's ends (FitOptions::coast_bridge_ends): the same hidden walker, but in
+// the first frame after the gap camera b is lost and camera a's detection is 40 px
+// to one side (a detector that latched onto the wrong shape), so that frame's root
+// is far off. A line to it would carry the whole gap off; the median of the five
+// seen frames from there does not.
+TEST(FitPerson, ABadFrameWhereTheHiddenWalkerReappearsDoesNotSetTheBridge) {
+  const Rig rig = StereoRig();
+  SyntheticSceneSpec spec = OneWalker(90, Noise2DSpec::OpenPoseLike());
+  spec.hide_person = 0, spec.hide_from = 30, spec.hide_to = 60;
+  const SyntheticScene scene = MakeSyntheticScene(rig, spec);
+  PersonObservations obs = scene.observed[0];
+  ASSERT_TRUE(obs.frames[60][0].has_value());
+  obs.frames[60][1].reset();
+  for (Keypoint2D& k : obs.frames[60][0]->joints)
+    if (k.present()) k.px.x() += 40.0;
+  FitOptions adjacent;
+  adjacent.coast_bridge_ends = 1;
+  const PersonFit median = FitPerson(rig, obs, FitOptions{}), next = FitPerson(rig, obs, adjacent);
+  ExpectFinite(median);
+  ASSERT_EQ(median.frames[60].status, FitStatus::kSingleView);
+  const double bad = (median.frames[60].pose.joints[kNeck] - scene.gt[0][60].joints[kNeck]).norm();
+  // The ends, as documented: the median frame and the component-wise median root of
+  // the five seen frames next to the gap (25-29 before it, 60-64 after).
+  auto end = [&](int from) {
+    Eigen::Vector3d r;
+    for (int d = 0; d < 3; ++d) {
+      std::vector<double> v;
+      for (int k = from; k < from + 5; ++k) {
+        EXPECT_NE(median.frames[k].status, FitStatus::kCoasting) << k;
+        v.push_back(median.frames[k].pose.joints[kNeck][d]);
+      }
+      std::sort(v.begin(), v.end());
+      r[d] = v[2];
+    }
+    return r;
+  };
+  const Eigen::Vector3d ra = end(25), re = end(60);
+  for (int f = 30; f < 60; ++f) {
+    ASSERT_EQ(median.frames[f].status, FitStatus::kCoasting) << f;
+    EXPECT_LT((median.frames[f].pose.joints[kNeck] - (ra + (f - 27) / 35.0 * (re - ra))).norm(), 1e-12) << f;
+  }
+  const double e_median = MeanNeckError(median, scene.gt[0], 30, 60);
+  const double e_next = MeanNeckError(next, scene.gt[0], 30, 60);
+  std::printf("walker hidden for 30 frames, reappearing %.2f m off: mean neck error over the gap %.3f m with the "
+              "median ends, %.3f m with the next frame\n",
+              bad, e_median, e_next);
+  EXPECT_GT(bad, 0.15);  // measured 0.23 m
+  EXPECT_LT(e_median, 0.7 * e_next);  // measured 0.107 vs 0.169 m
 }
 
 double LowerAnkleHeight(const Pose3D& p) { return std::min(p.joints[kRAnkle].z(), p.joints[kLAnkle].z()); }
