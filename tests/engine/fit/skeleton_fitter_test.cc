@@ -63,6 +63,13 @@ SyntheticSceneSpec OneWalker(int frames, Noise2DSpec noise, uint64_t seed = 3) {
   return s;
 }
 
+// One walker under OpenPose-like noise, hidden from every camera over [from, to).
+SyntheticScene NoisyWalkerHidden(const Rig& rig, int frames, int from, int to) {
+  SyntheticSceneSpec spec = OneWalker(frames, Noise2DSpec::OpenPoseLike());
+  spec.hide_person = 0, spec.hide_from = from, spec.hide_to = to;
+  return MakeSyntheticScene(rig, spec);
+}
+
 // Largest relative bone-length error; `limbs_only` skips the short face bones.
 double BoneError(const PersonFit& fit, const std::array<double, kNumBones>& gt, bool limbs_only = false) {
   double worst = 0;
@@ -195,9 +202,7 @@ TEST(FitPerson, AHiddenWalkerWalksOn) {
 // coast (with the default gap blend) leaves it.
 TEST(FitPerson, AHiddenWalkerIsBridgedToWhereItReappears) {
   const Rig rig = StereoRig();
-  SyntheticSceneSpec spec = OneWalker(90, Noise2DSpec::OpenPoseLike());
-  spec.hide_person = 0, spec.hide_from = 30, spec.hide_to = 60;
-  const SyntheticScene scene = MakeSyntheticScene(rig, spec);
+  const SyntheticScene scene = NoisyWalkerHidden(rig, 90, 30, 60);
   FitOptions adjacent;
   adjacent.coast_bridge_ends = 1;
   FitOptions off = adjacent;
@@ -252,9 +257,7 @@ double MeanNeckError(const PersonFit& fit, const std::vector<Pose3D>& gt, int fr
 // seen frames from there does not.
 TEST(FitPerson, ABadFrameWhereTheHiddenWalkerReappearsDoesNotSetTheBridge) {
   const Rig rig = StereoRig();
-  SyntheticSceneSpec spec = OneWalker(90, Noise2DSpec::OpenPoseLike());
-  spec.hide_person = 0, spec.hide_from = 30, spec.hide_to = 60;
-  const SyntheticScene scene = MakeSyntheticScene(rig, spec);
+  const SyntheticScene scene = NoisyWalkerHidden(rig, 90, 30, 60);
   PersonObservations obs = scene.observed[0];
   ASSERT_TRUE(obs.frames[60][0].has_value());
   obs.frames[60][1].reset();
@@ -461,9 +464,7 @@ TEST(FitPersonBidirectional, TheLeadInSeenByOneCameraComesFromTheBackwardPass) {
 // far each end is and how sure its velocity.
 TEST(FitPersonBidirectional, GapsTakeTheNearerEndOfBothPasses) {
   const Rig rig = StereoRig();
-  SyntheticSceneSpec spec = OneWalker(200, Noise2DSpec::OpenPoseLike());
-  spec.hide_person = 0, spec.hide_from = 30, spec.hide_to = 70;
-  const SyntheticScene scene = MakeSyntheticScene(rig, spec);
+  const SyntheticScene scene = NoisyWalkerHidden(rig, 200, 30, 70);
   PersonObservations obs = scene.observed[0];
   for (int f = 120; f < 160; ++f) obs.frames[f][1].reset();
   // The gap blend alone: the coast bridge (on by default) redraws the coasting gap
@@ -1153,13 +1154,6 @@ TEST(FitPerson, RejectsRigWithOneInputCamera) {
 
 namespace panopose {
 namespace {
-
-// One walker under OpenPose-like noise, hidden from every camera over [from, to).
-SyntheticScene NoisyWalkerHidden(const Rig& rig, int frames, int from, int to) {
-  SyntheticSceneSpec spec = OneWalker(frames, Noise2DSpec::OpenPoseLike());
-  spec.hide_person = 0, spec.hide_from = from, spec.hide_to = to;
-  return MakeSyntheticScene(rig, spec);
-}
 
 void ExpectSameStatuses(const PersonFit& a, const PersonFit& b) {
   ASSERT_EQ(a.frames.size(), b.frames.size());
