@@ -404,6 +404,8 @@ void ApplyFitOverride(const std::string& kv, FitOptions* o) {
   else if (k == "facing_all_frames") o->facing_all_frames = num() != 0;
   else if (k == "hip_side_weight") o->hip_side_weight = num();
   else if (k == "hip_side_margin_m") o->hip_side_margin_m = num();
+  else if (k == "leg_floor_margin_m") o->leg_floor_margin_m = num();
+  else if (k == "leg_floor_two_view") o->leg_floor_two_view = num() != 0;
   else if (k == "bidirectional_gaps") o->bidirectional_gaps = num() != 0;
   else if (k == "bidirectional_lead_in") o->bidirectional_lead_in = num() != 0;
   else if (k == "scene_floor") o->scene_floor = num() != 0;

@@ -621,14 +621,22 @@ class PersonFitter {
       if (!pass_states_[f] || !back.pass_states_[b]) continue;
       const double forward_cost = ScoreCost(pass_cv_[f], StatePose(*pass_states_[f], lengths_));
       const double backward_cost = ScoreCost(back.pass_cv_[b], StatePose(*back.pass_states_[b], lengths_));
-      if (!(backward_cost < forward_cost)) continue;
-      pass_states_[f] = back.pass_states_[b];
-      pass_cv_[f] = back.pass_cv_[b];
-      pass_root_target_[f] = back.pass_root_target_[b];
-      const int iterations = ff.iterations + fb.iterations;
-      ff = fb;
-      ff.iterations = iterations;
-      ff.backward = true;
+      const bool take_back = backward_cost < forward_cost;
+      const SkeletonState other = take_back ? *pass_states_[f] : *back.pass_states_[b];
+      if (take_back) {
+        pass_states_[f] = back.pass_states_[b];
+        pass_cv_[f] = back.pass_cv_[b];
+        pass_root_target_[f] = back.pass_root_target_[b];
+        const int iterations = ff.iterations + fb.iterations;
+        ff = fb;
+        ff.iterations = iterations;
+        ff.backward = true;
+      }
+      if (opt_.leg_floor_margin_m > 0 && opt_.leg_floor_two_view && floor_height_ &&
+          GraftLowerLegs(other, pass_cv_[f], &*pass_states_[f])) {
+        ff.pose = StatePose(*pass_states_[f], lengths_);
+        ff.residual_px = ResidualPx(pass_cv_[f], ff.pose);
+      }
     }
     if (opt_.bidirectional_gaps) BlendGaps(back, bo.frames, forward_root, frames);
     if (opt_.bidirectional_lead_in) FillLeadIn(back, bo.frames, frames);
@@ -697,6 +705,47 @@ class PersonFitter {
     return std::max(rss / (n - 2), 1e-4) / stt;
   }
 
+  // FitOptions::leg_floor_margin_m: each leg of `state` whose knee and ankle the
+  // entries `cv` show to at most one camera takes `other`'s thigh and shin (their
+  // global rotations) when other's ankle, hung from state's hip, is nearer the floor
+  // height by more than the margin. Both are on the same rays up to the hip's offset,
+  // so lambda_cv cannot choose; a foot is on or near the floor most of a walk. True
+  // when a leg changed.
+  bool GraftLowerLegs(const SkeletonState& other, const std::vector<ProjectionEntry>& cv,
+                      SkeletonState* state) const {
+    std::vector<std::array<bool, kNumJoints>> seen(cams_.size(), std::array<bool, kNumJoints>{});
+    for (const ProjectionEntry& e : cv) seen[e.camera][e.joint] = true;
+    const auto views = [&](int j) {
+      int n = 0;
+      for (const auto& cam : seen) n += cam[j];
+      return n;
+    };
+    bool changed = false;
+    const Pose3D mine = StatePose(*state, lengths_);
+    for (int hip : {kRHip, kLHip}) {
+      const int knee = hip == kRHip ? kRKnee : kLKnee, ankle = hip == kRHip ? kRAnkle : kLAnkle;
+      if (views(knee) > 1 || views(ankle) > 1) continue;
+      const int bk = BoneOfJoint(knee), ba = BoneOfJoint(ankle);
+      const Eigen::Vector3d theirs = mine.joints[hip] + lengths_[bk] * other.bone_rotation[bk].col(0) +
+                                     lengths_[ba] * other.bone_rotation[ba].col(0);
+      const double d_mine = std::abs(mine.joints[ankle].z() - *floor_height_);
+      const double d_theirs = std::abs(theirs.z() - *floor_height_);
+      if (!(d_theirs + opt_.leg_floor_margin_m < d_mine)) continue;
+      SkeletonState grafted = *state;
+      grafted.bone_rotation[bk] = other.bone_rotation[bk];
+      grafted.bone_rotation[ba] = other.bone_rotation[ba];
+      // Not onto other rays: a seen knee or ankle may not move further from its
+      // detection than the robust loss's knee (the passes can label a leg group
+      // differently).
+      const auto before = ResidualPx(cv, mine), after = ResidualPx(cv, StatePose(grafted, lengths_));
+      const double limit = opt_.robust_loss_px;
+      if ((after[knee] > std::max(before[knee], limit)) || (after[ankle] > std::max(before[ankle], limit))) continue;
+      *state = grafted;
+      changed = true;
+    }
+    return changed;
+  }
+
   // FitOptions::bidirectional_gaps: in a stretch of single-view and coasting frames
   // between two two-view frames a and e, each pass extrapolates from its own end.
   // Each pass's roots are first moved by the merged fit's correction at its end
@@ -745,6 +794,7 @@ class PersonFitter {
         const Eigen::Vector3d root_f = ff.pose.joints[kNeck], root_b = fb.pose.joints[kNeck];
         const Eigen::Vector3d root = (1 - wb) * (root_f + fix_f) + wb * (root_b + fix_b);
         const bool take_back = wb > 0.5;
+        const std::optional<SkeletonState> forward_state = single ? pass_states_[g] : std::nullopt;
         if (take_back) {
           const int iterations = ff.iterations + fb.iterations;
           ff = fb;
@@ -759,6 +809,10 @@ class PersonFitter {
           pass_cv_[g] = back.pass_cv_[b];
         }
         pass_states_[g]->root += shift;
+        if (opt_.leg_floor_margin_m > 0 && floor_height_) {
+          const SkeletonState& other = take_back ? *forward_state : *back.pass_states_[b];
+          if (GraftLowerLegs(other, pass_cv_[g], &*pass_states_[g])) ff.pose = StatePose(*pass_states_[g], lengths_);
+        }
         ff.residual_px = ResidualPx(pass_cv_[g], ff.pose);
         const auto& tf = pass_root_target_[g];
         const auto& tb = back.pass_root_target_[b];
@@ -1915,6 +1969,7 @@ void FitOptions::Check() const {
        "facing_weight and facing_margin_m must be finite");
   need(std::isfinite(hip_side_weight) && std::isfinite(hip_side_margin_m),
        "hip_side_weight and hip_side_margin_m must be finite");
+  need(std::isfinite(leg_floor_margin_m), "leg_floor_margin_m must be finite");
   need(std::isfinite(single_view_floor_depth_sd), "single_view_floor_depth_sd must be finite");
   need(std::isfinite(single_view_velocity_sd) && single_view_velocity_sd >= 0, "single_view_velocity_sd must be >= 0");
   need(coast_bridge_ends >= 1, "coast_bridge_ends must be at least 1");
@@ -1951,6 +2006,7 @@ std::string ResumeKey(const Rig& rig, const FitOptions& o) {
     << o.anchor_window << ' ' << o.single_view_floor_weight << ' ' << o.single_view_floor_depth_sd << ' '
     << o.single_view_velocity_sd << ' ' << o.facing_weight << ' ' << o.facing_margin_m << ' '
     << o.facing_all_frames << ' ' << o.hip_side_weight << ' ' << o.hip_side_margin_m << ' '
+    << o.leg_floor_margin_m << ' ' << o.leg_floor_two_view << ' '
     << o.bidirectional_gaps << ' ' << o.bidirectional_lead_in << ' '
     << o.scene_floor << ' ' << o.monocular_start << ' '
     << o.swap_ratio << ' ' << o.mirror_skeleton << ' ' << o.mirror_min_views << ' ' << o.mirror_cost_ratio << ' '

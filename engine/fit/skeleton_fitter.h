@@ -236,6 +236,14 @@ struct FitOptions {
   // (pose_cost.h HipSideCost); weight per m^2 (<= 0: off), margin m in metres.
   double hip_side_weight = 1e3;
   double hip_side_margin_m = 0.05;
+  // Ours (docs/fitting.md "Legs one camera sees"): a leg whose knee and ankle at most
+  // one camera sees has the same lambda_cv on either point of each ray, and the two
+  // passes of the bidirectional fit can end on different ones. Where the passes meet
+  // (the two-view merge, with leg_floor_two_view, and the gap blend), the leg takes
+  // the other pass's thigh and shin when that ankle is nearer the person's floor
+  // height by more than leg_floor_margin_m (metres; <= 0: off). Needs a floor height.
+  double leg_floor_margin_m = 0.02;
+  bool leg_floor_two_view = true;
   // Ours (docs/fitting.md "One camera only"): a person of FitPeople / RefitPeople
   // with no floor height of their own (fewer than 5 triangulated ankles) takes the
   // scene's, the median of the other people's.

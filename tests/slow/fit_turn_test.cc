@@ -20,17 +20,19 @@
 namespace panopose {
 namespace {
 
-// A `panopose synth` preset, 90 frames without videos or masks, written under `dir`
-// and loaded as `panopose fit` loads it (ground-truth association).
+// A `panopose synth` preset, `frames` frames (90 unless given) without videos or
+// masks, written under `dir` and loaded as `panopose fit` loads it (ground-truth
+// association).
 struct SynthFitBed {
   Project project;
   GroundTruth gt;
   LoadedObservations obs;
 };
-SynthFitBed MakeSynthFitBed(const std::string& preset, int seed, const std::filesystem::path& dir) {
+SynthFitBed MakeSynthFitBed(const std::string& preset, int seed, const std::filesystem::path& dir,
+                            int frames = 90) {
   Json j = synth::PresetJson(preset);
   synth::SpecOverrides o;
-  o.frames = 90;
+  o.frames = frames;
   o.seed = seed;
   synth::ApplyOverrides(o, &j);
   const synth::SceneSpec spec = synth::SceneSpecFromJson(JsonCursor(j, "preset " + preset), {});
@@ -182,6 +184,54 @@ TEST(FitHipSide, APersonOneCameraSeesKeepsItsHipsOnTheirSides) {
   std::printf("seminar-room seed 2 person 4: hip side off %.1f mm (%d frames crossed), on %.1f mm (%d); "
               "everyone %d -> %d frames crossed\n",
               off.mpjpe, off.crossed, on.mpjpe, on.crossed, off.crossed_all, on.crossed_all);
+}
+
+// Legs one camera sees (FitOptions::leg_floor_margin_m, docs/fitting.md "Legs one
+// camera sees"): the synth occluded-crate preset, seed 2, 300 frames (ground-truth
+// association). The crate hides the legs from camera b for long stretches, and each
+// pass of the bidirectional fit swings a leg out along camera a's rays, nearly
+// straight, with the foot 0.2-0.5 m off the floor; the synthetic feet never rise more
+// than 0.07 m. Where the passes meet, each such leg takes the pass whose ankle is
+// nearer the person's floor.
+TEST(FitLegFloor, TheCratesOneCameraLegsTakeThePassWhoseFootIsNearerTheFloor) {
+  test::TempDir dir;
+  const SynthFitBed bed = MakeSynthFitBed("occluded-crate", 2, dir.path(), 300);
+  ASSERT_EQ(bed.obs.people.size(), 1u);
+  struct Result {
+    double mpjpe = 0;
+    int far = 0;   // ankles more than 0.3 m from the truth
+    int high = 0;  // ankles more than 0.15 m above the truth
+  };
+  auto fit = [&](double margin) {
+    FitOptions opt = FitOptions::FromSettings(bed.project.settings);
+    opt.leg_floor_margin_m = margin;
+    const std::vector<PersonFit> fits = FitPeople(bed.project.rig, bed.obs.people, opt, 2);
+    Result r;
+    const PersonFit& f = fits.at(0);
+    const auto& truth = bed.gt.joints3d.at(f.person_id);
+    for (size_t n = 0; n < f.frames.size() && n < truth.size(); ++n) {
+      const FitFrame& fr = f.frames[n];
+      if (fr.status == FitStatus::kMissing) continue;
+      for (int a : {kRAnkle, kLAnkle}) {
+        if (!fr.pose.valid[a] || !truth[n].valid[a]) continue;
+        r.far += (fr.pose.joints[a] - truth[n].joints[a]).norm() > 0.3;
+        r.high += fr.pose.joints[a].z() - truth[n].joints[a].z() > 0.15;
+      }
+    }
+    r.mpjpe = ComputePoseErrors(FittedPoses(f), truth).mpjpe_mm;
+    return r;
+  };
+  const Result off = fit(0.0), on = fit(FitOptions().leg_floor_margin_m);
+  // Measured (Dec 25 2026): off 76.7 mm, 96 ankles > 0.3 m off, 54 > 0.15 m too high;
+  // on 62.8 mm, 15 and 2.
+  EXPECT_GT(FitOptions().leg_floor_margin_m, 0);
+  EXPECT_GE(off.high, 30);
+  EXPECT_LE(on.high, 0.2 * off.high);
+  EXPECT_LE(on.far, 0.3 * off.far);
+  EXPECT_LT(on.mpjpe, 0.9 * off.mpjpe) << on.mpjpe << " vs " << off.mpjpe;
+  std::printf("occluded-crate seed 2, 300 frames: leg floor choice off %.1f mm (%d ankles > 0.3 m off, %d > 0.15 m "
+              "high), on %.1f mm (%d, %d)\n",
+              off.mpjpe, off.far, off.high, on.mpjpe, on.far, on.high);
 }
 
 }  // namespace
