@@ -458,6 +458,65 @@ TEST(FitPersonBidirectional, TheLeadInSeenByOneCameraComesFromTheBackwardPass) {
   ExpectNecksAgree(with, without, {60, 80, 99});
 }
 
+// Legs one camera sees (FitOptions::leg_floor_margin_m): the unit walker with its
+// knees and ankles never detected by camera b over frames [20, 130), and camera b
+// losing the whole person over [60, 90). Each leg then lies on camera a's rays at
+// either of two points per joint, with the same lambda_cv, and the passes swing a leg
+// out along them with its foot off the floor. Where the passes meet (the two-view
+// merge and the gap blend), each such leg takes the pass whose ankle is nearer the
+// floor. Measured (Dec 25 2026): off, ankles 0.223 m off on average, 61 of 220 by
+// more than 0.3 m, 20 more than 0.15 m above the truth, MPJPE 61.4 mm; the gap blend
+// alone 0.150 m, 36, 2, 53.4 mm; both (default) 0.118 m, 23, 1, 49.7 mm.
+TEST(FitPersonBidirectional, ALegOneCameraSeesTakesThePassWhoseFootIsNearerTheFloor) {
+  const Rig rig = StereoRig();
+  constexpr int kFrames = 150, kFrom = 20, kTo = 130;
+  const SyntheticScene scene = MakeSyntheticScene(rig, OneWalker(kFrames, Noise2DSpec::OpenPoseLike()));
+  PersonObservations obs = scene.observed[0];
+  for (int f = kFrom; f < kTo; ++f) {
+    if (obs.frames[f][1])
+      for (int j : {kRKnee, kLKnee, kRAnkle, kLAnkle}) obs.frames[f][1]->joints[j].confidence = 0;
+    if (f >= 60 && f < 90) obs.frames[f][1].reset();
+  }
+  struct Result {
+    double mean = 0;  // ankle error over [kFrom, kTo), metres
+    int far = 0;      // ankles more than 0.3 m off
+    int high = 0;     // ankles more than 0.15 m above the truth
+    double mpjpe = 0;
+  };
+  auto fit = [&](double margin, bool two_view) {
+    FitOptions o;
+    o.leg_floor_margin_m = margin;
+    o.leg_floor_two_view = two_view;
+    const PersonFit fit = FitPerson(rig, obs, o);
+    ExpectFinite(fit);
+    Result r;
+    for (int f = kFrom; f < kTo; ++f)
+      for (int a : {kRAnkle, kLAnkle}) {
+        const double e = (fit.frames[f].pose.joints[a] - scene.gt[0][f].joints[a]).norm();
+        r.mean += e / (2 * (kTo - kFrom));
+        r.far += e > 0.3;
+        r.high += fit.frames[f].pose.joints[a].z() - scene.gt[0][f].joints[a].z() > 0.15;
+      }
+    r.mpjpe = ComputePoseErrors(FittedPoses(fit), scene.gt[0]).mpjpe_mm;
+    return r;
+  };
+  const double margin = FitOptions().leg_floor_margin_m;
+  ASSERT_GT(margin, 0);
+  const Result off = fit(0, true), on = fit(margin, true), gaps_only = fit(margin, false);
+  std::printf("legs camera b never sees: off %.3f m (%d far, %d high, %.1f mm), gaps only %.3f (%d, %d, %.1f), "
+              "default %.3f (%d, %d, %.1f)\n",
+              off.mean, off.far, off.high, off.mpjpe, gaps_only.mean, gaps_only.far, gaps_only.high, gaps_only.mpjpe,
+              on.mean, on.far, on.high, on.mpjpe);
+  EXPECT_GE(off.high, 10);  // the scene has the problem
+  EXPECT_LE(on.high, 0.2 * off.high);
+  EXPECT_LT(on.mean, 0.7 * off.mean);
+  EXPECT_LT(on.far, 0.5 * off.far);
+  EXPECT_LT(on.mpjpe, 0.9 * off.mpjpe);
+  // Both meeting points matter: the gap blend alone leaves more.
+  EXPECT_LT(gaps_only.mean, off.mean);
+  EXPECT_LT(on.mean, gaps_only.mean);
+}
+
 // FitOptions::bidirectional_gaps: a walker on a circle that both cameras lose for
 // 40 frames (coasting), and later camera b alone for 40 frames (single view). Each
 // pass extrapolates a straight line from its end; the blend weighs the two by how
@@ -1397,3 +1456,4 @@ TEST(FitOptions, DampingFollowsTheImageScale) {
 
 }  // namespace
 }  // namespace panopose
+
