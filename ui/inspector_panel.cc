@@ -93,6 +93,18 @@ const TrackedPerson* Find(const TrackFrame& f, int id) {
 
 }  // namespace
 
+std::string InspectorFitFrameLine(const FitFrame& ff, int index) {
+  std::string how;
+  auto add = [&](const std::string& part) { how += (how.empty() ? "" : ", ") + part; };
+  if (ff.backward) add("backward pass");
+  if (ff.floor_legs) add(std::to_string(ff.floor_legs) + " leg(s) from the other pass, nearer the floor");
+  if (ff.swapped_groups) add(std::to_string(ff.swapped_groups) + " left/right group(s) un-swapped");
+  if (ff.mirrored_groups) add("mirrored skeleton");
+  if (ff.turned) add("turned");
+  if (ff.restarted) add("restarted from the triangulation");
+  return "Frame " + std::to_string(index) + ": " + ToString(ff.status) + (how.empty() ? "" : "; " + how);
+}
+
 void InspectorPanel::Draw(PanelContext& ctx) {
   if (!ctx.view.show_inspector) return;
   const ImVec2 ds = ctx.layout.display_size;
@@ -196,6 +208,8 @@ void InspectorPanel::Draw(PanelContext& ctx) {
           ImGui::TextWrapped("Seen by one camera only: depth from the floor, bone lengths scaled %.2f by the "
                              "apparent height.",
                              sum.height_scale);
+        const int cur = std::clamp(s.frame, 0, static_cast<int>(fit->frames.size()) - 1);
+        ImGui::TextWrapped("%s", InspectorFitFrameLine(fit->frames[cur], cur).c_str());
         std::vector<Series> res = {{"mean joint residual", kResidualColour, {}}};
         for (const FitFrame& ff : fit->frames) {
           double sumr = 0;
@@ -205,7 +219,6 @@ void InspectorPanel::Draw(PanelContext& ctx) {
           res[0].values.push_back(k ? static_cast<float>(sumr / k) : -1.f);
         }
         PlotOverFrames(ctx, "##residual", res, static_cast<int>(fit->frames.size()), 0.f, "px");
-        const int cur = std::clamp(s.frame, 0, static_cast<int>(fit->frames.size()) - 1);
         if (ImGui::TreeNode("Per-joint residuals at this frame")) {
           const FitFrame& ff = fit->frames[cur];
           for (int j = 0; j < kNumJoints; ++j) {

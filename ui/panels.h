@@ -13,6 +13,10 @@
 #include "ui/player_panel.h"
 #include "ui/project_files.h"
 
+namespace panopose {
+struct FitFrame;
+}
+
 namespace panopose::ui {
 
 class LineRenderer;
@@ -96,6 +100,10 @@ class InspectorPanel : public Panel {
   const char* Name() const override { return "Inspector"; }
   void Draw(PanelContext& ctx) override;
 };
+
+// The inspector's line for a fitted frame: "Frame N: <status>" and what the fit
+// decided there (the backward pass, legs from the other pass, un-swapped groups, ...).
+std::string InspectorFitFrameLine(const FitFrame& frame, int index);
 
 // The "unsaved changes" question (confirm_dialog.cc).
 class ConfirmPanel : public Panel {

@@ -632,10 +632,12 @@ class PersonFitter {
         ff.iterations = iterations;
         ff.backward = true;
       }
-      if (opt_.leg_floor_margin_m > 0 && opt_.leg_floor_two_view && floor_height_ &&
-          GraftLowerLegs(other, pass_cv_[f], &*pass_states_[f])) {
-        ff.pose = StatePose(*pass_states_[f], lengths_);
-        ff.residual_px = ResidualPx(pass_cv_[f], ff.pose);
+      if (opt_.leg_floor_margin_m > 0 && opt_.leg_floor_two_view && floor_height_) {
+        ff.floor_legs = GraftLowerLegs(other, pass_cv_[f], &*pass_states_[f]);
+        if (ff.floor_legs > 0) {
+          ff.pose = StatePose(*pass_states_[f], lengths_);
+          ff.residual_px = ResidualPx(pass_cv_[f], ff.pose);
+        }
       }
     }
     if (opt_.bidirectional_gaps) BlendGaps(back, bo.frames, forward_root, frames);
@@ -709,9 +711,9 @@ class PersonFitter {
   // entries `cv` show to at most one camera takes `other`'s thigh and shin (their
   // global rotations) when other's ankle, hung from state's hip, is nearer the floor
   // height by more than the margin. Both are on the same rays up to the hip's offset,
-  // so lambda_cv cannot choose; a foot is on or near the floor most of a walk. True
-  // when a leg changed.
-  bool GraftLowerLegs(const SkeletonState& other, const std::vector<ProjectionEntry>& cv,
+  // so lambda_cv cannot choose; a foot is on or near the floor most of a walk.
+  // Returns the number of legs changed.
+  int GraftLowerLegs(const SkeletonState& other, const std::vector<ProjectionEntry>& cv,
                       SkeletonState* state) const {
     std::vector<std::array<bool, kNumJoints>> seen(cams_.size(), std::array<bool, kNumJoints>{});
     for (const ProjectionEntry& e : cv) seen[e.camera][e.joint] = true;
@@ -720,7 +722,7 @@ class PersonFitter {
       for (const auto& cam : seen) n += cam[j];
       return n;
     };
-    bool changed = false;
+    int changed = 0;
     const Pose3D mine = StatePose(*state, lengths_);
     for (int hip : {kRHip, kLHip}) {
       const int knee = hip == kRHip ? kRKnee : kLKnee, ankle = hip == kRHip ? kRAnkle : kLAnkle;
@@ -741,7 +743,7 @@ class PersonFitter {
       const double limit = opt_.robust_loss_px;
       if ((after[knee] > std::max(before[knee], limit)) || (after[ankle] > std::max(before[ankle], limit))) continue;
       *state = grafted;
-      changed = true;
+      ++changed;
     }
     return changed;
   }
@@ -811,7 +813,8 @@ class PersonFitter {
         pass_states_[g]->root += shift;
         if (opt_.leg_floor_margin_m > 0 && floor_height_) {
           const SkeletonState& other = take_back ? *forward_state : *back.pass_states_[b];
-          if (GraftLowerLegs(other, pass_cv_[g], &*pass_states_[g])) ff.pose = StatePose(*pass_states_[g], lengths_);
+          ff.floor_legs = GraftLowerLegs(other, pass_cv_[g], &*pass_states_[g]);
+          if (ff.floor_legs > 0) ff.pose = StatePose(*pass_states_[g], lengths_);
         }
         ff.residual_px = ResidualPx(pass_cv_[g], ff.pose);
         const auto& tf = pass_root_target_[g];

@@ -59,6 +59,7 @@ struct FitFrame {
   int branch_flips = 0;    // limbs moved to their mirrored branch by the branch check
   bool turned = false;     // the turn hypothesis's solve won
   bool backward = false;   // the bidirectional fit's backward pass won this frame
+  int floor_legs = 0;      // legs taken from the other pass (FitOptions::leg_floor_margin_m)
 };
 
 // Which lambda_mv / lambda_ac entries a (camera, joint) gets when that camera has no

@@ -482,6 +482,7 @@ TEST(FitPersonBidirectional, ALegOneCameraSeesTakesThePassWhoseFootIsNearerTheFl
     int far = 0;      // ankles more than 0.3 m off
     int high = 0;     // ankles more than 0.15 m above the truth
     double mpjpe = 0;
+    int taken = 0;    // FitFrame::floor_legs summed
   };
   auto fit = [&](double margin, bool two_view) {
     FitOptions o;
@@ -490,6 +491,13 @@ TEST(FitPersonBidirectional, ALegOneCameraSeesTakesThePassWhoseFootIsNearerTheFl
     const PersonFit fit = FitPerson(rig, obs, o);
     ExpectFinite(fit);
     Result r;
+    for (int f = 0; f < kFrames; ++f) {
+      const FitFrame& fr = fit.frames[f];
+      // Only legs camera b does not see, and only where the choice is on.
+      if (f < kFrom || f >= kTo || margin <= 0 || (!two_view && fr.status == FitStatus::kFitted))
+        EXPECT_EQ(fr.floor_legs, 0) << f;
+      r.taken += fr.floor_legs;
+    }
     for (int f = kFrom; f < kTo; ++f)
       for (int a : {kRAnkle, kLAnkle}) {
         const double e = (fit.frames[f].pose.joints[a] - scene.gt[0][f].joints[a]).norm();
@@ -503,11 +511,13 @@ TEST(FitPersonBidirectional, ALegOneCameraSeesTakesThePassWhoseFootIsNearerTheFl
   const double margin = FitOptions().leg_floor_margin_m;
   ASSERT_GT(margin, 0);
   const Result off = fit(0, true), on = fit(margin, true), gaps_only = fit(margin, false);
-  std::printf("legs camera b never sees: off %.3f m (%d far, %d high, %.1f mm), gaps only %.3f (%d, %d, %.1f), "
-              "default %.3f (%d, %d, %.1f)\n",
+  std::printf("legs camera b never sees: off %.3f m (%d far, %d high, %.1f mm), gaps only %.3f (%d, %d, %.1f; %d "
+              "legs taken), default %.3f (%d, %d, %.1f; %d)\n",
               off.mean, off.far, off.high, off.mpjpe, gaps_only.mean, gaps_only.far, gaps_only.high, gaps_only.mpjpe,
-              on.mean, on.far, on.high, on.mpjpe);
+              gaps_only.taken, on.mean, on.far, on.high, on.mpjpe, on.taken);
   EXPECT_GE(off.high, 10);  // the scene has the problem
+  EXPECT_GT(on.taken, gaps_only.taken);
+  EXPECT_GT(gaps_only.taken, 0);
   EXPECT_LE(on.high, 0.2 * off.high);
   EXPECT_LT(on.mean, 0.7 * off.mean);
   EXPECT_LT(on.far, 0.5 * off.far);
