@@ -622,7 +622,9 @@ class PersonFitter {
       const double forward_cost = ScoreCost(pass_cv_[f], StatePose(*pass_states_[f], lengths_));
       const double backward_cost = ScoreCost(back.pass_cv_[b], StatePose(*back.pass_states_[b], lengths_));
       const bool take_back = backward_cost < forward_cost;
-      const SkeletonState other = take_back ? *pass_states_[f] : *back.pass_states_[b];
+      const bool graft = opt_.leg_floor_margin_m > 0 && opt_.leg_floor_two_view && floor_height_;
+      std::optional<SkeletonState> other;  // the pass not taken, for the legs
+      if (graft) other = take_back ? pass_states_[f] : back.pass_states_[b];
       if (take_back) {
         pass_states_[f] = back.pass_states_[b];
         pass_cv_[f] = back.pass_cv_[b];
@@ -632,8 +634,8 @@ class PersonFitter {
         ff.iterations = iterations;
         ff.backward = true;
       }
-      if (opt_.leg_floor_margin_m > 0 && opt_.leg_floor_two_view && floor_height_) {
-        ff.floor_legs = GraftLowerLegs(other, pass_cv_[f], &*pass_states_[f]);
+      if (graft) {
+        ff.floor_legs = GraftLowerLegs(*other, pass_cv_[f], &*pass_states_[f]);
         if (ff.floor_legs > 0) {
           ff.pose = StatePose(*pass_states_[f], lengths_);
           ff.residual_px = ResidualPx(pass_cv_[f], ff.pose);
@@ -724,6 +726,7 @@ class PersonFitter {
     };
     int changed = 0;
     const Pose3D mine = StatePose(*state, lengths_);
+    const auto before = ResidualPx(cv, mine);
     for (int hip : {kRHip, kLHip}) {
       const int knee = hip == kRHip ? kRKnee : kLKnee, ankle = hip == kRHip ? kRAnkle : kLAnkle;
       if (views(knee) > 1 || views(ankle) > 1) continue;
@@ -739,7 +742,7 @@ class PersonFitter {
       // Not onto other rays: a seen knee or ankle may not move further from its
       // detection than the robust loss's knee (the passes can label a leg group
       // differently).
-      const auto before = ResidualPx(cv, mine), after = ResidualPx(cv, StatePose(grafted, lengths_));
+      const auto after = ResidualPx(cv, StatePose(grafted, lengths_));
       const double limit = opt_.robust_loss_px;
       if ((after[knee] > std::max(before[knee], limit)) || (after[ankle] > std::max(before[ankle], limit))) continue;
       *state = grafted;
