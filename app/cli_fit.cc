@@ -399,6 +399,8 @@ void ApplyFitOverride(const std::string& kv, FitOptions* o) {
   else if (k == "single_view_floor_weight") o->single_view_floor_weight = num();
   else if (k == "single_view_floor_depth_sd") o->single_view_floor_depth_sd = num();
   else if (k == "single_view_velocity_sd") o->single_view_velocity_sd = num();
+  else if (k == "single_view_floor_rebase_m") o->single_view_floor_rebase_m = num();
+  else if (k == "single_view_floor_rebase_frames") o->single_view_floor_rebase_frames = static_cast<int>(num());
   else if (k == "facing_weight") o->facing_weight = num();
   else if (k == "facing_margin_m") o->facing_margin_m = num();
   else if (k == "facing_all_frames") o->facing_all_frames = num() != 0;

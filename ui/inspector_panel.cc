@@ -98,6 +98,11 @@ std::string InspectorFitFrameLine(const FitFrame& ff, int index) {
   auto add = [&](const std::string& part) { how += (how.empty() ? "" : ", ") + part; };
   if (ff.backward) add("backward pass");
   if (ff.floor_legs) add(std::to_string(ff.floor_legs) + " leg(s) from the other pass, nearer the floor");
+  if (std::abs(ff.floor_rebase_m) >= 0.005) {  // what "%+.2f" shows
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "root target moved %+.2f m to the floor depth", ff.floor_rebase_m);
+    add(buf);
+  }
   if (ff.swapped_groups) add(std::to_string(ff.swapped_groups) + " left/right group(s) un-swapped");
   if (ff.mirrored_groups) add("mirrored skeleton");
   if (ff.turned) add("turned");

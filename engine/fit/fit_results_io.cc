@@ -85,6 +85,7 @@ Json FitResultsToJson(const FitResults& r) {
       if (ff.turned) fj["turned"] = true;
       if (ff.backward) fj["backward"] = true;
       if (ff.floor_legs) fj["floor_legs"] = ff.floor_legs;
+      if (ff.floor_rebase_m != 0) fj["floor_rebase_m"] = ff.floor_rebase_m;
       if (f < p.naive.size()) fj["naive"] = PoseToJson(p.naive[f]);
       frames.push_back(fj);
     }
@@ -169,6 +170,7 @@ FitResults FitResultsFromJson(const JsonCursor& root) {
       ff.turned = fj.GetBool("turned", false);
       ff.backward = fj.GetBool("backward", false);
       ff.floor_legs = fj.GetInt("floor_legs", 0);
+      ff.floor_rebase_m = fj.GetDouble("floor_rebase_m", 0);
       if (fj.Has("eq7")) {
         const JsonCursor e = fj["eq7"];
         ff.terms = {e.GetDouble("cv", 0), e.GetDouble("mv", 0), e.GetDouble("ac", 0)};

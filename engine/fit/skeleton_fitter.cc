@@ -1189,25 +1189,65 @@ class PersonFitter {
   // velocity over the last `anchor_window` two-view frames.
   // With FitOptions::single_view_floor_depth_sd, its depth from camera `cam` is
   // blended with the floor's (FloorDepth).
-  std::optional<Eigen::Vector3d> AnchorTarget(int f, int cam, const Pose2D* view) const {
+  // `rebase` (optional) receives the floor rebase's shift (FloorRebase).
+  std::optional<Eigen::Vector3d> AnchorTarget(int f, int cam, const Pose2D* view, double* rebase = nullptr) const {
     if (two_view_roots_.empty() || opt_.single_view_root_weight <= 0) return std::nullopt;
+    const int fa = two_view_roots_.back().first;
+    const Eigen::Vector3d target = Extrapolated(f);
+    if (opt_.single_view_floor_depth_sd <= 0 || !view) return target;
+    // Depth along the camera's ray to the target: extrapolated (sd grows with the
+    // frames since the last two-view one) and from the floor.
+    const Eigen::Vector3d c = rig_.cameras[static_cast<size_t>(cam)].position;
+    const double rho0 = (target - c).norm();
+    if (rho0 < 1e-6) return target;
+    const Eigen::Vector3d u = (target - c) / rho0;
+    const double shift = FloorRebase(f, cam);
+    if (rebase) *rebase = shift;
+    const double rho_e = rho0 + shift;
+    if (rho_e < 1e-6) return target;
+    const std::optional<double> rho_f = FloorRange(cam, *view, u);
+    if (!rho_f) return Eigen::Vector3d(c + u * rho_e);
+    const double se = opt_.single_view_velocity_sd * (f - fa), sf = opt_.single_view_floor_depth_sd;
+    const double wf = se * se / (se * se + sf * sf);
+    return Eigen::Vector3d(c + u * ((1 - wf) * rho_e + wf * *rho_f));
+  }
+
+  // The root target's extrapolation (AnchorTarget, without the floor) at frame f.
+  Eigen::Vector3d Extrapolated(int f) const {
     const auto& [fa, ra] = two_view_roots_.back();
     const Eigen::Vector3d v = TwoViewVelocity().value_or(Eigen::Vector3d::Zero());
     Eigen::Vector3d target = ra;
     double k = 1;
     for (int i = fa; i < f; ++i) k *= opt_.single_view_velocity_decay, target += k * v;
-    if (opt_.single_view_floor_depth_sd <= 0 || !view) return target;
-    // Depth along the camera's ray to the target: extrapolated (sd grows with the
-    // frames since the last two-view one) and from the floor.
+    return target;
+  }
+
+  // FitOptions::single_view_floor_rebase_m: the shift along camera `cam`'s ray that
+  // the floor depths of the latest single-view frames (fa, f] of this run ask of the
+  // extrapolation; 0 when off, too few, or within the ramp's lower half.
+  double FloorRebase(int f, int cam) const {
+    const double g = opt_.single_view_floor_rebase_m;
+    const int window = opt_.single_view_floor_rebase_frames;
+    if (g <= 0 || window <= 0 || two_view_roots_.empty()) return 0;
+    const int fa = two_view_roots_.back().first;
     const Eigen::Vector3d c = rig_.cameras[static_cast<size_t>(cam)].position;
-    const double rho_e = (target - c).norm();
-    if (rho_e < 1e-6) return target;
-    const Eigen::Vector3d u = (target - c) / rho_e;
-    const std::optional<double> rho_f = FloorRange(cam, *view, u);
-    if (!rho_f) return target;
-    const double se = opt_.single_view_velocity_sd * (f - fa), sf = opt_.single_view_floor_depth_sd;
-    const double wf = se * se / (se * se + sf * sf);
-    return Eigen::Vector3d(c + u * ((1 - wf) * rho_e + wf * *rho_f));
+    std::vector<double> d;
+    for (int i = f; i > fa && static_cast<int>(d.size()) < window; --i) {
+      if (i < 0 || i >= static_cast<int>(person_.frames.size())) continue;
+      int n = 0;
+      const std::vector<const Pose2D*> views = Views(person_.frames[static_cast<size_t>(i)], &n);
+      if (n != 1 || !views[static_cast<size_t>(cam)]) continue;
+      const Eigen::Vector3d t = Extrapolated(i);
+      const double rho = (t - c).norm();
+      if (rho < 1e-6) continue;
+      if (const std::optional<double> rf = FloorRange(cam, *views[static_cast<size_t>(cam)], (t - c) / rho))
+        d.push_back(*rf - rho);
+    }
+    if (2 * static_cast<int>(d.size()) < window) return 0;
+    std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+    const double m = d[d.size() / 2];
+    const double w = std::clamp((std::abs(m) - 0.5 * g) / (0.5 * g), 0.0, 1.0);
+    return w * m;
   }
 
   // The distance along the unit direction `u` from camera `cam` to the point over the
@@ -1662,7 +1702,7 @@ class PersonFitter {
     if (num_views == 1 && monocular_)
       root_target = MonocularTarget(seeing, *views[seeing], start);
     else if (num_views == 1 && !fresh)
-      root_target = AnchorTarget(frame_index, seeing, views[seeing]);
+      root_target = AnchorTarget(frame_index, seeing, views[seeing], &ff->floor_rebase_m);
     Hypothesis best = SolveHypothesis(start, std::move(used0), views, fresh, 0, root_target, &iterations);
     // FitOptions::monocular_start: one camera cannot tell which way the person faces
     // at the start; the four quarter turns about the neck compete on eq. 7's cost.
@@ -1978,6 +2018,8 @@ void FitOptions::Check() const {
   need(std::isfinite(leg_floor_margin_m), "leg_floor_margin_m must be finite");
   need(std::isfinite(single_view_floor_depth_sd), "single_view_floor_depth_sd must be finite");
   need(std::isfinite(single_view_velocity_sd) && single_view_velocity_sd >= 0, "single_view_velocity_sd must be >= 0");
+  need(std::isfinite(single_view_floor_rebase_m), "single_view_floor_rebase_m must be finite");
+  need(single_view_floor_rebase_frames >= 1, "single_view_floor_rebase_frames must be >= 1");
   need(coast_bridge_ends >= 1, "coast_bridge_ends must be at least 1");
   need(std::isfinite(turn_min_deg) && turn_min_deg >= 0 && turn_min_deg <= 180, "turn_min_deg must be in [0, 180]");
 }
@@ -2010,7 +2052,7 @@ std::string ResumeKey(const Rig& rig, const FitOptions& o) {
     << ' ' << o.constant_velocity_init << ' ' << o.swap_check << ' ' << o.restart_residual_px << ' '
     << o.restart_distance_m << ' ' << o.single_view_root_weight << ' ' << o.single_view_velocity_decay << ' '
     << o.anchor_window << ' ' << o.single_view_floor_weight << ' ' << o.single_view_floor_depth_sd << ' '
-    << o.single_view_velocity_sd << ' ' << o.facing_weight << ' ' << o.facing_margin_m << ' '
+    << o.single_view_velocity_sd << ' ' << o.single_view_floor_rebase_m << ' ' << o.single_view_floor_rebase_frames << ' ' << o.facing_weight << ' ' << o.facing_margin_m << ' '
     << o.facing_all_frames << ' ' << o.hip_side_weight << ' ' << o.hip_side_margin_m << ' '
     << o.leg_floor_margin_m << ' ' << o.leg_floor_two_view << ' '
     << o.bidirectional_gaps << ' ' << o.bidirectional_lead_in << ' '

@@ -60,6 +60,9 @@ struct FitFrame {
   bool turned = false;     // the turn hypothesis's solve won
   bool backward = false;   // the bidirectional fit's backward pass won this frame
   int floor_legs = 0;      // legs taken from the other pass (FitOptions::leg_floor_margin_m)
+  // The single-view root target moved along the seeing camera's ray by the floor
+  // rebase (FitOptions::single_view_floor_rebase_m), metres; 0: not moved.
+  double floor_rebase_m = 0;
 };
 
 // Which lambda_mv / lambda_ac entries a (camera, joint) gets when that camera has no
@@ -220,6 +223,15 @@ struct FitOptions {
   // (sd single_view_floor_depth_sd, metres). <= 0: off.
   double single_view_floor_depth_sd = 0.16;
   double single_view_velocity_sd = 0.004;
+  // Floor rebase (ours, docs/fitting.md "Floor rebase"): the extrapolation above
+  // assumes the last two-view root was right. When the floor depths of the run's
+  // latest single-view frames (up to single_view_floor_rebase_frames of them, the
+  // same camera, at least half that many) disagree with the extrapolation, by a
+  // median offset d along the rays, the extrapolation is moved by w d, w rising
+  // from 0 at |d| = single_view_floor_rebase_m / 2 to 1 at single_view_floor_rebase_m.
+  // <= 0: off.
+  double single_view_floor_rebase_m = 0.3;
+  int single_view_floor_rebase_frames = 15;
   // Facing (ours, docs/fitting.md "Facing"): the nose in front of the shoulder line.
   // One camera seeing a person side-on cannot tell the near shoulder from the far
   // one, and the fit can take the upper body turned by 180 degrees under a head that

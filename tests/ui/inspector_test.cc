@@ -77,6 +77,9 @@ TEST(Inspector, TheSkeletonFitSectionNamesTheFramesStatus) {
   f.floor_legs = 1;
   EXPECT_NE(ui::InspectorFitFrameLine(f, 6).find("backward pass, 1 leg(s) from the other pass"), std::string::npos)
       << ui::InspectorFitFrameLine(f, 6);
+  f.floor_rebase_m = 0.5;
+  EXPECT_NE(ui::InspectorFitFrameLine(f, 6).find("root target moved +0.50 m to the floor depth"), std::string::npos)
+      << ui::InspectorFitFrameLine(f, 6);
 }
 
 }  // namespace

@@ -108,6 +108,7 @@ TEST(FitResultsIo, RoundTrip) {
   r.people[0].frames[1].mirrored_groups = 2;
   r.people[0].frames[2].swapped_groups = 1;
   r.people[0].frames[1].floor_legs = 2;
+  r.people[0].frames[2].floor_rebase_m = -0.375;
   r.people[0].bones.bones[BoneOfJoint(kLEar)].data_override = true;
   for (auto& st : r.people[0].bones.bones) st.shoulder_span = false;
   r.people[0].bones.bones[BoneOfJoint(kRShoulder)].shoulder_span = true;
@@ -139,6 +140,7 @@ TEST(FitResultsIo, RoundTrip) {
     EXPECT_EQ(b.frames[f].mirrored_groups, a.frames[f].mirrored_groups);
     EXPECT_EQ(b.frames[f].swapped_groups, a.frames[f].swapped_groups);
     EXPECT_EQ(b.frames[f].floor_legs, a.frames[f].floor_legs);
+    EXPECT_EQ(b.frames[f].floor_rebase_m, a.frames[f].floor_rebase_m);
     for (int j = 0; j < kNumJoints; ++j) {
       EXPECT_EQ(b.frames[f].pose.valid[j], a.frames[f].pose.valid[j]);
       if (a.frames[f].pose.valid[j]) {

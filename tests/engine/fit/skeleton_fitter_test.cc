@@ -380,13 +380,59 @@ TEST(FitPerson, FloorDepthHoldsTheRootOfAWalkerThroughALongGap) {
   std::printf("lost by camera b for %d frames, neck error with / without the floor depth: %.3f / %.3f m "
               "(second half %.3f / %.3f m)\n",
               kTo - kFrom, neck[0], neck[1], late[0], late[1]);
-  // Measured 0.163 / 0.375 m, second half 0.270 / 0.673 m: the blend still gives the
-  // extrapolation 31 % of the weight after 60 frames (sds 0.004 m per frame, 0.16 m).
+  // Measured 0.070 / 0.397 m, second half 0.081 / 0.704 m. Without the floor rebase
+  // (next test) 0.171 m over the gap: the blend alone still gives the extrapolation
+  // 31 % of the weight after 60 frames (sds 0.004 m per frame, 0.16 m).
   EXPECT_LT(neck[0], 0.6 * neck[1]);
   EXPECT_LT(late[0], 0.5 * late[1]);
   // The two-view frames before the gap are untouched (the forward pass has not used
   // the floor depth yet; only the smoother couples them).
   ExpectNecksAgree(with, without, {20});
+}
+
+// Floor rebase (FitOptions::single_view_floor_rebase_m): the walker of the test
+// above, but over the last six two-view frames before the gap camera b's detections
+// are 20 px to one side (a tracker that paired camera a's person with someone
+// standing behind them in camera b, as on the seminar-room bed). Those frames' roots
+// are triangulated off in depth, and the root prior's extrapolation starts from them.
+// The floor depths of the single-view frames disagree with it by the same amount
+// frame after frame; their median moves the extrapolation back.
+TEST(FitPerson, FloorRebaseMovesAnExtrapolationFromWrongTwoViewFramesBackToTheFloor) {
+  const Rig rig = StereoRig();
+  constexpr int kFrom = 40, kTo = 100;
+  auto [scene, seen_by_a] = WalkerCameraBLoses(rig, 100, kFrom, kTo);
+  for (int f = kFrom - 6; f < kFrom; ++f)
+    for (Keypoint2D& k : seen_by_a.frames[f][1]->joints)
+      if (k.present()) k.px.x() += 20.0;
+  FitOptions off;
+  off.single_view_floor_rebase_m = 0;
+  const PersonFit with = FitPerson(rig, seen_by_a, FitOptions{});
+  const PersonFit without = FitPerson(rig, seen_by_a, off);
+  ExpectFinite(with);
+  for (int f = kFrom; f < kTo; ++f) ASSERT_EQ(with.frames[f].status, FitStatus::kSingleView) << f;
+  constexpr int kSettled = kFrom + 20;  // the window has filled and the blend has followed
+  const double neck[2] = {MeanNeckError(with, scene.gt[0], kFrom, kTo),
+                          MeanNeckError(without, scene.gt[0], kFrom, kTo)};
+  const double late[2] = {MeanNeckError(with, scene.gt[0], kSettled, kTo),
+                          MeanNeckError(without, scene.gt[0], kSettled, kTo)};
+  const double before = MeanNeckError(without, scene.gt[0], kFrom - 6, kFrom);
+  std::printf("camera b 20 px off over frames %d-%d, then lost: neck %.3f m off there; over the gap with / "
+              "without the rebase %.3f / %.3f m (from frame %d: %.3f / %.3f m)\n",
+              kFrom - 6, kFrom - 1, before, neck[0], neck[1], kSettled, late[0], late[1]);
+  // Measured 0.264 / 0.960 m, from frame 60 0.208 / 1.079 m.
+  EXPECT_LT(neck[0], 0.45 * neck[1]);
+  EXPECT_LT(late[0], 0.35 * late[1]);
+  // The clean walker of the test above: its straight-line extrapolation leaves the
+  // circle as the gap goes on, which the rebase also takes back (measured 0.070 /
+  // 0.171 m).
+  const auto [clean_scene, clean] = WalkerCameraBLoses(rig, 100, kFrom, kTo);
+  const PersonFit clean_with = FitPerson(rig, clean, FitOptions{});
+  const PersonFit clean_without = FitPerson(rig, clean, off);
+  const double clean_neck[2] = {MeanNeckError(clean_with, clean_scene.gt[0], kFrom, kTo),
+                                MeanNeckError(clean_without, clean_scene.gt[0], kFrom, kTo)};
+  std::printf("the clean walker, neck over the gap with / without the rebase: %.3f / %.3f m\n", clean_neck[0],
+              clean_neck[1]);
+  EXPECT_LT(clean_neck[0], 0.7 * clean_neck[1]);
 }
 
 // A closed 60-frame gap: the gap blend takes each frame's root from both passes and
