@@ -446,6 +446,7 @@ void ApplyFitOverride(const std::string& kv, FitOptions* o) {
   else if (k == "bidirectional") o->bidirectional = num() != 0;
   else if (k == "constant_velocity_init") o->constant_velocity_init = num() != 0;
   else if (k == "coast_decay") o->coast_decay = num();
+  else if (k == "coast_run_velocity_frames") o->coast_run_velocity_frames = static_cast<int>(num());
   else if (k == "coast_windowed_velocity") o->coast_windowed_velocity = num() != 0;
   else if (k == "coast_bridge") o->coast_bridge = num() != 0;
   else if (k == "coast_bridge_ends") o->coast_bridge_ends = static_cast<int>(num());

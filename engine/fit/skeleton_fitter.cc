@@ -441,6 +441,7 @@ class PersonFitter {
       for (const auto& r : two_view_roots_)
         if (newest - r.first <= opt_.anchor_window) st.two_view_roots.push_back(r);
     }
+    st.single_view_roots = single_view_roots_;
     return st;
   }
 
@@ -452,6 +453,7 @@ class PersonFitter {
     prev_ = st.prev;
     prev2_ = st.prev2;
     two_view_roots_ = st.two_view_roots;
+    single_view_roots_ = st.single_view_roots;
   }
 
   // Solves frames [from, end) into `frames` (resized to the sequence), continuing
@@ -470,6 +472,7 @@ class PersonFitter {
       velocity_.setZero();
       prev_ = prev2_ = FrameHistory{};
       two_view_roots_.clear();
+      single_view_roots_.clear();
     }
     frames->resize(nf, FitFrame{});
     solved_states_.assign(nf, std::nullopt);
@@ -1832,6 +1835,13 @@ class PersonFitter {
       two_view_roots_.push_back({frame_index, solved.root});
       if (two_view_roots_.size() > 64) two_view_roots_.erase(two_view_roots_.begin());
     }
+    if (fresh || num_views >= 2 || monocular_) {
+      single_view_roots_.clear();
+    } else if (opt_.coast_run_velocity_frames > 0) {
+      single_view_roots_.push_back({frame_index, solved.root});
+      if (static_cast<int>(single_view_roots_.size()) > opt_.coast_run_velocity_frames)
+        single_view_roots_.erase(single_view_roots_.begin());
+    }
     state_ = solved;
     ff->pose = pose;
     ff->status = num_views >= 2 ? FitStatus::kFitted : FitStatus::kSingleView;
@@ -1875,6 +1885,25 @@ class PersonFitter {
     frames_unseen_ = 0;
   }
 
+  // FitOptions::coast_run_velocity_frames: the least-squares slope (per frame) of the
+  // single-view roots since the last two-view frame, when the last solved frame is one
+  // of them and there are at least half the window; nullopt otherwise.
+  std::optional<Eigen::Vector3d> SingleViewRunVelocity() const {
+    const int window = opt_.coast_run_velocity_frames;
+    const auto& r = single_view_roots_;
+    if (window <= 0 || 2 * static_cast<int>(r.size()) < window || r.size() < 2) return std::nullopt;
+    double mt = 0;
+    Eigen::Vector3d mp = Eigen::Vector3d::Zero();
+    for (const auto& [t, p] : r) mt += t, mp += p;
+    mt /= static_cast<double>(r.size());
+    mp /= static_cast<double>(r.size());
+    double stt = 0;
+    Eigen::Vector3d stp = Eigen::Vector3d::Zero();
+    for (const auto& [t, p] : r) stt += (t - mt) * (t - mt), stp += (t - mt) * (p - mp);
+    if (stt <= 0) return std::nullopt;
+    return Eigen::Vector3d(stp / stt);
+  }
+
   void Coast(FitFrame* ff) {
     Eigen::Vector3d v = Eigen::Vector3d::Zero();
     if (prev_.valid && prev2_.valid) v = prev_.root - prev2_.root;
@@ -1883,6 +1912,8 @@ class PersonFitter {
     // dominates (docs/fitting.md "Coasting").
     if (opt_.coast_windowed_velocity && frames_unseen_ == 0)
       if (const std::optional<Eigen::Vector3d> w = TwoViewVelocity()) v = *w;
+    if (frames_unseen_ == 0)
+      if (const std::optional<Eigen::Vector3d> w = SingleViewRunVelocity()) v = *w;
     velocity_ = frames_unseen_ == 0 ? v : velocity_;
     velocity_ *= opt_.coast_decay;
     state_.root += velocity_;
@@ -1914,6 +1945,7 @@ class PersonFitter {
   bool monocular_ = false;              // FitOptions::monocular_start applies (no two-view start)
   double height_scale_ = 1.0;           // its apparent-height scale of the bone lengths
   std::vector<std::pair<int, Eigen::Vector3d>> two_view_roots_;  // since the last (re)start
+  std::vector<std::pair<int, Eigen::Vector3d>> single_view_roots_;  // since the last two-view frame
   std::vector<std::optional<SkeletonState>> solved_states_;  // two-view frames of this pass
   std::vector<std::vector<ProjectionEntry>> solved_cv_;       // their lambda_cv entries
   std::function<bool()> tick_;
@@ -2048,7 +2080,7 @@ std::string ResumeKey(const Rig& rig, const FitOptions& o) {
     << o.damping_reference_distance_m << ' ' << o.damping_distance_exponent << ' '
     << o.damping_distance_exponent_near << ' '
     << o.min_joints_per_view << ' ' << o.min_init_joints << ' ' << o.reinit_after_frames << ' ' << o.coast_decay
-    << ' ' << o.coast_windowed_velocity << ' ' << o.coast_bridge << ' ' << o.coast_bridge_ends
+    << ' ' << o.coast_windowed_velocity << ' ' << o.coast_run_velocity_frames << ' ' << o.coast_bridge << ' ' << o.coast_bridge_ends
     << ' ' << o.constant_velocity_init << ' ' << o.swap_check << ' ' << o.restart_residual_px << ' '
     << o.restart_distance_m << ' ' << o.single_view_root_weight << ' ' << o.single_view_velocity_decay << ' '
     << o.anchor_window << ' ' << o.single_view_floor_weight << ' ' << o.single_view_floor_depth_sd << ' '

@@ -177,6 +177,11 @@ struct FitOptions {
   // (ours; else the last frame's step). docs/fitting.md "Coasting".
   double coast_decay = 0.98;
   bool coast_windowed_velocity = true;
+  // Coasting after a single-view run (ours, docs/fitting.md "Coasting after one
+  // camera"): the last two-view frames can be long past; the velocity is then the
+  // least-squares slope of the run's last coast_run_velocity_frames roots (at least
+  // half that many). <= 0: off.
+  int coast_run_velocity_frames = 60;
   // Coast bridge (ours, docs/fitting.md "Coast bridge"): a run of coasting frames
   // with a seen frame on both sides (the person hidden and back) has its roots on
   // the straight line from the last seen root before it to the first after it, each
@@ -372,6 +377,8 @@ struct FitLoopState {
   // Two-view roots since the last (re)start: the ones the single-view anchor can
   // still use (within FitOptions::anchor_window of the newest).
   std::vector<std::pair<int, Eigen::Vector3d>> two_view_roots;
+  // Single-view roots since the last two-view frame (FitOptions::coast_run_velocity_frames).
+  std::vector<std::pair<int, Eigen::Vector3d>> single_view_roots;
 };
 
 struct SmootherMemo;  // engine/fit/skeleton_fitter.cc

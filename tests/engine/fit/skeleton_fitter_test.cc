@@ -435,6 +435,30 @@ TEST(FitPerson, FloorRebaseMovesAnExtrapolationFromWrongTwoViewFramesBackToTheFl
   EXPECT_LT(clean_neck[0], 0.7 * clean_neck[1]);
 }
 
+// Coasting after one camera (FitOptions::coast_run_velocity_frames): the walker
+// camera b loses at frame 30, and camera a too at frame 75, to the end of the clip.
+// The coast's velocity was the last two-view frames', 45 frames old by then; the
+// single-view run's own roots give the walker's later course.
+TEST(FitPerson, ACoastAfterASingleViewRunTakesTheRunsVelocity) {
+  const Rig rig = StereoRig();
+  constexpr int kFrom = 30, kHidden = 75, kEnd = 100;
+  auto [scene, seen] = WalkerCameraBLoses(rig, kEnd, kFrom, kEnd);
+  for (int f = kHidden; f < kEnd; ++f) seen.frames[f][0].reset();
+  FitOptions off;
+  off.coast_run_velocity_frames = 0;
+  const PersonFit with = FitPerson(rig, seen, FitOptions{});
+  const PersonFit without = FitPerson(rig, seen, off);
+  ExpectFinite(with);
+  for (int f = kHidden; f < kEnd; ++f) ASSERT_EQ(with.frames[f].status, FitStatus::kCoasting) << f;
+  const double coast[2] = {MeanNeckError(with, scene.gt[0], kHidden, kEnd),
+                           MeanNeckError(without, scene.gt[0], kHidden, kEnd)};
+  std::printf("coasting after %d single-view frames, neck with / without the run's velocity: %.3f / %.3f m\n",
+              kHidden - kFrom, coast[0], coast[1]);
+  EXPECT_LT(coast[0], 0.7 * coast[1]);
+  // The frames before the coast are the same fit.
+  ExpectNecksAgree(with, without, {20, 50, 74});
+}
+
 // A closed 60-frame gap: the gap blend takes each frame's root from both passes and
 // the pose from the surer one, so the backward pass (a fitter of its own) must have
 // the floor too. Its poses are seen with the smoother off.
@@ -877,6 +901,37 @@ TEST(RefitPersonFrom, ResumeEqualsFullFitOfTheEditedObservations) {
     ASSERT_TRUE(again && info.resumed);
     ExpectSameFrames(*again, FitPerson(rig, twice, opt), 0, 60, 1e-9);
   }
+}
+
+// A resume inside a single-view run keeps the run's roots (FitLoopState::
+// single_view_roots), so the coast after it takes the same velocity as a full fit's
+// (FitOptions::coast_run_velocity_frames, 20 here so that the short run qualifies).
+TEST(RefitPersonFrom, AResumeInsideASingleViewRunCoastsAsAFullFit) {
+  const Rig rig = StereoRig();
+  auto [scene, seen] = WalkerCameraBLoses(rig, 60, 20, 60);
+  for (int f = 45; f < 60; ++f) seen.frames[f][0].reset();  // then nobody: a coast to the end
+  FitOptions opt = ResumableOptions();
+  opt.coast_run_velocity_frames = 20;
+  FitOptions two_view_velocity = opt;
+  two_view_velocity.coast_run_velocity_frames = 0;
+  const PersonFit before = FitPerson(rig, seen, opt);
+  ASSERT_EQ(before.frames[50].status, FitStatus::kCoasting);
+  // The run's velocity is in use: the coast differs from the two-view velocity's.
+  EXPECT_GT((before.frames[59].pose.joints[kNeck] - FitPerson(rig, seen, two_view_velocity).frames[59].pose.joints[kNeck])
+                .norm(),
+            0.01);
+  constexpr int n = 35;  // 15 single-view frames into the run
+  PersonObservations edited = seen;
+  for (int f = n; f < 45; ++f)
+    for (Keypoint2D& k : edited.frames[f][0]->joints)
+      if (k.present() && k.confidence >= 0.1) k.confidence = 0.1 + 0.5 * (k.confidence - 0.1);
+  const PersonFit full = FitPerson(rig, edited, opt);
+  ASSERT_GT(MaxJointDifference(full, before, n), 1e-6);
+  RefitInfo info;
+  const auto resumed = RefitPersonFrom(rig, edited, opt, before, n, {}, &info);
+  ASSERT_TRUE(resumed);
+  EXPECT_TRUE(info.resumed) << info.why_full;
+  ExpectSameFrames(*resumed, full, 0, 60, 1e-9);
 }
 
 // Regression: psi of a camera that is not an input (the evaluation camera) was left
