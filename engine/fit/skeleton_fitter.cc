@@ -1209,7 +1209,7 @@ class PersonFitter {
     const double rho_e = rho0 + shift;
     if (rho_e < 1e-6) return target;
     const std::optional<double> rho_f = FloorRange(cam, *view, u);
-    if (!rho_f) return Eigen::Vector3d(c + u * rho_e);
+    if (!rho_f) return shift == 0 ? target : Eigen::Vector3d(c + u * rho_e);  // unmoved: exactly the extrapolation
     const double se = opt_.single_view_velocity_sd * (f - fa), sf = opt_.single_view_floor_depth_sd;
     const double wf = se * se / (se * se + sf * sf);
     return Eigen::Vector3d(c + u * ((1 - wf) * rho_e + wf * *rho_f));
