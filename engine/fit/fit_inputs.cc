@@ -1,6 +1,7 @@
 #include "engine/fit/fit_inputs.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <set>
 #include <regex>
@@ -228,35 +229,65 @@ LoadedObservations LoadProjectObservations(const Project& project, const GroundT
   return out;
 }
 
+namespace {
+
+// Whether some pixel within `r` pixels of (x, y) is inside `mask` (r = 0: the pixel
+// itself).
+bool NearMask(const WrappedMask& mask, double x, double y, int r) {
+  for (int dy = -r; dy <= r; ++dy)
+    for (int dx = -r; dx <= r; ++dx)
+      if (dx * dx + dy * dy <= r * r && mask.Contains(x + dx, y + dy)) return true;
+  return false;
+}
+
+// The near-mask radius of the second round: 2 px for a mask under 64 px tall, where
+// a segmentation boundary that is off by a pixel or two (synth's openpose-like
+// model: 1.5 px) takes a thin limb away; 0 (no second round) for larger masks. Every
+// radius measured for every mask (2 / 4 px, 5 % of the height) lost more people on
+// the 1920-column bed than it gained (docs/fitting.md "Inputs and association").
+int AttachRadius(const WrappedMask& mask) { return mask.crop.rows < 64 ? 2 : 0; }
+
+}  // namespace
+
 int AttachPosesToSegments(CameraDetections* detections, double min_confidence) {
   int attached = 0;
   for (FrameDetections& fd : detections->frames) {
     struct Pair {
       int inside, pose, segment;
     };
-    std::vector<Pair> pairs;
-    for (size_t p = 0; p < fd.poses.size(); ++p) {
-      int present = 0;
-      for (const auto& k : fd.poses[p].joints) present += k.present() && k.confidence >= min_confidence;
-      for (size_t s = 0; s < fd.segments.size(); ++s) {
-        if (fd.segments[s].pose || fd.segments[s].mask.empty()) continue;
-        int inside = 0;
-        for (const auto& k : fd.poses[p].joints)
-          if (k.present() && k.confidence >= min_confidence && fd.segments[s].mask.Contains(k.px.x(), k.px.y()))
-            ++inside;
-        if (inside >= 3 && 2 * inside > present)
-          pairs.push_back({inside, static_cast<int>(p), static_cast<int>(s)});
-      }
-    }
-    std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) {
-      return a.inside != b.inside ? a.inside > b.inside : (a.pose != b.pose ? a.pose < b.pose : a.segment < b.segment);
-    });
     std::vector<char> pose_used(fd.poses.size(), 0);
-    for (const Pair& pr : pairs) {
-      if (pose_used[pr.pose] || fd.segments[pr.segment].pose) continue;
-      fd.segments[pr.segment].pose = fd.poses[pr.pose];
-      pose_used[pr.pose] = 1;
-      ++attached;
+    // Round 0: joints on the mask's own pixels. Round 1, for the skeletons and
+    // segments still unpaired: joints within AttachRadius of a small mask. A small
+    // person's mask (a low-resolution video, a far person) loses its thin limbs to
+    // the segmentation's boundary, and the wrists and ankles fall just outside.
+    for (int round = 0; round < 2; ++round) {
+      std::vector<Pair> pairs;
+      for (size_t p = 0; p < fd.poses.size(); ++p) {
+        if (pose_used[p]) continue;
+        int present = 0;
+        for (const auto& k : fd.poses[p].joints) present += k.present() && k.confidence >= min_confidence;
+        for (size_t s = 0; s < fd.segments.size(); ++s) {
+          const WrappedMask& mask = fd.segments[s].mask;
+          if (fd.segments[s].pose || mask.empty()) continue;
+          const int r = round == 0 ? 0 : AttachRadius(mask);
+          if (round == 1 && r == 0) continue;
+          int inside = 0;
+          for (const auto& k : fd.poses[p].joints)
+            if (k.present() && k.confidence >= min_confidence && NearMask(mask, k.px.x(), k.px.y(), r)) ++inside;
+          if (inside >= 3 && 2 * inside > present)
+            pairs.push_back({inside, static_cast<int>(p), static_cast<int>(s)});
+        }
+      }
+      std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) {
+        return a.inside != b.inside ? a.inside > b.inside
+                                    : (a.pose != b.pose ? a.pose < b.pose : a.segment < b.segment);
+      });
+      for (const Pair& pr : pairs) {
+        if (pose_used[pr.pose] || fd.segments[pr.segment].pose) continue;
+        fd.segments[pr.segment].pose = fd.poses[pr.pose];
+        pose_used[pr.pose] = 1;
+        ++attached;
+      }
     }
     std::vector<Pose2D> rest;
     for (size_t p = 0; p < fd.poses.size(); ++p)

@@ -55,8 +55,11 @@ LoadedObservations LoadProjectObservations(const Project& project, const GroundT
 
 // Gives every unassigned 2D skeleton of `detections` to the segment whose mask holds
 // most of its joints (present with confidence >= min_confidence; at least 3 and more
-// than half of them), one skeleton per segment, best first. Returns the number of
-// skeletons attached. Segments built from skeletons already carry theirs.
+// than half of them), one skeleton per segment, best first. The skeletons and
+// segments still unpaired then get a second round that counts joints within 2 px of
+// masks under 64 px tall (docs/fitting.md "Inputs and association").
+// Returns the number of skeletons attached. Segments built from skeletons already
+// carry theirs.
 int AttachPosesToSegments(CameraDetections* detections, double min_confidence = 0.1);
 
 // The fitter's input from the tracker's association (the pipeline of `panopose run`):
