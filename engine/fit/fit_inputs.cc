@@ -242,9 +242,9 @@ bool NearMask(const WrappedMask& mask, double x, double y, int r) {
 
 // The near-mask radius of the second round: 2 px for a mask under 64 px tall, where
 // a segmentation boundary that is off by a pixel or two (synth's openpose-like
-// model: 1.5 px) takes a thin limb away; 0 (no second round) for larger masks. Every
-// radius measured for every mask (2 / 4 px, 5 % of the height) lost more people on
-// the 1920-column bed than it gained (docs/fitting.md "Inputs and association").
+// model: 1.5 px) takes a thin limb away; 0 (no second round) for larger masks. On
+// every mask, each radius measured (2 / 4 px, 5 % of the height) cost single people
+// on the 1920-column bed up to 91 mm (docs/fitting.md "Inputs and association").
 int AttachRadius(const WrappedMask& mask) { return mask.crop.rows < 64 ? 2 : 0; }
 
 }  // namespace

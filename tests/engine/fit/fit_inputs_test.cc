@@ -42,8 +42,8 @@ Pose2D SkeletonBesideTheLimbs(const WrappedMask& m, int off) {
 
 // AttachPosesToSegments: a small mask (a low-resolution video or a far person) whose
 // limbs the segmentation lost still gets its skeleton when the limb joints lie within
-// 2 px of it; a large mask does not (there a joint that far out belongs to someone
-// else as often as not, measured on the 1920-column bed), nor does a joint 4 px out.
+// 2 px of it; a large mask does not (on the 1920-column bed that cost single people
+// up to 91 mm), nor does a joint 4 px out.
 TEST(AttachPosesToSegments, ASmallMaskTakesASkeletonWhoseLimbsAreJustOutsideIt) {
   for (const auto& [height, off, attached] :
        std::vector<std::tuple<int, int, bool>>{{40, 2, true}, {40, 4, false}, {80, 2, false}}) {
