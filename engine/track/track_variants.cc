@@ -16,7 +16,8 @@ std::vector<std::string> TrackerVariantNames() {
           "occlusion-aware-height", "no-reid", "single-camera-births", "no-consolidation",
           "no-partial-floor", "no-merged-segments", "no-floor-filter", "no-backward-fill",
           "no-swap-repair", "no-swap-transfer", "no-height-agreement", "no-velocity-restart", "no-readopt",
-          "no-merged-noise-floor", "no-duplicate-merge"};
+          "no-merged-noise-floor", "no-duplicate-merge",
+          "no-swap-separation-reset"};
 }
 
 void ApplyTrackerVariant(const std::string& v, TrackerOptions* o) {
@@ -76,6 +77,7 @@ void ApplyTrackerVariant(const std::string& v, TrackerOptions* o) {
   else if (v == "no-readopt") o->readopt_partner = false;
   else if (v == "no-merged-noise-floor") o->merged_noise_floor = false;
   else if (v == "no-duplicate-merge") o->merge_duplicates = false;
+  else if (v == "no-swap-separation-reset") o->swap_separation_since_doubt = false;
   else {
     std::string known;
     for (const auto& n : TrackerVariantNames()) known += (known.empty() ? "" : ", ") + n;

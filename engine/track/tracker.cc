@@ -804,6 +804,9 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
         e->score = options_.swap_repair_decay * e->score + (swapped < current ? 1.0 : -1.0);
         e->score = std::max(e->score, 0.0);
         e->last_frame = n;
+        // No evidence for the exchange: the labels are right as of this frame, so a
+        // trade to come happens after it (TrackerOptions::swap_separation_since_doubt).
+        if (options_.swap_separation_since_doubt && e->score <= 0.0) e->min_separation = {kPi, kPi};
         for (int c = 0; c < 2; ++c) {
           const double sep = std::fabs(WrapRad((*segs[c])[asg[c][t]].stats.theta - (*segs[c])[asg[c][u]].stats.theta));
           e->min_separation[c] = std::min(e->min_separation[c], sep);

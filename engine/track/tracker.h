@@ -101,6 +101,11 @@ struct TrackerOptions {
   // exchanges the two tracks' segments and per-camera history (not their first
   // appearance) in the camera where the two were angularly closest while the votes
   // came in. Segments forced by an edit are never exchanged.
+  // swap_separation_since_doubt: "while the votes came in" starts at the pair's last
+  // frame with no evidence for the exchange (score 0), so the camera is where the two
+  // were closest since the labels were last right, not since the pair was first seen
+  // (the trade happens after that frame; an older near-coincidence in the other
+  // camera is not where it happened).
   // The same vote moves one segment (swap_repair_transfer): track t seen in both
   // cameras, track u only in camera c, and eq. 3 prefers u's segment with t's
   // segment of the other camera to t's own pair. The two people are at one azimuth
@@ -110,6 +115,7 @@ struct TrackerOptions {
   bool swap_repair_transfer = true;
   double swap_repair_decay = 0.95;
   double swap_repair_threshold = 10.0;
+  bool swap_separation_since_doubt = true;
   // A seed edit in one camera also names the person's segment in the other camera:
   // its partner in that frame's inter-camera matching set (as at a birth). Without
   // it the named track keeps whatever the other camera's matching gave it, often
@@ -257,7 +263,9 @@ struct SwapEvidence {
   int camera = -1;
   double score = 0;
   int last_frame = -1;
-  std::array<double, 2> min_separation{0, 0};  // radians, per camera, while voting
+  // Radians, per camera: the least separation since the score was last 0
+  // (TrackerOptions::swap_separation_since_doubt; else since the pair was first seen).
+  std::array<double, 2> min_separation{0, 0};
 };
 
 struct TrackerState {

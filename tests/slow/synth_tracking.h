@@ -19,15 +19,20 @@ namespace panopose::test {
 
 class SynthTrackingScene {
  public:
-  // `seed`: the preset's own when -1 (as `panopose synth --seed`).
-  SynthTrackingScene(const std::string& preset, int frames, int seed = -1) {
+  // `seed`: the preset's own when -1 (as `panopose synth --seed`); `width`: the
+  // preset's (1920) when 0 (as `--width`); `videos`: false renders none (as
+  // `--no-videos`), so the tracker has geometry only, no colour.
+  SynthTrackingScene(const std::string& preset, int frames, int seed = -1, int width = 0, bool videos = true) {
     Json j = synth::PresetJson(preset);
     synth::SpecOverrides o;
     o.frames = frames;
     o.seed = seed;
+    o.width = width;
     synth::ApplyOverrides(o, &j);
     const synth::SceneSpec spec = synth::SceneSpecFromJson(JsonCursor(j, "preset " + preset), {});
-    const synth::SynthSummary s = synth::GenerateScene(spec, j, dir_.path());
+    synth::SynthOptions so;
+    so.write_videos = videos;
+    const synth::SynthSummary s = synth::GenerateScene(spec, j, dir_.path(), so);
     project_ = LoadProject(s.project_file);
     segs_ = LoadProjectSegments(project_);
     std::vector<std::string> warnings;

@@ -38,7 +38,8 @@ TEST(TrackVariants, EveryListedNameAppliesAndChangesSomething) {
         o.swap_repair_transfer != defaults.swap_repair_transfer ||
         o.match.phi_height != defaults.match.phi_height || o.seed_partner != defaults.seed_partner ||
         o.restart_velocity != defaults.restart_velocity || o.readopt_partner != defaults.readopt_partner ||
-        o.merged_noise_floor != defaults.merged_noise_floor || o.merge_duplicates != defaults.merge_duplicates;
+        o.merged_noise_floor != defaults.merged_noise_floor || o.merge_duplicates != defaults.merge_duplicates ||
+        o.swap_separation_since_doubt != defaults.swap_separation_since_doubt;
     EXPECT_TRUE(changed) << name;
   }
 }
