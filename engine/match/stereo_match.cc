@@ -33,6 +33,10 @@ PairCost StereoPairCost(const SegmentFeatures& i, const SegmentFeatures& j, cons
     p.height = HeightAgreementCost(i, a, j, b, p.tri.point, match.phi_height);
     p.total += p.height;
   }
+  if (match.phi_extent > 0) {
+    p.extent = ExtentPlausibilityCost(i, a, j, b, p.tri.point, match);
+    p.total += p.extent;
+  }
   return p;
 }
 
@@ -66,6 +70,23 @@ double ImpliedHeight(const SegmentFeatures& s, const RigCamera& cam, const Eigen
   const double d = (floor_point - cam.position.head<2>()).norm();
   const double h = HeightAlong(cam, s.stats.x, s.stats.top_y, d);
   return std::isfinite(h) ? h : 0.0;
+}
+
+double VisibleExtent(const SegmentFeatures& s, const RigCamera& cam, const Eigen::Vector2d& floor_point) {
+  const double d = (floor_point - cam.position.head<2>()).norm();
+  // Pixel edges: the top row's upper edge to the bottom row's lower edge (iota rows).
+  return HeightAlong(cam, s.stats.x, s.stats.top_y - 0.5, d) - HeightAlong(cam, s.stats.x, s.stats.bottom_y + 0.5, d);
+}
+
+double ExtentPlausibilityCost(const SegmentFeatures& i, const RigCamera& a, const SegmentFeatures& j,
+                              const RigCamera& b, const Eigen::Vector2d& floor_point, const MatchSettings& match) {
+  const double ea = VisibleExtent(i, a, floor_point), eb = VisibleExtent(j, b, floor_point);
+  if (!(ea > 0) || !(eb > 0)) return 0.0;  // unknown (no ray, or a degenerate segment)
+  // Too short only when both cameras see less than a person's minimum (one may see the
+  // person occluded); too tall only when both see more.
+  const double hi = std::max(ea, eb), lo = std::min(ea, eb);
+  const double excess = std::max(0.0, std::log(match.extent_min_m / hi)) + std::max(0.0, std::log(lo / match.extent_max_m));
+  return match.phi_extent * std::min(1.0, excess / std::log(1.5));
 }
 
 double HeightAgreementCost(const SegmentFeatures& i, const RigCamera& a, const SegmentFeatures& j,

@@ -30,6 +30,7 @@ struct PairCost {
   ColourCost col;
   double scale = 0;
   double height = 0;  // MatchSettings::phi_height's term
+  double extent = 0;  // MatchSettings::phi_extent's term
   double T = 0;  // max(tau_a, tau_b), metres
   AzimuthTriangulation tri;
   double total = kForbidden;  // eq. 3; kForbidden when the rays cannot meet
@@ -48,6 +49,15 @@ double ImpliedHeight(const SegmentFeatures& s, const RigCamera& cam, const Eigen
 // MatchSettings::phi_height's term for segments i (camera a) and j (camera b).
 double HeightAgreementCost(const SegmentFeatures& i, const RigCamera& a, const SegmentFeatures& j,
                            const RigCamera& b, const Eigen::Vector2d& floor_point, double phi);
+
+// The height span (metres) from segment s's top row to its bottom row at horizontal
+// distance `floor_point` from the camera; NaN where a row has no ray or it is
+// vertical (people at the poles).
+double VisibleExtent(const SegmentFeatures& s, const RigCamera& cam, const Eigen::Vector2d& floor_point);
+// MatchSettings::phi_extent's term for segments i (camera a) and j (camera b); 0 when
+// either span is unknown.
+double ExtentPlausibilityCost(const SegmentFeatures& i, const RigCamera& a, const SegmentFeatures& j,
+                              const RigCamera& b, const Eigen::Vector2d& floor_point, const MatchSettings& match);
 
 struct StereoMatching {
   CostMatrix cost;             // eq. 3 for every pair (rows: camera a segments)

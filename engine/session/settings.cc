@@ -55,7 +55,9 @@ using D = DetectSettings;
 #define APPEARANCE_FIELDS                                                                    \
   {PP_I(A, hist_bins), PP_I(A, bands), PP_I(A, normalised_height), PP_D(A, phi_glo),         \
    PP_D(A, phi_reg), PP_D(A, phi_loc), PP_D(A, lambda_hue_deg), PP_D(A, zeta_sat)}
-#define MATCH_FIELDS {PP_D(M, phi_scale), PP_D(M, reject_cost), PP_D(M, phi_height)}
+#define MATCH_FIELDS                                                                      \
+  {PP_D(M, phi_scale), PP_D(M, reject_cost), PP_D(M, phi_height), PP_D(M, phi_extent), \
+   PP_D(M, extent_min_m), PP_D(M, extent_max_m)}
 #define TRACK_FIELDS                                                                        \
   {PP_D(T, phi_p), PP_D(T, phi_o), PP_D(T, phi_d), PP_D(T, phi_a), PP_D(T, reject_threshold), \
    PP_I(T, jump_min_frames), PP_I(T, max_lost_frames), PP_D(T, lost_gate_growth),                \
@@ -178,6 +180,12 @@ Settings SettingsFromJson(const JsonCursor& c) {
     Read<M>(m, &s.match, MATCH_FIELDS);
     if (m.Has("phi_height"))
       Check(m, s.match.phi_height >= 0, "phi_height", "must be non-negative (0 turns the height agreement off)");
+    if (m.Has("phi_extent"))
+      Check(m, s.match.phi_extent >= 0, "phi_extent", "must be non-negative (0 turns the visible-extent term off)");
+    if (m.Has("extent_min_m")) Check(m, s.match.extent_min_m > 0, "extent_min_m", "must be positive");
+    if (m.Has("extent_min_m") || m.Has("extent_max_m"))
+      Check(m, s.match.extent_max_m > s.match.extent_min_m, m.Has("extent_max_m") ? "extent_max_m" : "extent_min_m",
+            "extent_max_m must be greater than extent_min_m");
   }
   if (c.Has("track")) {
     const JsonCursor t = c["track"];

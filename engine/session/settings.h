@@ -32,6 +32,18 @@ struct MatchSettings {  // eq. 3, eq. 5
   // asks the point to be about a baseline away; this asks the two segments to be
   // one person's.
   double phi_height = 3.0;
+  // Visible extent (ours, not in eq. 3; docs/tracking.md "Visible extent"; 0 = off,
+  // variant no-extent): at the pair's floor point, the height span from each
+  // segment's top row to its bottom row must be a person's. E_hi, the larger of the
+  // two cameras' spans, below extent_min_m (a person seen only from the chest up is
+  // still more), or E_lo, the smaller, above extent_max_m, adds
+  // phi_extent x min(1, excess / ln 1.5), the excess |ln| beyond the bound. A wrong
+  // pair of far people meets nearer or farther than both, and its spans shrink or
+  // grow with that distance; eq. 5 and the height agreement do not see it, because
+  // the top rows of far people are near the horizon at any depth.
+  double phi_extent = 3.0;
+  double extent_min_m = 0.5;
+  double extent_max_m = 2.5;
 };
 
 struct TrackSettings {  // eq. 6

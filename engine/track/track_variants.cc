@@ -17,7 +17,7 @@ std::vector<std::string> TrackerVariantNames() {
           "no-partial-floor", "no-merged-segments", "no-floor-filter", "no-backward-fill",
           "no-swap-repair", "no-swap-transfer", "no-height-agreement", "no-velocity-restart", "no-readopt",
           "no-merged-noise-floor", "no-duplicate-merge",
-          "no-swap-separation-reset"};
+          "no-swap-separation-reset", "readopt-dropped", "no-extent"};
 }
 
 void ApplyTrackerVariant(const std::string& v, TrackerOptions* o) {
@@ -28,6 +28,9 @@ void ApplyTrackerVariant(const std::string& v, TrackerOptions* o) {
                                     std::pair<std::string, double*>{"reid_gate=", &o->track.reid_gate},
                                     std::pair<std::string, double*>{"reid_margin=", &o->track.reid_margin},
                                     std::pair<std::string, double*>{"phi_height=", &o->match.phi_height},
+                                    std::pair<std::string, double*>{"phi_extent=", &o->match.phi_extent},
+                                    std::pair<std::string, double*>{"extent_min=", &o->match.extent_min_m},
+                                    std::pair<std::string, double*>{"extent_max=", &o->match.extent_max_m},
                                     std::pair<std::string, double*>{"swap_decay=", &o->swap_repair_decay},
                                     std::pair<std::string, double*>{"swap_threshold=", &o->swap_repair_threshold}}) {
     if (v.rfind(key, 0) != 0) continue;
@@ -78,10 +81,12 @@ void ApplyTrackerVariant(const std::string& v, TrackerOptions* o) {
   else if (v == "no-merged-noise-floor") o->merged_noise_floor = false;
   else if (v == "no-duplicate-merge") o->merge_duplicates = false;
   else if (v == "no-swap-separation-reset") o->swap_separation_since_doubt = false;
+  else if (v == "readopt-dropped") o->readopt_not_dropped = false;
+  else if (v == "no-extent") o->match.phi_extent = 0;
   else {
     std::string known;
     for (const auto& n : TrackerVariantNames()) known += (known.empty() ? "" : ", ") + n;
-    throw Error("unknown tracker variant '" + v + "' (known: " + known + ", phi_d=<x>, reid_gate=<x>, reid_margin=<x>, phi_height=<x>, swap_decay=<x>, swap_threshold=<x>; with edits only: no-seed-partner)");
+    throw Error("unknown tracker variant '" + v + "' (known: " + known + ", phi_d=<x>, reid_gate=<x>, reid_margin=<x>, phi_height=<x>, phi_extent=<x>, extent_min=<x>, extent_max=<x>, swap_decay=<x>, swap_threshold=<x>; with edits only: no-seed-partner)");
   }
 }
 

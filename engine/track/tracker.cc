@@ -904,14 +904,18 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
     else if (locked[0][t]) drop = 1;
     else if (locked[1][t]) drop = 0;
     else drop = F[0](t, i) > F[1](t, j) ? 0 : 1;
-    owner[drop][asg[drop][t]] = -1;
+    const int dropped = asg[drop][t];
+    owner[drop][dropped] = -1;
     asg[drop][t] = -1;
     // Re-adoption (TrackerOptions::readopt_partner): the kept segment's inter-camera
-    // partner, when free and valid, is the person in the dropped camera.
+    // partner, when free and valid, is the person in the dropped camera. Not the
+    // segment just dropped: an adopted segment is that partner, and the check just
+    // found its pair far from the track (TrackerOptions::readopt_not_dropped).
     if (!options_.readopt_partner || occluded(t, drop) || locked[drop][t]) continue;
     const int k = 1 - drop, mine = asg[k][t];
     const int partner = M.partner(k, mine);
     if (partner < 0 || owner[drop][partner] >= 0 || !reid_ok(t, drop, partner)) continue;
+    if (options_.readopt_not_dropped && partner == dropped) continue;
     const PairCost& pp = M.pair_of(k, mine, partner);
     // A young track's floor point came from the pairing now in doubt: it restarts.
     const bool young = n - tracks[t].created <= options_.readopt_young_frames;

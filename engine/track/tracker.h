@@ -136,6 +136,12 @@ struct TrackerOptions {
   // its floor filter restarts there.
   bool readopt_partner = true;
   int readopt_young_frames = 30;
+  // Re-adoption never takes back the segment the check just dropped (session 31). A
+  // segment adopted in step 5 is the kept segment's partner itself, so without this
+  // the drop was undone, and for a young track its floor point restarted at the pair
+  // the check had just rejected (outdoor-2 at 960 columns: a pair 10 m from the
+  // track's predicted floor point).
+  bool readopt_not_dropped = true;
   // Merged segments' noise floor (ours, docs/tracking.md "Merged segments"): step 6b
   // leaves a segment with its owner while the owner's predicted height misses it by
   // less than a pixel floor (kMergedMinMissPx at 1920 columns), so a far person's

@@ -6,6 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "engine/core/json_file.h"
 #include "engine/io/import_instance_png.h"
@@ -83,6 +84,12 @@ TEST(TrackCli, TrackThenEvalOnASyntheticProject) {
         if (seq.truth[c][f].segment_person[s] >= 0)
           gt.setTo(uchar(seq.truth[c][f].segment_person[s] + 1), segs[s].mask.ToFullImage());
       cv::imwrite((tmp / "gt" / cam / "masks" / name).string(), gt);
+      // A second ground truth whose masks are the detections' grown by 5 px (a
+      // coarser annotation): small people's IoU with their detections falls below 0.5.
+      std::filesystem::create_directories(tmp / "gt_coarse" / cam / "masks");
+      cv::Mat1b coarse;
+      cv::dilate(gt, coarse, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(11, 11)));
+      cv::imwrite((tmp / "gt_coarse" / cam / "masks" / name).string(), coarse);
     }
     p.videos.push_back({cam, cam + ".mp4", 0});
     p.detections.push_back({cam, DetectionFormat::kInstancePng, "det/" + cam});
@@ -101,6 +108,20 @@ TEST(TrackCli, TrackThenEvalOnASyntheticProject) {
   EXPECT_THAT(out, HasSubstr("combined"));
   const Json report = ReadJsonFile(tmp / "results" / "track_eval.json");
   EXPECT_GE(report["combined"]["accuracy"].get<double>(), 0.9) << out;
+
+  // --min-iou: with the coarse ground truth most segments miss IoU 0.5, so the
+  // people's detections count as misses and the tracks' as false positives (MOTA
+  // low); a lower threshold labels them again.
+  const std::string coarse = "eval " + (tmp / "p.panopose.json").string() + " --gt " + (tmp / "gt_coarse").string();
+  ASSERT_EQ(test::RunPanopose(coarse, &out), 0) << out;
+  const double strict = ReadJsonFile(tmp / "results" / "track_eval.json")["combined"]["mota"].get<double>();
+  ASSERT_EQ(test::RunPanopose(coarse + " --min-iou 0.1", &out), 0) << out;
+  const double loose = ReadJsonFile(tmp / "results" / "track_eval.json")["combined"]["mota"].get<double>();
+  std::printf("coarse ground truth: MOTA %.3f at IoU 0.5, %.3f at IoU 0.1\n", strict, loose);
+  EXPECT_LT(strict, 0.5);
+  EXPECT_GE(loose, 0.8);
+  EXPECT_NE(test::RunPanopose(coarse + " --min-iou 0", &out), 0);
+  EXPECT_THAT(out, HasSubstr("--min-iou"));
 
   // Bad input: an unknown variant and a missing ground-truth directory are clear errors.
   EXPECT_NE(test::RunPanopose("track " + (tmp / "p.panopose.json").string() + " --variant nope", &out), 0);

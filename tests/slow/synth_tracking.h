@@ -58,6 +58,15 @@ class SynthTrackingScene {
     return result;
   }
 
+  // The evaluation's input for `result`: per camera and frame, each segment's
+  // ground-truth person (IoU of at least `min_iou` with the person's mask) and track.
+  TrackEvalInput Labels(const TrackResult& result, double min_iou = 0.5) const {
+    TrackGroundTruthOptions o;
+    o.min_iou = min_iou;
+    return BuildTrackEvalInput(project_.Resolve(project_.ground_truth), segs_, result,
+                               project_.settings.track.jump_min_frames, o);
+  }
+
   TrackEvalReport Evaluate(const TrackResult& result) const {
     return EvaluateTracking(BuildTrackEvalInput(project_.Resolve(project_.ground_truth), segs_, result,
                                                 project_.settings.track.jump_min_frames));

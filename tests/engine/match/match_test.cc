@@ -1,4 +1,5 @@
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 
@@ -148,6 +149,75 @@ TEST(StereoMatch, HeightAgreementTellsANearFromAFarPerson) {
   MatchSettings off;
   off.phi_height = 0;
   EXPECT_EQ(StereoPairCost(na, fb, a, b, {}, off).height, 0.0);
+}
+
+// A segment from the image of `head` (a crown) down to the image of `foot` (the same
+// person's lowest visible point), in pixel rows whose edges are those points.
+SegmentFeatures SpanAt(const RigCamera& cam, const Eigen::Vector3d& head, const Eigen::Vector3d& foot) {
+  const auto top = cam.ProjectWorld(head), bottom = cam.ProjectWorld(foot);
+  EXPECT_TRUE(top.has_value() && bottom.has_value());
+  SegmentFeatures f;
+  f.stats.valid = true;
+  f.stats.x = top->x();
+  f.stats.top_y = top->y() + 0.5;
+  f.stats.bottom_y = bottom->y() - 0.5;
+  f.stats.theta = ColumnToAzimuth(top->x(), cam.model->width());
+  f.stats.iota = f.stats.bottom_y - f.stats.top_y + 1;
+  return f;
+}
+
+// MatchSettings::phi_extent (ours): at the pair's floor point each segment spans a
+// person's height. Two far people paired across the cameras meet much nearer than
+// either, where their spans are a few decimetres; the top rows of far people are near
+// the horizon, so the height agreement does not see it.
+TEST(StereoMatch, VisibleExtentRejectsAPairOfFarPeopleThatMeetsNearTheCameras) {
+  const Rig rig = MakeStereo360Rig({});
+  const RigCamera &a = rig.cameras[0], &b = rig.cameras[1];
+  // Person 0 at (-9, 9), person 1 at (9, 9): 1.7 m tall, 12-13 m from either camera.
+  const Eigen::Vector2d p0(-9.0, 9.0), p1(9.0, 9.0);
+  auto person = [&](const RigCamera& cam, const Eigen::Vector2d& p, double foot_z = 0.0) {
+    return SpanAt(cam, Eigen::Vector3d(p.x(), p.y(), 1.7), Eigen::Vector3d(p.x(), p.y(), foot_z));
+  };
+  const SegmentFeatures a0 = person(a, p0), a1 = person(a, p1), b0 = person(b, p0), b1 = person(b, p1);
+  EXPECT_NEAR(VisibleExtent(a0, a, p0), 1.7, 1e-6);
+  EXPECT_NEAR(VisibleExtent(b1, b, p1), 1.7, 1e-6);
+  const MatchSettings with;  // phi_extent 3, [0.5, 2.5] m
+  const PairCost right = StereoPairCost(a0, b0, a, b, {}, with);
+  ASSERT_TRUE(std::isfinite(right.total));
+  EXPECT_NEAR(right.extent, 0.0, 1e-9);
+  // Camera a's ray to person 1 and camera b's ray to person 0 cross at (0, 1.5), 2.3 m
+  // from each camera, where each segment spans 0.28 m.
+  const PairCost crossed = StereoPairCost(a1, b0, a, b, {}, with);
+  ASSERT_TRUE(std::isfinite(crossed.total));
+  ASSERT_EQ(crossed.tri.status, TriangulationStatus::kOk);
+  const double ea = VisibleExtent(a1, a, crossed.tri.point), eb = VisibleExtent(b0, b, crossed.tri.point);
+  std::printf("crossed pair at (%.2f, %.2f): spans %.3f / %.3f m, height term %.3f\n", crossed.tri.point.x(),
+              crossed.tri.point.y(), ea, eb, crossed.height);
+  EXPECT_LT(std::max(ea, eb), 0.5 / 1.5);
+  EXPECT_NEAR(crossed.extent, 3.0, 1e-9);
+  // The height agreement alone: the two crowns imply about one height there.
+  EXPECT_LT(crossed.height, 0.5);
+  EXPECT_GT(crossed.total, right.total + 2.5);
+  // Both spans too tall is as wrong: the same segments placed 3 times as far.
+  EXPECT_NEAR(ExtentPlausibilityCost(a0, a, b0, b, 3.0 * p0, with), 3.0, 1e-9);
+  // One camera sees only the head and shoulders (0.4 m: an occluder hides the rest),
+  // the other the whole person: a person, no cost.
+  const SegmentFeatures a0_occluded = person(a, p0, 1.3);
+  EXPECT_NEAR(VisibleExtent(a0_occluded, a, p0), 0.4, 1e-6);
+  EXPECT_EQ(ExtentPlausibilityCost(a0_occluded, a, b0, b, p0, with), 0.0);
+  // Between free and full: 0.4 m seen by both costs phi x ln(0.5 / 0.4) / ln 1.5.
+  const SegmentFeatures b0_occluded = person(b, p0, 1.3);
+  EXPECT_NEAR(ExtentPlausibilityCost(a0_occluded, a, b0_occluded, b, p0, with),
+              3.0 * std::log(0.5 / 0.4) / std::log(1.5), 1e-6);
+  // A segment row without a ray (no span) adds nothing.
+  SegmentFeatures nowhere = a0;
+  nowhere.stats.top_y = std::nan("");
+  EXPECT_EQ(ExtentPlausibilityCost(nowhere, a, b0, b, p0, with), 0.0);
+  // Off (variant no-extent): eq. 3 as the paper has it.
+  MatchSettings off;
+  off.phi_extent = 0;
+  EXPECT_EQ(StereoPairCost(a1, b0, a, b, {}, off).extent, 0.0);
+  EXPECT_NEAR(StereoPairCost(a1, b0, a, b, {}, off).total, crossed.total - crossed.extent, 1e-9);
 }
 
 }  // namespace

@@ -195,6 +195,28 @@ TEST(Settings, ValidationNamesTheSetting) {
               HasSubstr("p.json: /settings/fit/smoother_window: must be 0 (off) or a frame count"));
   EXPECT_THAT(SettingsError(R"({"match": {"phi_height": -1}})"),
               HasSubstr("p.json: /settings/match/phi_height: must be non-negative"));
+  EXPECT_THAT(SettingsError(R"({"match": {"phi_extent": -1}})"),
+              HasSubstr("p.json: /settings/match/phi_extent: must be non-negative"));
+  EXPECT_THAT(SettingsError(R"({"match": {"extent_min_m": 0}})"),
+              HasSubstr("p.json: /settings/match/extent_min_m: must be positive"));
+  EXPECT_THAT(SettingsError(R"({"match": {"extent_max_m": 0.4}})"),
+              HasSubstr("p.json: /settings/match/extent_max_m: extent_max_m must be greater than extent_min_m"));
+}
+
+// The visible-extent term is a project setting (people sitting, children, a camera
+// at another height may need other bounds), and it reaches the tracker's options.
+TEST(Settings, VisibleExtentReachesTheTracker) {
+  EXPECT_EQ(Settings{}.match.phi_extent, 3.0);
+  const Json j = Json::parse(R"({"match": {"phi_extent": 0, "extent_min_m": 0.3, "extent_max_m": 2.0}})");
+  Project p;
+  p.settings = SettingsFromJson(JsonCursor(j, "p.json", "/settings"));
+  const TrackerOptions o = TrackerOptionsFromProject(p);
+  EXPECT_EQ(o.match.phi_extent, 0.0);
+  EXPECT_EQ(o.match.extent_min_m, 0.3);
+  EXPECT_EQ(o.match.extent_max_m, 2.0);
+  // Written back as read.
+  const Json back = SettingsToJson(p.settings);
+  EXPECT_EQ(back["match"]["extent_min_m"], 0.3);
 }
 
 // The height agreement's weight is a project setting (it was only a tracker variant

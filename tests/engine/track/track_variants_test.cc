@@ -39,7 +39,8 @@ TEST(TrackVariants, EveryListedNameAppliesAndChangesSomething) {
         o.match.phi_height != defaults.match.phi_height || o.seed_partner != defaults.seed_partner ||
         o.restart_velocity != defaults.restart_velocity || o.readopt_partner != defaults.readopt_partner ||
         o.merged_noise_floor != defaults.merged_noise_floor || o.merge_duplicates != defaults.merge_duplicates ||
-        o.swap_separation_since_doubt != defaults.swap_separation_since_doubt;
+        o.swap_separation_since_doubt != defaults.swap_separation_since_doubt ||
+        o.readopt_not_dropped != defaults.readopt_not_dropped || o.match.phi_extent != defaults.match.phi_extent;
     EXPECT_TRUE(changed) << name;
   }
 }
