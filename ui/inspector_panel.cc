@@ -187,8 +187,8 @@ void InspectorPanel::Draw(PanelContext& ctx) {
           ImGui::EndTable();
         }
         if (t.pair >= 0)
-          ImGui::Text("eq. 3: C = %.3f (colour %.3f + scale %.3f + height agreement %.3f)", t.pair, t.pair_colour, t.pair_scale,
-                      t.pair_height);
+          ImGui::TextWrapped("eq. 3: C = %.3f (colour %.3f + scale %.3f + height agreement %.3f + visible extent %.3f)",
+                             t.pair, t.pair_colour, t.pair_scale, t.pair_height, t.pair_extent);
         else
           ImGui::TextDisabled("eq. 3: not seen by both cameras (or no valid pair) at this frame");
         if (p->floor_valid) ImGui::Text("floor point (%.2f, %.2f) m", p->floor.x(), p->floor.y());

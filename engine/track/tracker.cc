@@ -1179,6 +1179,7 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
         terms.pair_colour = pc.col.total();
         terms.pair_scale = pc.scale;
         terms.pair_height = pc.height;
+        terms.pair_extent = pc.extent;
       }
     }
     bool seen = false;

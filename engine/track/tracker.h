@@ -196,6 +196,7 @@ struct AssociationTerms {
   double pair = -1;                         // eq. 3 C(i, j) of the person's two segments
   double pair_colour = -1, pair_scale = -1;  // its col and eq. 5 scale parts
   double pair_height = -1;  // its height-agreement part (MatchSettings::phi_height)
+  double pair_extent = -1;  // its visible-extent part (MatchSettings::phi_extent)
 };
 
 struct TrackedPerson {

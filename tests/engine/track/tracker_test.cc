@@ -86,7 +86,8 @@ TEST(Tracker, ReportsTheCostTermsOfEachAssociation) {
       }
       if (p.segment[0] >= 0 && p.segment[1] >= 0 && p.terms.pair >= 0) {
         ++both;
-        EXPECT_NEAR(p.terms.pair, p.terms.pair_colour + p.terms.pair_scale + p.terms.pair_height, 1e-9);
+        EXPECT_NEAR(p.terms.pair,
+                    p.terms.pair_colour + p.terms.pair_scale + p.terms.pair_height + p.terms.pair_extent, 1e-9);
       }
     }
   EXPECT_GT(both, 20) << "the person is seen by both cameras in most frames";
