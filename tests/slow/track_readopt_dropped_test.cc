@@ -25,7 +25,8 @@ int FramesOn(const test::SynthTrackingScene& scene, const TrackResult& r, int c,
 }
 
 // outdoor-2 at 960 columns (people 10-30 px tall), the preset's seed, without the
-// visible-extent term (which alone keeps this pair out of the matching). At frame 17
+// visible-extent term (with it, track 1 keeps its own cam_b segment over frames
+// 16-18 whether or not re-adoption may take the dropped one back). At frame 17
 // track 1 (person 1) adopts in cam_b the inter-camera partner of its cam_a segment:
 // person 0's segment, 190 px from track 1's cam_b prediction. The triangulation
 // check drops it (the pair meets 10 m from track 1's predicted floor point); taking
