@@ -57,14 +57,6 @@ int FindTrack(const TrackerState& s, int id) {
   return -1;
 }
 
-// Whether tracks x and y were ever seen in one camera in the same frame (two people).
-bool SeenTogether(const TrackState& x, const TrackState& y) {
-  auto saw = [](const TrackState& a, const TrackState& b) {
-    return std::find(a.seen_with.begin(), a.seen_with.end(), b.id) != a.seen_with.end();
-  };
-  return saw(x, y) || saw(y, x);
-}
-
 // Azimuth (radians) at which camera `cam` sees a floor point, at the camera's height.
 std::optional<double> AzimuthOfFloorPoint(const RigCamera& cam, const Eigen::Vector2d& p, int width) {
   const auto px = cam.ProjectWorld(Eigen::Vector3d(p.x(), p.y(), cam.position.z()));
@@ -753,11 +745,7 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
         // missed pairing gave birth to); the state (floor, velocity, history) the
         // winner's, whose prediction explained the pair.
         // Never across an identity the user constrains (seeded, occluded, edited).
-        // Two tracks once seen in one camera in the same frame are two people, and
-        // neither is the other's duplicate: each keeps its identity
-        // (TrackerOptions::consolidate_keeps_people).
-        const bool two_people = options_.consolidate_keeps_people && SeenTogether(tracks[win], tracks[lose]);
-        if (tracks[lose].created < tracks[win].created && !two_people && !named_now(tracks[win].id) &&
+        if (tracks[lose].created < tracks[win].created && !named_now(tracks[win].id) &&
             !named_now(tracks[lose].id)) {
           std::swap(tracks[win].id, tracks[lose].id);
           std::swap(tracks[win].created, tracks[lose].created);
@@ -1323,8 +1311,7 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
   // are different people. Identities this frame's constraints name are never merged
   // now, and kept for good (TrackerState::user_named); only this frame's constraints
   // and the state decide, so an incremental re-track equals a full run.
-  // Co-sightings (TrackState::seen_with) feed the duplicate merge and consolidation.
-  if (!options_.nearest_centroid_baseline) {
+  if (options_.merge_duplicates && !options_.nearest_centroid_baseline) {
     auto note = [](TrackState& x, int id) {
       if (std::find(x.seen_with.begin(), x.seen_with.end(), id) == x.seen_with.end()) x.seen_with.push_back(id);
     };
@@ -1337,8 +1324,6 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
           note(tracks[u], tracks[t].id);
         }
       }
-  }
-  if (options_.merge_duplicates && !options_.nearest_centroid_baseline) {
     auto& named = state->user_named;
     for (const TrackState& tr : tracks)
       if (named_now(tr.id) && std::find(named.begin(), named.end(), tr.id) == named.end()) named.push_back(tr.id);
@@ -1353,7 +1338,10 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
         if (d == s || gone.last_seen == n || gone.last_seen < n - kDuplicateRecentFrames || !gone.confirmed ||
             gone.floor_frame < 0 || named_now(gone.id) || (user_named(seen) && user_named(gone)))
           continue;
-        if (SeenTogether(seen, gone)) continue;
+        auto saw = [](const TrackState& x, const TrackState& y) {
+          return std::find(x.seen_with.begin(), x.seen_with.end(), y.id) != x.seen_with.end();
+        };
+        if (saw(seen, gone) || saw(gone, seen)) continue;
         const double dist = (predicted_floor(gone) - seen.floor).norm();
         if (dist <= best_d) {
           best_d = dist;

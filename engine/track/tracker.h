@@ -159,14 +159,6 @@ struct TrackerOptions {
   // track seen now carries on under the older track's identity (the one a user edit
   // named, where one did; never two such); the other is retired.
   bool merge_duplicates = true;
-  // Consolidation keeps people apart (ours, docs/tracking.md "Consolidation"): where
-  // step 5b hands a pair to one of two tracks, the identity goes with the older
-  // track (the younger is a duplicate a missed pairing gave birth to), but never
-  // between two tracks once seen in one camera in the same frame (TrackState::
-  // seen_with): those are two people, and each keeps its own identity. Without it,
-  // synth random-walk seed 3 frame 210: two people walking side by side since frame 0
-  // traded identities (and first appearances) when their masks merged.
-  bool consolidate_keeps_people = true;
   // Baseline (a): nearest centroid per camera, no appearance, no wraparound
   // (what a perspective tracker does at the seam).
   bool nearest_centroid_baseline = false;
@@ -266,8 +258,7 @@ struct TrackState {
   int tri_frame = -1;  // last frame the floor point came from both cameras
   FloorFilter filter;  // TrackerOptions::floor_filter
   // Ids of the tracks seen in one camera in the same frame as this one since it was
-  // born (TrackerOptions::merge_duplicates, consolidate_keeps_people): those are
-  // other people.
+  // born (TrackerOptions::merge_duplicates): those are other people.
   std::vector<int> seen_with;
 };
 
