@@ -17,7 +17,7 @@ std::vector<std::string> TrackerVariantNames() {
           "no-partial-floor", "no-merged-segments", "no-floor-filter", "no-backward-fill",
           "no-swap-repair", "no-swap-transfer", "no-height-agreement", "no-velocity-restart", "no-readopt",
           "no-merged-noise-floor", "no-duplicate-merge",
-          "no-swap-separation-reset", "readopt-dropped", "no-extent"};
+          "no-swap-separation-reset", "readopt-dropped", "no-extent", "consolidate-swaps-people"};
 }
 
 void ApplyTrackerVariant(const std::string& v, TrackerOptions* o) {
@@ -83,6 +83,7 @@ void ApplyTrackerVariant(const std::string& v, TrackerOptions* o) {
   else if (v == "no-swap-separation-reset") o->swap_separation_since_doubt = false;
   else if (v == "readopt-dropped") o->readopt_not_dropped = false;
   else if (v == "no-extent") o->match.phi_extent = 0;
+  else if (v == "consolidate-swaps-people") o->consolidate_keeps_people = false;
   else {
     std::string known;
     for (const auto& n : TrackerVariantNames()) known += (known.empty() ? "" : ", ") + n;

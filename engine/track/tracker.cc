@@ -745,11 +745,18 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
         // missed pairing gave birth to); the state (floor, velocity, history) the
         // winner's, whose prediction explained the pair.
         // Never across an identity the user constrains (seeded, occluded, edited).
-        if (tracks[lose].created < tracks[win].created && !named_now(tracks[win].id) &&
+        // Two tracks once both seen in both cameras at one frame are two people, and
+        // neither is the other's duplicate: each keeps its identity
+        // (TrackerOptions::consolidate_keeps_people).
+        const auto& paired = tracks[win].paired_with;
+        const bool two_people = options_.consolidate_keeps_people &&
+                                std::find(paired.begin(), paired.end(), tracks[lose].id) != paired.end();
+        if (tracks[lose].created < tracks[win].created && !two_people && !named_now(tracks[win].id) &&
             !named_now(tracks[lose].id)) {
           std::swap(tracks[win].id, tracks[lose].id);
           std::swap(tracks[win].created, tracks[lose].created);
           std::swap(tracks[win].seen_with, tracks[lose].seen_with);
+          std::swap(tracks[win].paired_with, tracks[lose].paired_with);
           for (int k = 0; k < 2; ++k) {
             std::swap(tracks[win].cam[k].first, tracks[lose].cam[k].first);
             std::swap(tracks[win].cam[k].first_app, tracks[lose].cam[k].first_app);
@@ -1306,6 +1313,18 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
     person.terms = terms;
     out->people.push_back(person);
   }
+  // 8a. Tracks seen in both cameras together (TrackState::paired_with).
+  if (options_.consolidate_keeps_people)
+    for (int t = 0; t < static_cast<int>(tracks.size()); ++t) {
+      if (asg[0][t] < 0 || asg[1][t] < 0) continue;
+      for (int u = t + 1; u < static_cast<int>(tracks.size()); ++u) {
+        if (asg[0][u] < 0 || asg[1][u] < 0) continue;
+        auto& pt = tracks[t].paired_with;
+        auto& pu = tracks[u].paired_with;
+        if (std::find(pt.begin(), pt.end(), tracks[u].id) == pt.end()) pt.push_back(tracks[u].id);
+        if (std::find(pu.begin(), pu.end(), tracks[t].id) == pu.end()) pu.push_back(tracks[t].id);
+      }
+    }
   // 8b. Duplicate merge (ours, TrackerOptions::merge_duplicates, docs/tracking.md
   // "Duplicate merge"). Co-sightings first: tracks seen in one camera this frame
   // are different people. Identities this frame's constraints name are never merged
@@ -1373,9 +1392,15 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
         if (std::find(seen.seen_with.begin(), seen.seen_with.end(), id) == seen.seen_with.end())
           seen.seen_with.push_back(id);
       seen.sightings += gone.sightings;
-      for (TrackState& other : tracks)
+      for (int id : gone.paired_with)
+        if (std::find(seen.paired_with.begin(), seen.paired_with.end(), id) == seen.paired_with.end())
+          seen.paired_with.push_back(id);
+      for (TrackState& other : tracks) {
         for (int& id : other.seen_with)
           if (id == drop_id) id = keep_id;
+        for (int& id : other.paired_with)
+          if (id == drop_id) id = keep_id;
+      }
       state->swaps.erase(std::remove_if(state->swaps.begin(), state->swaps.end(),
                                         [&](const SwapEvidence& e) {
                                           return e.a == keep_id || e.b == keep_id || e.a == drop_id ||

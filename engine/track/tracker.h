@@ -159,6 +159,15 @@ struct TrackerOptions {
   // track seen now carries on under the older track's identity (the one a user edit
   // named, where one did; never two such); the other is retired.
   bool merge_duplicates = true;
+  // Consolidation keeps two people's identities (ours, docs/tracking.md
+  // "Consolidation"): where step 5b hands a pair to one of two tracks, the identity
+  // goes with the older track (the younger is a duplicate a missed pairing gave birth
+  // to), but never between two tracks that were once both seen in both cameras in the
+  // same frame (TrackState::paired_with): those are two people, and each keeps its
+  // own identity. Without it, on synth random-walk seed 3 two people walking side by
+  // side since frame 0 traded identities (and first appearances) six times when their
+  // masks merged.
+  bool consolidate_keeps_people = true;
   // Baseline (a): nearest centroid per camera, no appearance, no wraparound
   // (what a perspective tracker does at the seam).
   bool nearest_centroid_baseline = false;
@@ -260,6 +269,10 @@ struct TrackState {
   // Ids of the tracks seen in one camera in the same frame as this one since it was
   // born (TrackerOptions::merge_duplicates): those are other people.
   std::vector<int> seen_with;
+  // Ids of the tracks seen in both cameras in the same frame as this one, while it
+  // was seen in both too (TrackerOptions::consolidate_keeps_people): two floor points
+  // at once, so another person.
+  std::vector<int> paired_with;
 };
 
 // TrackerOptions::swap_repair's evidence for one pair of tracks: an exchange of

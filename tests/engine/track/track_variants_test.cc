@@ -40,7 +40,8 @@ TEST(TrackVariants, EveryListedNameAppliesAndChangesSomething) {
         o.restart_velocity != defaults.restart_velocity || o.readopt_partner != defaults.readopt_partner ||
         o.merged_noise_floor != defaults.merged_noise_floor || o.merge_duplicates != defaults.merge_duplicates ||
         o.swap_separation_since_doubt != defaults.swap_separation_since_doubt ||
-        o.readopt_not_dropped != defaults.readopt_not_dropped || o.match.phi_extent != defaults.match.phi_extent;
+        o.readopt_not_dropped != defaults.readopt_not_dropped || o.match.phi_extent != defaults.match.phi_extent ||
+        o.consolidate_keeps_people != defaults.consolidate_keeps_people;
     EXPECT_TRUE(changed) << name;
   }
 }
