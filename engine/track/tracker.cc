@@ -57,6 +57,11 @@ int FindTrack(const TrackerState& s, int id) {
   return -1;
 }
 
+// Appends id to ids unless it is there already.
+void AddOnce(std::vector<int>* ids, int id) {
+  if (std::find(ids->begin(), ids->end(), id) == ids->end()) ids->push_back(id);
+}
+
 // Azimuth (radians) at which camera `cam` sees a floor point, at the camera's height.
 std::optional<double> AzimuthOfFloorPoint(const RigCamera& cam, const Eigen::Vector2d& p, int width) {
   const auto px = cam.ProjectWorld(Eigen::Vector3d(p.x(), p.y(), cam.position.z()));
@@ -1313,39 +1318,36 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
     person.terms = terms;
     out->people.push_back(person);
   }
-  // 8a. Tracks seen in both cameras together (TrackState::paired_with).
-  if (options_.consolidate_keeps_people)
-    for (int t = 0; t < static_cast<int>(tracks.size()); ++t) {
-      if (asg[0][t] < 0 || asg[1][t] < 0) continue;
-      for (int u = t + 1; u < static_cast<int>(tracks.size()); ++u) {
-        if (asg[0][u] < 0 || asg[1][u] < 0) continue;
-        auto& pt = tracks[t].paired_with;
-        auto& pu = tracks[u].paired_with;
-        if (std::find(pt.begin(), pt.end(), tracks[u].id) == pt.end()) pt.push_back(tracks[u].id);
-        if (std::find(pu.begin(), pu.end(), tracks[t].id) == pu.end()) pu.push_back(tracks[t].id);
+  // 8a. Co-sightings of two tracks this frame: in one camera (TrackState::seen_with,
+  // for the duplicate merge), in both cameras each (TrackState::paired_with, for
+  // consolidation).
+  const bool note_seen = options_.merge_duplicates && !options_.nearest_centroid_baseline;
+  for (int t = 0; t < static_cast<int>(tracks.size()); ++t)
+    for (int u = t + 1; u < static_cast<int>(tracks.size()); ++u) {
+      bool one = false, both = true;
+      for (int c = 0; c < 2; ++c) {
+        const bool here = asg[c][t] >= 0 && asg[c][u] >= 0;
+        one = one || here;
+        both = both && here;
+      }
+      if (note_seen && one) {
+        AddOnce(&tracks[t].seen_with, tracks[u].id);
+        AddOnce(&tracks[u].seen_with, tracks[t].id);
+      }
+      if (options_.consolidate_keeps_people && both) {
+        AddOnce(&tracks[t].paired_with, tracks[u].id);
+        AddOnce(&tracks[u].paired_with, tracks[t].id);
       }
     }
   // 8b. Duplicate merge (ours, TrackerOptions::merge_duplicates, docs/tracking.md
-  // "Duplicate merge"). Co-sightings first: tracks seen in one camera this frame
-  // are different people. Identities this frame's constraints name are never merged
-  // now, and kept for good (TrackerState::user_named); only this frame's constraints
-  // and the state decide, so an incremental re-track equals a full run.
+  // "Duplicate merge"): tracks seen in one camera together (8a) are different people.
+  // Identities this frame's constraints name are never merged now, and kept for good
+  // (TrackerState::user_named); only this frame's constraints and the state decide,
+  // so an incremental re-track equals a full run.
   if (options_.merge_duplicates && !options_.nearest_centroid_baseline) {
-    auto note = [](TrackState& x, int id) {
-      if (std::find(x.seen_with.begin(), x.seen_with.end(), id) == x.seen_with.end()) x.seen_with.push_back(id);
-    };
-    for (int c = 0; c < 2; ++c)
-      for (int t = 0; t < static_cast<int>(tracks.size()); ++t) {
-        if (asg[c][t] < 0) continue;
-        for (int u = t + 1; u < static_cast<int>(tracks.size()); ++u) {
-          if (asg[c][u] < 0) continue;
-          note(tracks[t], tracks[u].id);
-          note(tracks[u], tracks[t].id);
-        }
-      }
     auto& named = state->user_named;
     for (const TrackState& tr : tracks)
-      if (named_now(tr.id) && std::find(named.begin(), named.end(), tr.id) == named.end()) named.push_back(tr.id);
+      if (named_now(tr.id)) AddOnce(&named, tr.id);
     auto user_named = [&](const TrackState& tr) { return std::find(named.begin(), named.end(), tr.id) != named.end(); };
     for (int s = 0; s < static_cast<int>(tracks.size()); ++s) {
       TrackState& seen = tracks[s];
@@ -1388,13 +1390,9 @@ void Tracker::ProcessFrame(int n, TrackerState* state, TrackFrame* out) {
         seen.id = keep_id;
       }
       seen.created = std::min(seen.created, gone.created);
-      for (int id : gone.seen_with)
-        if (std::find(seen.seen_with.begin(), seen.seen_with.end(), id) == seen.seen_with.end())
-          seen.seen_with.push_back(id);
+      for (int id : gone.seen_with) AddOnce(&seen.seen_with, id);
+      for (int id : gone.paired_with) AddOnce(&seen.paired_with, id);
       seen.sightings += gone.sightings;
-      for (int id : gone.paired_with)
-        if (std::find(seen.paired_with.begin(), seen.paired_with.end(), id) == seen.paired_with.end())
-          seen.paired_with.push_back(id);
       for (TrackState& other : tracks) {
         for (int& id : other.seen_with)
           if (id == drop_id) id = keep_id;
